@@ -1,0 +1,53 @@
+/* fss — command-line entry point: dispatches to the subcommands. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "fss_version.h"
+
+static const struct {
+    const char *name;
+    int (*fn)(int, char **);
+    const char *summary;
+} commands[] = {
+    {"report", cmd_report, "reproduce the paper: every experiment, figures, report.html, summary.json"},
+    {"params", cmd_params, "print the resolved model (a valid model file with --json)"},
+    {"wind", cmd_wind, "generate a wind speed and force time series (Sect. 3)"},
+    {"spectrum", cmd_spectrum, "Davenport / Kaimal / von Karman spectra and the Eq. (4) filter (Fig. 6)"},
+    {"modes", cmd_modes, "stiffness, mass and damping matrices and the modes of the cable robot (Sect. 6)"},
+    {"step", cmd_step, "step response of the cable robot to a 500 N / 500 N m load (Fig. 13)"},
+    {"id", cmd_id, "SAS inverse dynamics along a trajectory: leg forces, cabin wrench, A-B torques (Sect. 5)"},
+    {"simulate", cmd_simulate, "coupled FSS simulation under wind with a vibration controller (Sects. 7, 8)"},
+    {"sweep", cmd_sweep, "sweep the dynamic controller's gain over seeds (Fig. 20)"},
+};
+
+static void usage(FILE *fp)
+{
+    fprintf(fp, "usage: fss COMMAND [options]    (fss COMMAND --help for its options)\n\n"
+                "Feed Support System simulator for cable-suspended radio telescopes (FAST):\n"
+                "Shao et al., Nonlinear Dynamics (2011).\n\ncommands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fprintf(fp, "\nother:\n  --version  print the version and git revision\n  --help     show this help\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return 2;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        usage(stdout);
+        return 0;
+    }
+    if (!strcmp(argv[1], "--version")) {
+        printf("fss %s (git %s)\n", FSS_VERSION, FSS_GIT_REV);
+        return 0;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (!strcmp(argv[1], commands[i].name)) return commands[i].fn(argc - 1, argv + 1);
+    fprintf(stderr, "fss: unknown command '%s'\n\n", argv[1]);
+    usage(stderr);
+    return 2;
+}

@@ -1,0 +1,161 @@
+/* fss — model definition: every parameter of the Feed Support System.
+ *
+ * A definition is a plain struct filled by fss_default_model_def(preset) and
+ * then changed by a model file or command-line options.  All quantities are SI.
+ * Each field names its source: a paper section / appendix, or "assumed" (then
+ * the reason is in docs/assumptions.md).  The JSON name of every field is given
+ * in src/io/model_fields.c (and documented in docs/model-file.md).
+ */
+#ifndef FSS_DEF_H
+#define FSS_DEF_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct fss_model fss_model; /* built, immutable model: fss/model.h */
+
+/* Named presets: how the paper's open choices are resolved. */
+typedef enum {
+    FSS_PRESET_PAPER = 0,   /* the paper read as literally as its equations allow */
+    FSS_PRESET_PHYSICAL = 1 /* pretensioned cables + gravity, Davenport-correct gusts */
+} fss_preset;
+
+typedef enum { FSS_SPECTRUM_DAVENPORT = 0, FSS_SPECTRUM_KAIMAL, FSS_SPECTRUM_KARMAN } fss_spectrum_kind;
+typedef enum { FSS_SPEED_CABIN = 0, FSS_SPEED_V10 } fss_spectrum_speed;
+typedef enum { FSS_GEN_FILTER = 0, FSS_GEN_SPECTRAL } fss_gust_generator;
+typedef enum { FSS_NOISE_PSD = 0, FSS_NOISE_UNIT_VARIANCE } fss_noise_convention;
+typedef enum { FSS_CABLE_PERTURBATION = 0, FSS_CABLE_PRETENSIONED } fss_cable_convention;
+typedef enum { FSS_EQ_COMPLETE = 0, FSS_EQ_PRINTED } fss_platform_equation;
+typedef enum { FSS_START_REST = 0, FSS_START_EQUILIBRIUM } fss_start_kind;
+typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER } fss_control_kind;
+typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS } fss_kinematic_mode;
+
+/* A rigid body's mass properties. The frame of com_m and inertia_kgm2 is
+ * stated where the body is used. inertia_kgm2 is about the body's own mass centre. */
+typedef struct {
+    double mass_kg;
+    double com_m[3];
+    double inertia_kgm2[3][3];
+} fss_body_def;
+
+/* Wind: Sect. 3, Eqs. (1)-(5). */
+typedef struct {
+    double v10_mps;             /* mean wind speed 10 m above ground (Sect. 3.1: 4 operational, 8 survival) */
+    double ref_height_m;        /* reference height of v10, 10 m (Eq. 2) */
+    double height_m;            /* height of the feed-cabin centre, 145 m (Sect. 3.1) */
+    double alpha;               /* terrain exponent of the power law, 0.16 (Sect. 3.1) */
+    int spectrum;               /* fss_spectrum_kind: davenport (Eq. 3) | kaimal | karman */
+    int spectrum_speed;         /* fss_spectrum_speed: mean speed in the spectrum, cabin v_m(z) or v10 */
+    double kappa;               /* Davenport surface drag coefficient, 0.01 (Sect. 3.2) */
+    double davenport_length_m;  /* Davenport turbulence scale L_v, 1200 m (Sect. 3.2) */
+    double kaimal_length_m;     /* Kaimal integral length L, assumed 340.2 m (IEC 61400-1 ed. 3) */
+    double karman_length_m;     /* von Karman integral length, assumed 147 m (IEC 61400-1 ed. 2) */
+    int generator;              /* fss_gust_generator: filter (Eq. 4) | spectral */
+    int noise;                  /* fss_noise_convention of the filter's white noise: psd | unit-variance */
+    double filter_num[3];       /* Eq. (4) numerator coefficients of s^2, s^1, s^0 */
+    double filter_den[4];       /* Eq. (4) denominator coefficients of s^3, s^2, s^1, s^0 */
+    double spectral_fmin_hz;    /* spectral method: lowest harmonic, assumed 1e-4 Hz (the paper's band) */
+    double spectral_fmax_hz;    /* spectral method: highest harmonic, assumed 10 Hz (the paper's band) */
+    int spectral_harmonics;     /* spectral method: number of harmonics (log-spaced), assumed 2000 */
+    double air_density_kgpm3;   /* air density rho, 1.225 kg/m^3 (Sect. 3.3) */
+    double area_m2;             /* effective area of the cabin shield, 150 m^2 (Sect. 3.3) */
+    double direction[3];        /* direction of the wind force, global frame, default X (Sect. 7) */
+    double application_point_m[3]; /* point where the force acts, in {C} (Sect. 7: platform centre) */
+    double mean_ramp_s;         /* 0: mean wind switched on at t = 0; > 0: linear ramp of the mean over this time */
+} fss_wind_def;
+
+/* Cable-driven Stewart manipulator: Sect. 4, Eqs. (6)-(11), Appendix B. */
+typedef struct {
+    double base_points_m[6][3];     /* c_j, global frame (App. B) */
+    double platform_points_m[6][3]; /* d_j, cable frame {C} (App. B) */
+    double area_m2;                 /* cable cross-section A, 8.04e-4 m^2 (Sect. 4) */
+    double modulus_pa;              /* cable elastic modulus E, 1.6e11 Pa (Sect. 4) */
+    double damping_nspm;            /* cable damping zeta_j, 200 N s/m (Sect. 4) */
+    int convention;                 /* fss_cable_convention: perturbation (Eq. 11) | pretensioned */
+    int platform_equation;          /* fss_platform_equation: complete rigid body | printed (Sect. 4, as printed) */
+    double nominal_position_m[3];   /* G t_C at the initial state, [0, 0, 150.3] m (Sect. 2) */
+    double nominal_rotation_rad[3]; /* G R_C at the initial state as a rotation vector, 0 (Sect. 2) */
+} fss_cable_def;
+
+/* Feed cabin: cable platform, A-B rotator, SAS base (Sect. 5.1, App. B). */
+typedef struct {
+    fss_body_def platform;        /* cable platform m_C; com and inertia in {C} (inertia assumed) */
+    double rotator_offset_m[3];   /* C t_M: rotator-axes intersection in {C}, [0,0,-5.6] (App. B) */
+    fss_body_def framework;       /* m_F, e_f in {L_S}, I_fo about its com in {L_S} (App. B) */
+    double framework_offset_m[3]; /* t_f: origin of {L_S} in {L_f}, [0,0,-1.58457] (App. B) */
+    fss_body_def sas_base;        /* m_B, e_B in {B}, I_Bo about its com in {B} (App. B) */
+    double sas_base_offset_m[3];  /* t_B: origin of {B} in {L_B}; assumed [0,0,-1.4] (see assumptions) */
+    double theta_a_rad;           /* A-axis angle (default 0, Sect. 2) */
+    double theta_b_rad;           /* B-axis angle (default 0, Sect. 2) */
+} fss_cabin_def;
+
+/* Rigid Stewart manipulator (SAS): App. A and B. */
+typedef struct {
+    double base_points_m[6][3];       /* b_i in {B} (App. B) */
+    double platform_points_m[6][3];   /* p_i in {P} (App. B) */
+    double nominal_position_m[3];     /* B t_P at the initial state: [0,0,-3.3] (Sect. 2: 3.3 m, SAS hangs down) */
+    double nominal_angles_rad[3];     /* psi, theta, phi (Z-Y-X: R = Rz(phi) Ry(theta) Rx(psi)), 0 */
+    fss_body_def leg_base_side;       /* leg part hanging from B_i: com in the leg frame from B_i */
+    fss_body_def leg_platform_side;   /* leg part hanging from P_i: com in the leg frame from P_i */
+    fss_body_def end_effector;        /* m_P, e_o in {P}, I_Po about its com in {P} (App. B) */
+    double workspace_radius_m;        /* SAS workspace sphere radius, 0.25 m (Sect. 8.2) */
+    double leg_stroke_m;              /* allowed leg length change from nominal, +/-, assumed 0.35 m */
+    double leg_force_max_n;           /* actuator force limit, assumed 5e4 N */
+} fss_sas_def;
+
+/* Sensors for the controllers (Sect. 8). */
+typedef struct {
+    double pose_rate_hz;        /* cable-platform pose measurement rate, 10 Hz (Sect. 8.1) */
+    double pose_latency_s;      /* its latency, 0 (the paper) */
+    double pose_noise_m;        /* its position noise std, 0 */
+    double pose_noise_rad;      /* its orientation noise std, 0 */
+    double accel_rate_hz;       /* platform accelerometer rate, 100 Hz (Sect. 8.2), sample and hold */
+    double accel_noise_mps2;    /* linear acceleration noise std, 0 */
+    double accel_noise_radps2;  /* angular acceleration noise std, 0 */
+} fss_sensor_def;
+
+/* Vibration controller (Sect. 8). */
+typedef struct {
+    int kind;            /* fss_control_kind: none | kinematic | dynamic */
+    double gain;         /* lambda: translational acceleration gain (Sect. 8.2), 2.6 */
+    double gain_rot;     /* rotational acceleration gain, 2.6 (the paper uses one lambda) */
+    int kinematic_mode;  /* fss_kinematic_mode: cycle (constant acceleration over next cycle) | continuous */
+} fss_control_def;
+
+/* Simulation settings. */
+typedef struct {
+    double dt_s;               /* RK4 step h, 0.01 s (Sect. 6) */
+    double duration_s;         /* run length, assumed 600 s (10-min mean-wind averaging period) */
+    uint64_t seed;             /* seed of the gust generator's RNG */
+    int start;                 /* fss_start_kind: rest | equilibrium */
+    double stats_from_s;       /* statistics window start, 0 */
+    double divergence_bound_m; /* terminal error that stops a run as diverged, 1 m */
+} fss_sim_def;
+
+typedef struct {
+    int preset;                 /* fss_preset this definition started from */
+    double gravity_mps2[3];     /* g, [0, 0, -9.80664] (App. B) */
+    fss_wind_def wind;
+    fss_cable_def cable;
+    fss_cabin_def cabin;
+    fss_sas_def sas;
+    fss_sensor_def sensors;
+    fss_control_def control;
+    fss_sim_def sim;
+} fss_model_def;
+
+/* The FAST prototype of Appendix B with the preset's choices. */
+fss_model_def fss_default_model_def(fss_preset preset);
+
+/* Name <-> enum helpers for presets and other named choices; NULL / -1 when unknown. */
+const char *fss_preset_name(int preset);
+int fss_preset_from_name(const char *name);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,25 @@
+/* fss — Feed Support System simulator (umbrella header).
+ * Shao et al., "Dynamic modeling and wind vibration control of the feed support
+ * system in FAST", Nonlinear Dynamics (2011). */
+#ifndef FSS_FSS_H
+#define FSS_FSS_H
+
+#include "fss/def.h"
+#include "fss/status.h"
+#include "fss/model.h"
+#include "fss/modelfile.h"
+#include "fss/wind.h"
+#include "fss/cable.h"
+#include "fss/cabin.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+const char *fss_version(void);      /* "MAJOR.MINOR.PATCH" */
+const char *fss_git_revision(void); /* short git revision the library was built from */
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,241 @@
+/* The model-field table (see model_fields.h). */
+#include "io/model_fields.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "fss/model.h"
+#include "fss/modelfile.h"
+
+#define OFF(member) offsetof(fss_model_def, member)
+#define NUM(p, m, rg, a, b, u, s) {p, FT_NUM, OFF(m), 1, rg, a, b, NULL, u, s}
+#define VEC(p, m, rg, a, b, u, s) {p, FT_VEC3, OFF(m), 3, rg, a, b, NULL, u, s}
+#define MAT(p, m, u, s) {p, FT_MAT3, OFF(m), 9, RG_ANY, 0, 0, NULL, u, s}
+#define PTS(p, m, u, s) {p, FT_PTS6, OFF(m), 18, RG_ANY, 0, 0, NULL, u, s}
+#define ARR(p, m, n, u, s) {p, FT_ARR, OFF(m), n, RG_ANY, 0, 0, NULL, u, s}
+#define ENUM(p, m, names, s) {p, FT_ENUM, OFF(m), 1, RG_ANY, 0, 0, names, "1", s}
+#define INT(p, m, a, b, u, s) {p, FT_INT, OFF(m), 1, RG_LO | RG_HI, a, b, NULL, u, s}
+#define POS RG_LO_OPEN
+#define NONNEG RG_LO
+#define BOUNDED (RG_LO | RG_HI)
+#define BODY(p, m, src_mass, src_com, src_inertia)                                          \
+    NUM(p ".mass_kg", m.mass_kg, POS, 0, 0, "kg", src_mass),                               \
+    VEC(p ".com_m", m.com_m, RG_ANY, 0, 0, "m", src_com),                                   \
+    MAT(p ".inertia_kgm2", m.inertia_kgm2, "kg m^2", src_inertia)
+
+static const char *const preset_names[] = {"paper", "physical", NULL};
+static const char *const spectrum_names[] = {"davenport", "kaimal", "karman", NULL};
+static const char *const speed_names[] = {"cabin", "v10", NULL};
+static const char *const generator_names[] = {"filter", "spectral", NULL};
+static const char *const noise_names[] = {"psd", "unit-variance", NULL};
+static const char *const convention_names[] = {"perturbation", "pretensioned", NULL};
+static const char *const equation_names[] = {"complete", "printed", NULL};
+static const char *const start_names[] = {"rest", "equilibrium", NULL};
+static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", NULL};
+static const char *const kinmode_names[] = {"cycle", "continuous", NULL};
+
+const model_field model_fields[] = {
+    ENUM("preset", preset, preset_names, "the preset this model started from"),
+    VEC("gravity_mps2", gravity_mps2, RG_ANY, 0, 0, "m/s^2", "App. B"),
+
+    NUM("wind.v10_mps", wind.v10_mps, NONNEG | RG_HI, 0, 100, "m/s", "Sect. 3.1 (4 operational, 8 survival)"),
+    NUM("wind.ref_height_m", wind.ref_height_m, POS, 0, 0, "m", "Eq. (2)"),
+    NUM("wind.height_m", wind.height_m, POS, 0, 0, "m", "Sect. 3.1"),
+    NUM("wind.alpha", wind.alpha, BOUNDED, 0, 1, "1", "Sect. 3.1"),
+    ENUM("wind.spectrum", wind.spectrum, spectrum_names, "Eq. (3); kaimal, karman: alternatives (assumed parameters)"),
+    ENUM("wind.spectrum_speed", wind.spectrum_speed, speed_names, "Eq. (3): v_m at cabin height (the speed Eq. (4) fits)"),
+    NUM("wind.kappa", wind.kappa, POS, 0, 0, "1", "Sect. 3.2 (0.005 <= kappa <= 0.015)"),
+    NUM("wind.davenport_length_m", wind.davenport_length_m, POS, 0, 0, "m", "Sect. 3.2"),
+    NUM("wind.kaimal_length_m", wind.kaimal_length_m, POS, 0, 0, "m", "assumed: IEC 61400-1 ed. 3 (8.1 x 42 m)"),
+    NUM("wind.karman_length_m", wind.karman_length_m, POS, 0, 0, "m", "assumed: IEC 61400-1 ed. 2 (3.5 x 42 m)"),
+    ENUM("wind.generator", wind.generator, generator_names, "Sect. 3.2 (filter); spectral representation added"),
+    ENUM("wind.noise", wind.noise, noise_names, "Sect. 3.2: white noise convention of the filter input"),
+    ARR("wind.filter_num", wind.filter_num, 3, "1", "Eq. (4) numerator, coefficients of s^2, s, 1"),
+    ARR("wind.filter_den", wind.filter_den, 4, "1", "Eq. (4) denominator, coefficients of s^3, s^2, s, 1"),
+    NUM("wind.spectral_fmin_hz", wind.spectral_fmin_hz, POS, 0, 0, "Hz", "assumed: the paper's band 1e-4..10 Hz"),
+    NUM("wind.spectral_fmax_hz", wind.spectral_fmax_hz, POS, 0, 0, "Hz", "assumed: the paper's band 1e-4..10 Hz"),
+    INT("wind.spectral_harmonics", wind.spectral_harmonics, 16, 1000000, "1", "assumed"),
+    NUM("wind.air_density_kgpm3", wind.air_density_kgpm3, POS, 0, 0, "kg/m^3", "Sect. 3.3"),
+    NUM("wind.area_m2", wind.area_m2, NONNEG, 0, 0, "m^2", "Sect. 3.3"),
+    VEC("wind.direction", wind.direction, RG_ANY, 0, 0, "1", "Sect. 7: global X (normalised on use)"),
+    VEC("wind.application_point_m", wind.application_point_m, RG_ANY, 0, 0, "m", "Sect. 7: cable-platform centre, in {C}"),
+    NUM("wind.mean_ramp_s", wind.mean_ramp_s, NONNEG, 0, 0, "s", "assumed: 0 = switched on at t = 0"),
+
+    PTS("cable.base_points_m", cable.base_points_m, "m", "App. B: c_j, global frame"),
+    PTS("cable.platform_points_m", cable.platform_points_m, "m", "App. B: d_j, in {C}"),
+    NUM("cable.area_m2", cable.area_m2, POS, 0, 0, "m^2", "Sect. 4"),
+    NUM("cable.modulus_pa", cable.modulus_pa, POS, 0, 0, "Pa", "Sect. 4"),
+    NUM("cable.damping_nspm", cable.damping_nspm, NONNEG, 0, 0, "N s/m", "Sect. 4"),
+    ENUM("cable.convention", cable.convention, convention_names, "Eq. (11) as written | pretensioned (assumed)"),
+    ENUM("cable.platform_equation", cable.platform_equation, equation_names, "Sect. 4: complete rigid body | as printed"),
+    VEC("cable.nominal_position_m", cable.nominal_position_m, RG_ANY, 0, 0, "m", "Sect. 2: G t_C at the initial state"),
+    VEC("cable.nominal_rotation_rad", cable.nominal_rotation_rad, RG_ANY, 0, 0, "rad", "Sect. 2: rotation vector of G R_C"),
+
+    BODY("cabin.platform", cabin.platform, "App. B: m_C", "assumed: geometric centre, in {C}",
+         "assumed: uniform disc of radius 6.5 m, about its com, in {C}"),
+    VEC("cabin.rotator_offset_m", cabin.rotator_offset_m, RG_ANY, 0, 0, "m", "App. B: C t_M"),
+    BODY("cabin.framework", cabin.framework, "App. B: m_F", "App. B: e_f in {L_S}", "App. B: I_fo in {L_S}"),
+    VEC("cabin.framework_offset_m", cabin.framework_offset_m, RG_ANY, 0, 0, "m", "App. B: t_f, {L_S} in {L_f}"),
+    BODY("cabin.sas_base", cabin.sas_base, "App. B: m_B", "App. B: e_B in {B}", "App. B: I_Bo in {B}"),
+    VEC("cabin.sas_base_offset_m", cabin.sas_base_offset_m, RG_ANY, 0, 0, "m",
+        "App. B t_B, sign and size assumed so the terminal is 10.3 m below the platform"),
+    NUM("cabin.theta_a_rad", cabin.theta_a_rad, BOUNDED, -M_PI, M_PI, "rad", "Sect. 2: 0 at the initial state"),
+    NUM("cabin.theta_b_rad", cabin.theta_b_rad, BOUNDED, -M_PI, M_PI, "rad", "Sect. 2: 0 at the initial state"),
+
+    PTS("sas.base_points_m", sas.base_points_m, "m", "App. B: b_i in {B}"),
+    PTS("sas.platform_points_m", sas.platform_points_m, "m", "App. B: p_i in {P}"),
+    VEC("sas.nominal_position_m", sas.nominal_position_m, RG_ANY, 0, 0, "m", "Sect. 2: B t_P, 3.3 m below the base"),
+    VEC("sas.nominal_angles_rad", sas.nominal_angles_rad, RG_ANY, 0, 0, "rad", "App. A: psi, theta, phi (Z-Y-X)"),
+    BODY("sas.leg_base_side", sas.leg_base_side, "App. B: m_L", "App. B (r_Uo = [1.9909,0,0]), leg frame from B_i",
+         "App. B (I_Uo), leg frame"),
+    BODY("sas.leg_platform_side", sas.leg_platform_side, "App. B: m_U", "App. B (r_Lo = [-1,0,0]), leg frame from P_i",
+         "App. B (I_Lo), leg frame"),
+    BODY("sas.end_effector", sas.end_effector, "App. B: m_P", "App. B: e_o in {P}", "App. B: I_Po in {P}"),
+    NUM("sas.workspace_radius_m", sas.workspace_radius_m, POS, 0, 0, "m", "Sect. 8.2"),
+    NUM("sas.leg_stroke_m", sas.leg_stroke_m, POS, 0, 0, "m", "assumed: +/- about the nominal leg length"),
+    NUM("sas.leg_force_max_n", sas.leg_force_max_n, POS, 0, 0, "N", "assumed"),
+
+    NUM("sensors.pose_rate_hz", sensors.pose_rate_hz, POS, 0, 0, "Hz", "Sect. 8.1"),
+    NUM("sensors.pose_latency_s", sensors.pose_latency_s, NONNEG, 0, 0, "s", "assumed: 0, as the paper"),
+    NUM("sensors.pose_noise_m", sensors.pose_noise_m, NONNEG, 0, 0, "m", "assumed: 0, as the paper"),
+    NUM("sensors.pose_noise_rad", sensors.pose_noise_rad, NONNEG, 0, 0, "rad", "assumed: 0, as the paper"),
+    NUM("sensors.accel_rate_hz", sensors.accel_rate_hz, POS, 0, 0, "Hz", "Sect. 8.2"),
+    NUM("sensors.accel_noise_mps2", sensors.accel_noise_mps2, NONNEG, 0, 0, "m/s^2", "assumed: 0, as the paper"),
+    NUM("sensors.accel_noise_radps2", sensors.accel_noise_radps2, NONNEG, 0, 0, "rad/s^2", "assumed: 0, as the paper"),
+
+    ENUM("control.kind", control.kind, control_names, "Sect. 8"),
+    NUM("control.gain", control.gain, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda"),
+    NUM("control.gain_rot", control.gain_rot, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda (rotation)"),
+    ENUM("control.kinematic_mode", control.kinematic_mode, kinmode_names, "Sect. 8.1 interpretation"),
+
+    NUM("sim.dt_s", sim.dt_s, POS | RG_HI, 0, 1, "s", "Sect. 6: h = 0.01 s"),
+    NUM("sim.duration_s", sim.duration_s, POS | RG_HI, 0, 1e6, "s", "assumed: 600 s"),
+    {"sim.seed", FT_U64, OFF(sim.seed), 1, RG_ANY, 0, 0, NULL, "1", "RNG seed"},
+    ENUM("sim.start", sim.start, start_names, "Sect. 8: rest"),
+    NUM("sim.stats_from_s", sim.stats_from_s, NONNEG, 0, 0, "s", "assumed: 0"),
+    NUM("sim.divergence_bound_m", sim.divergence_bound_m, POS, 0, 0, "m", "assumed: 1 m"),
+};
+const int model_field_count = (int)(sizeof model_fields / sizeof model_fields[0]);
+
+const model_field *model_field_find(const char *path)
+{
+    for (int i = 0; i < model_field_count; i++)
+        if (strcmp(model_fields[i].path, path) == 0) return &model_fields[i];
+    return NULL;
+}
+
+int model_field_ndoubles(const model_field *f)
+{
+    switch (f->type) {
+    case FT_NUM: return 1;
+    case FT_VEC3: return 3;
+    case FT_MAT3: return 9;
+    case FT_PTS6: return 18;
+    case FT_ARR: return f->n;
+    default: return 0;
+    }
+}
+
+void model_field_range_text(const model_field *f, char *buf, size_t n)
+{
+    if (f->type == FT_ENUM) {
+        size_t k = 0;
+        buf[0] = 0;
+        for (int i = 0; f->names[i]; i++)
+            k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s%s", i ? "|" : "", f->names[i]);
+        return;
+    }
+    if (f->type == FT_U64) {
+        snprintf(buf, n, "integer >= 0");
+        return;
+    }
+    int lo = f->range & (RG_LO | RG_LO_OPEN), hi = f->range & (RG_HI | RG_HI_OPEN);
+    if (lo && hi)
+        snprintf(buf, n, "%s%g, %g%s", (f->range & RG_LO_OPEN) ? "(" : "[", f->lo, f->hi,
+                 (f->range & RG_HI_OPEN) ? ")" : "]");
+    else if (lo)
+        snprintf(buf, n, "%s %g", (f->range & RG_LO_OPEN) ? ">" : ">=", f->lo);
+    else if (hi)
+        snprintf(buf, n, "%s %g", (f->range & RG_HI_OPEN) ? "<" : "<=", f->hi);
+    else
+        snprintf(buf, n, "any finite number");
+    if (f->type == FT_INT) {
+        size_t k = strlen(buf);
+        snprintf(buf + k, n - k, " (integer)");
+    }
+}
+
+int model_field_check(const model_field *f, const char *name, double v, char *err, size_t errlen)
+{
+    char range[96];
+    int ok = isfinite(v);
+    if (ok && (f->range & RG_LO) && v < f->lo) ok = 0;
+    if (ok && (f->range & RG_LO_OPEN) && v <= f->lo) ok = 0;
+    if (ok && (f->range & RG_HI) && v > f->hi) ok = 0;
+    if (ok && (f->range & RG_HI_OPEN) && v >= f->hi) ok = 0;
+    if (ok) return FSS_OK;
+    model_field_range_text(f, range, sizeof range);
+    if (err) snprintf(err, errlen, "%s=%.17g: must be %s (%s)", name, v, range, f->unit);
+    return FSS_ERR_INVALID;
+}
+
+int fss_model_field_count(void) { return model_field_count; }
+
+int fss_model_field_info(int index, fss_field_info *info)
+{
+    static const char *const tnames[] = {"number", "vec3", "mat3", "points6x3", "array", "enum", "integer", "integer"};
+    static char ranges[sizeof model_fields / sizeof model_fields[0]][96];
+    if (index < 0 || index >= model_field_count) return FSS_ERR_INVALID;
+    const model_field *f = &model_fields[index];
+    model_field_range_text(f, ranges[index], sizeof ranges[index]);
+    info->path = f->path;
+    info->type = tnames[f->type];
+    info->unit = f->unit;
+    info->range = ranges[index];
+    info->source = f->source;
+    return FSS_OK;
+}
+
+int fss_model_def_validate(const fss_model_def *def, char *err, size_t errlen)
+{
+    const char *base = (const char *)def;
+    for (int i = 0; i < model_field_count; i++) {
+        const model_field *f = &model_fields[i];
+        const char *p = base + f->offset;
+        if (f->type == FT_ENUM) {
+            int v = *(const int *)p, n = 0;
+            while (f->names[n]) n++;
+            if (v < 0 || v >= n) {
+                char range[96];
+                model_field_range_text(f, range, sizeof range);
+                if (err) snprintf(err, errlen, "%s=%d: must be one of %s", f->path, v, range);
+                return FSS_ERR_INVALID;
+            }
+            continue;
+        }
+        if (f->type == FT_INT) {
+            int v = *(const int *)p;
+            if (v < f->lo || v > f->hi) {
+                if (err) snprintf(err, errlen, "%s=%d: must be an integer in [%g, %g]", f->path, v, f->lo, f->hi);
+                return FSS_ERR_INVALID;
+            }
+            continue;
+        }
+        if (f->type == FT_U64) continue;
+        const double *d = (const double *)p;
+        int nd = model_field_ndoubles(f);
+        for (int k = 0; k < nd; k++) {
+            char name[128];
+            if (nd == 1)
+                snprintf(name, sizeof name, "%s", f->path);
+            else if (f->type == FT_MAT3 || f->type == FT_PTS6)
+                snprintf(name, sizeof name, "%s[%d][%d]", f->path, k / 3, k % 3);
+            else
+                snprintf(name, sizeof name, "%s[%d]", f->path, k);
+            int st = model_field_check(f, name, d[k], err, errlen);
+            if (st) return st;
+        }
+    }
+    return FSS_OK;
+}

@@ -1,0 +1,427 @@
+/* Model files: JSON <-> fss_model_def through the field table (jansson). */
+#include <errno.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fss/modelfile.h"
+#include "fss/status.h"
+#include "io/model_fields.h"
+
+static const char *const output_only_blocks[] = {"derived", "provenance", NULL};
+
+static void seterr(char *err, size_t n, const char *fmt, const char *a, const char *b)
+{
+    if (err) snprintf(err, n, fmt, a, b);
+}
+
+static const char *json_type_name(const json_t *v)
+{
+    switch (json_typeof(v)) {
+    case JSON_OBJECT: return "an object";
+    case JSON_ARRAY: return "an array";
+    case JSON_STRING: return "a string";
+    case JSON_INTEGER: return "an integer";
+    case JSON_REAL: return "a number";
+    case JSON_TRUE:
+    case JSON_FALSE: return "a boolean";
+    default: return "null";
+    }
+}
+
+/* Is `path` a proper prefix (a block) of some field path? */
+static int is_block(const char *path)
+{
+    size_t n = strlen(path);
+    for (int i = 0; i < model_field_count; i++)
+        if (strncmp(model_fields[i].path, path, n) == 0 && model_fields[i].path[n] == '.') return 1;
+    return 0;
+}
+
+static const char *shape_text(const model_field *f)
+{
+    switch (f->type) {
+    case FT_VEC3: return "an array of 3 numbers";
+    case FT_MAT3: return "a 3x3 array of numbers";
+    case FT_PTS6: return "a 6x3 array of numbers (six points)";
+    case FT_ARR: return f->n == 3 ? "an array of 3 numbers" : "an array of 4 numbers";
+    default: return "a number";
+    }
+}
+
+/* Read a flat list of numbers from a (possibly nested) JSON array with the field's shape. */
+static int read_numbers(const model_field *f, const json_t *v, double *out, char *err, size_t errlen)
+{
+    int rows = 1, cols = model_field_ndoubles(f);
+    if (f->type == FT_MAT3) rows = 3, cols = 3;
+    if (f->type == FT_PTS6) rows = 6, cols = 3;
+    int nested = (f->type == FT_MAT3 || f->type == FT_PTS6);
+    if (f->type == FT_NUM) {
+        if (!json_is_number(v)) goto bad;
+        out[0] = json_number_value(v);
+    } else {
+        if (!json_is_array(v) || (int)json_array_size(v) != (nested ? rows : cols)) goto bad;
+        for (int r = 0; r < rows; r++) {
+            const json_t *row = nested ? json_array_get(v, (size_t)r) : v;
+            if (!json_is_array(row) || (int)json_array_size(row) != cols) goto bad;
+            for (int c = 0; c < cols; c++) {
+                const json_t *x = json_array_get(row, (size_t)c);
+                if (!json_is_number(x)) goto bad;
+                out[r * cols + c] = json_number_value(x);
+            }
+        }
+    }
+    for (int k = 0; k < rows * cols; k++) {
+        char name[160];
+        if (rows * cols == 1)
+            snprintf(name, sizeof name, "%s", f->path);
+        else if (nested)
+            snprintf(name, sizeof name, "%s[%d][%d]", f->path, k / cols, k % cols);
+        else
+            snprintf(name, sizeof name, "%s[%d]", f->path, k);
+        int st = model_field_check(f, name, out[k], err, errlen);
+        if (st) return st;
+    }
+    return FSS_OK;
+bad:
+    if (err) snprintf(err, errlen, "%s: expected %s, got %s", f->path, shape_text(f), json_type_name(v));
+    return FSS_ERR_PARSE;
+}
+
+static int enum_index(const model_field *f, const char *s)
+{
+    for (int i = 0; f->names[i]; i++)
+        if (strcmp(f->names[i], s) == 0) return i;
+    return -1;
+}
+
+static int apply_value(fss_model_def *def, const model_field *f, const json_t *v, char *err, size_t errlen)
+{
+    char *p = (char *)def + f->offset;
+    char range[96];
+    switch (f->type) {
+    case FT_ENUM: {
+        model_field_range_text(f, range, sizeof range);
+        if (!json_is_string(v)) {
+            if (err) snprintf(err, errlen, "%s: expected a string (%s), got %s", f->path, range, json_type_name(v));
+            return FSS_ERR_PARSE;
+        }
+        int k = enum_index(f, json_string_value(v));
+        if (k < 0) {
+            if (err) snprintf(err, errlen, "%s=\"%s\": must be one of %s", f->path, json_string_value(v), range);
+            return FSS_ERR_INVALID;
+        }
+        *(int *)p = k;
+        return FSS_OK;
+    }
+    case FT_INT:
+    case FT_U64: {
+        if (!json_is_integer(v)) {
+            if (err) snprintf(err, errlen, "%s: expected an integer, got %s", f->path, json_type_name(v));
+            return FSS_ERR_PARSE;
+        }
+        json_int_t x = json_integer_value(v);
+        if (f->type == FT_U64) {
+            if (x < 0) {
+                if (err) snprintf(err, errlen, "%s=%lld: must be an integer >= 0", f->path, (long long)x);
+                return FSS_ERR_INVALID;
+            }
+            *(uint64_t *)p = (uint64_t)x;
+        } else {
+            if (x < (json_int_t)f->lo || x > (json_int_t)f->hi) {
+                if (err) snprintf(err, errlen, "%s=%lld: must be an integer in [%g, %g]", f->path, (long long)x, f->lo, f->hi);
+                return FSS_ERR_INVALID;
+            }
+            *(int *)p = (int)x;
+        }
+        return FSS_OK;
+    }
+    default: {
+        double tmp[18];
+        int st = read_numbers(f, v, tmp, err, errlen);
+        if (st) return st;
+        memcpy(p, tmp, (size_t)model_field_ndoubles(f) * sizeof(double));
+        return FSS_OK;
+    }
+    }
+}
+
+static int apply_object(fss_model_def *def, const json_t *obj, const char *prefix, char *err, size_t errlen)
+{
+    const char *key;
+    json_t *v;
+    json_object_foreach((json_t *)obj, key, v) {
+        char path[160];
+        if (prefix[0])
+            snprintf(path, sizeof path, "%s.%s", prefix, key);
+        else
+            snprintf(path, sizeof path, "%s", key);
+        const model_field *f = model_field_find(path);
+        if (f) {
+            int st = apply_value(def, f, v, err, errlen);
+            if (st) return st;
+            continue;
+        }
+        if (!prefix[0]) {
+            int skip = 0;
+            for (int i = 0; output_only_blocks[i]; i++)
+                if (strcmp(key, output_only_blocks[i]) == 0) skip = 1;
+            if (skip) continue;
+        }
+        if (is_block(path)) {
+            if (!json_is_object(v)) {
+                seterr(err, errlen, "%s: expected an object (a block of fields), got %s", path, json_type_name(v));
+                return FSS_ERR_PARSE;
+            }
+            int st = apply_object(def, v, path, err, errlen);
+            if (st) return st;
+            continue;
+        }
+        seterr(err, errlen, "unknown key \"%s\"%s: see docs/model-file.md or `fss params --json` for the accepted keys", path,
+               prefix[0] ? "" : " at the top level");
+        return FSS_ERR_PARSE;
+    }
+    return FSS_OK;
+}
+
+static int apply_root(fss_model_def *def, json_t *root, char *err, size_t errlen)
+{
+    if (!json_is_object(root)) {
+        seterr(err, errlen, "model file: the top level must be a JSON object, got %s%s", json_type_name(root), "");
+        return FSS_ERR_PARSE;
+    }
+    fss_model_def tmp = *def;
+    int st = apply_object(&tmp, root, "", err, errlen);
+    if (st == FSS_OK) *def = tmp;
+    return st;
+}
+
+int fss_model_def_load_string(fss_model_def *def, const char *json, char *err, size_t errlen)
+{
+    json_error_t je;
+    json_t *root = json_loads(json, JSON_REJECT_DUPLICATES, &je);
+    if (!root) {
+        if (err) snprintf(err, errlen, "model JSON: line %d, column %d: %s", je.line, je.column, je.text);
+        return FSS_ERR_PARSE;
+    }
+    int st = apply_root(def, root, err, errlen);
+    json_decref(root);
+    return st;
+}
+
+static json_t *load_path(const char *path, char *err, size_t errlen, int *status)
+{
+    json_error_t je;
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        if (err) snprintf(err, errlen, "%s: cannot open model file: %s", path, strerror(errno));
+        *status = FSS_ERR_IO;
+        return NULL;
+    }
+    json_t *root = json_loadf(fp, JSON_REJECT_DUPLICATES, &je);
+    fclose(fp);
+    if (!root) {
+        if (err) snprintf(err, errlen, "%s: line %d, column %d: %s", path, je.line, je.column, je.text);
+        *status = FSS_ERR_PARSE;
+    }
+    return root;
+}
+
+int fss_model_def_load_file(fss_model_def *def, const char *path, char *err, size_t errlen)
+{
+    int st = FSS_OK;
+    json_t *root = load_path(path, err, errlen, &st);
+    if (!root) return st;
+    char inner[512];
+    st = apply_root(def, root, inner, sizeof inner);
+    if (st && err) snprintf(err, errlen, "%s: %s", path, inner);
+    json_decref(root);
+    return st;
+}
+
+int fss_model_file_preset(const char *path, char *err, size_t errlen)
+{
+    int st = FSS_OK;
+    json_t *root = load_path(path, err, errlen, &st);
+    if (!root) return -2;
+    int result = -1;
+    json_t *p = json_is_object(root) ? json_object_get(root, "preset") : NULL;
+    if (p) {
+        const char *name = json_is_string(p) ? json_string_value(p) : NULL;
+        result = name ? fss_preset_from_name(name) : -3;
+        if (result < 0) {
+            if (err) snprintf(err, errlen, "%s: preset: must be one of paper|physical", path);
+            result = -2;
+        }
+    }
+    json_decref(root);
+    return result;
+}
+
+/* Parse a comma-separated list of exactly n numbers. */
+static int parse_list(const char *s, double *out, int n)
+{
+    const char *q = s;
+    for (int i = 0; i < n; i++) {
+        char *end;
+        while (*q == ' ' || *q == '[') q++;
+        errno = 0;
+        out[i] = strtod(q, &end);
+        if (end == q || errno) return -1;
+        q = end;
+        while (*q == ' ' || *q == ']') q++;
+        if (i < n - 1) {
+            if (*q != ',') return -1;
+            q++;
+        }
+    }
+    return *q == 0 ? 0 : -1;
+}
+
+int fss_model_def_set(fss_model_def *def, const char *path, const char *value, char *err, size_t errlen)
+{
+    const model_field *f = model_field_find(path);
+    if (!f) {
+        if (err) snprintf(err, errlen, "unknown model field \"%s\": see docs/model-file.md", path);
+        return FSS_ERR_INVALID;
+    }
+    json_t *v = NULL;
+    if (f->type == FT_ENUM) {
+        v = json_string(value);
+    } else if (f->type == FT_INT || f->type == FT_U64) {
+        char *end;
+        errno = 0;
+        long long x = strtoll(value, &end, 10);
+        if (end == value || *end || errno) {
+            if (err) snprintf(err, errlen, "%s=\"%s\": expected an integer", path, value);
+            return FSS_ERR_INVALID;
+        }
+        v = json_integer((json_int_t)x);
+    } else {
+        double d[18];
+        int n = model_field_ndoubles(f);
+        if (parse_list(value, d, n)) {
+            if (err) snprintf(err, errlen, "%s=\"%s\": expected %d comma-separated number%s", path, value, n, n > 1 ? "s" : "");
+            return FSS_ERR_INVALID;
+        }
+        if (f->type == FT_NUM) {
+            v = json_real(d[0]);
+            if (!v) { /* jansson refuses non-finite reals */
+                return model_field_check(f, path, d[0], err, errlen);
+            }
+        } else {
+            int rows = f->type == FT_MAT3 ? 3 : (f->type == FT_PTS6 ? 6 : 1), cols = n / rows;
+            v = json_array();
+            for (int r = 0; r < rows; r++) {
+                json_t *row = rows > 1 ? json_array() : v;
+                for (int c = 0; c < cols; c++) {
+                    json_t *x = json_real(d[r * cols + c]);
+                    if (!x) {
+                        json_decref(v);
+                        return model_field_check(f, path, d[r * cols + c], err, errlen);
+                    }
+                    json_array_append_new(row, x);
+                }
+                if (rows > 1) json_array_append_new(v, row);
+            }
+        }
+    }
+    fss_model_def tmp = *def;
+    int st = apply_value(&tmp, f, v, err, errlen);
+    json_decref(v);
+    if (st == FSS_OK) *def = tmp;
+    return st;
+}
+
+static json_t *value_json(const fss_model_def *def, const model_field *f)
+{
+    const char *p = (const char *)def + f->offset;
+    switch (f->type) {
+    case FT_ENUM: return json_string(f->names[*(const int *)p]);
+    case FT_INT: return json_integer(*(const int *)p);
+    case FT_U64: return json_integer((json_int_t) * (const uint64_t *)p);
+    case FT_NUM: return json_real(*(const double *)p);
+    default: break;
+    }
+    const double *d = (const double *)p;
+    int n = model_field_ndoubles(f);
+    int rows = f->type == FT_MAT3 ? 3 : (f->type == FT_PTS6 ? 6 : 1), cols = n / rows;
+    json_t *a = json_array();
+    for (int r = 0; r < rows; r++) {
+        json_t *row = rows > 1 ? json_array() : a;
+        for (int c = 0; c < cols; c++) json_array_append_new(row, json_real(d[r * cols + c]));
+        if (rows > 1) json_array_append_new(a, row);
+    }
+    return a;
+}
+
+static json_t *def_json(const fss_model_def *def)
+{
+    json_t *root = json_object();
+    for (int i = 0; i < model_field_count; i++) {
+        const model_field *f = &model_fields[i];
+        char path[160];
+        snprintf(path, sizeof path, "%s", f->path);
+        json_t *obj = root;
+        char *seg = path, *dot;
+        while ((dot = strchr(seg, '.'))) {
+            *dot = 0;
+            json_t *child = json_object_get(obj, seg);
+            if (!child) {
+                child = json_object();
+                json_object_set_new(obj, seg, child);
+            }
+            obj = child;
+            seg = dot + 1;
+        }
+        json_object_set_new(obj, seg, value_json(def, f));
+    }
+    return root;
+}
+
+char *fss_model_def_to_json(const fss_model_def *def, const char *extra_json)
+{
+    json_t *root = def_json(def);
+    if (extra_json) {
+        json_t *extra = json_loads(extra_json, 0, NULL);
+        if (extra && json_is_object(extra)) json_object_update(root, extra);
+        json_decref(extra);
+    }
+    char *s = json_dumps(root, JSON_INDENT(2) | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
+    json_decref(root);
+    return s;
+}
+
+uint64_t fss_model_def_hash(const fss_model_def *def)
+{
+    json_t *root = def_json(def);
+    char *s = json_dumps(root, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
+    json_decref(root);
+    uint64_t h = 1469598103934665603ULL;
+    for (const unsigned char *q = (const unsigned char *)s; q && *q; q++) {
+        h ^= *q;
+        h *= 1099511628211ULL;
+    }
+    free(s);
+    return h;
+}
+
+int fss_model_def_get_text(const fss_model_def *def, const char *path, char *buf, size_t n)
+{
+    const model_field *f = model_field_find(path);
+    if (!f) return FSS_ERR_INVALID;
+    json_t *v = value_json(def, f);
+    char *s = json_dumps(v, JSON_COMPACT | JSON_ENCODE_ANY | JSON_REAL_PRECISION(10));
+    json_decref(v);
+    if (!s) return FSS_ERR_INVALID;
+    size_t len = strlen(s);
+    if (len >= 2 && s[0] == '"') { /* strip quotes of enum names */
+        snprintf(buf, n, "%.*s", (int)(len - 2), s + 1);
+    } else {
+        snprintf(buf, n, "%s", s);
+    }
+    free(s);
+    return FSS_OK;
+}

@@ -1,0 +1,124 @@
+#include "math/lin6.h"
+
+#include <math.h>
+#include <string.h>
+
+static int lu6(double a[6][6], int piv[6], double *minpiv, double *maxpiv)
+{
+    *minpiv = INFINITY;
+    *maxpiv = 0.0;
+    double scale = 0.0;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) scale = fmax(scale, fabs(a[i][j]));
+    for (int k = 0; k < 6; k++) {
+        int p = k;
+        for (int i = k + 1; i < 6; i++)
+            if (fabs(a[i][k]) > fabs(a[p][k])) p = i;
+        piv[k] = p;
+        if (p != k)
+            for (int j = 0; j < 6; j++) {
+                double t = a[k][j];
+                a[k][j] = a[p][j];
+                a[p][j] = t;
+            }
+        double d = a[k][k];
+        *minpiv = fmin(*minpiv, fabs(d));
+        *maxpiv = fmax(*maxpiv, fabs(d));
+        if (!(fabs(d) > 1e-14 * scale)) return -1;
+        for (int i = k + 1; i < 6; i++) {
+            double f = a[i][k] / d;
+            a[i][k] = f;
+            for (int j = k + 1; j < 6; j++) a[i][j] -= f * a[k][j];
+        }
+    }
+    return 0;
+}
+
+static void lu6_solve(double a[6][6], const int piv[6], double x[6])
+{
+    for (int k = 0; k < 6; k++) {
+        double t = x[k];
+        x[k] = x[piv[k]];
+        x[piv[k]] = t;
+    }
+    for (int i = 1; i < 6; i++)
+        for (int j = 0; j < i; j++) x[i] -= a[i][j] * x[j];
+    for (int i = 5; i >= 0; i--) {
+        for (int j = i + 1; j < 6; j++) x[i] -= a[i][j] * x[j];
+        x[i] /= a[i][i];
+    }
+}
+
+int mat6_solve(const mat6 *A, const double b[6], double x[6])
+{
+    double a[6][6], y[6], mn, mx;
+    int piv[6];
+    memcpy(a, A->a, sizeof a);
+    if (lu6(a, piv, &mn, &mx)) return -1;
+    memcpy(y, b, sizeof y);
+    lu6_solve(a, piv, y);
+    memcpy(x, y, sizeof y);
+    return 0;
+}
+
+int mat6_inverse(const mat6 *A, mat6 *inv)
+{
+    double a[6][6], mn, mx;
+    int piv[6];
+    memcpy(a, A->a, sizeof a);
+    if (lu6(a, piv, &mn, &mx)) return -1;
+    for (int j = 0; j < 6; j++) {
+        double e[6] = {0};
+        e[j] = 1.0;
+        lu6_solve(a, piv, e);
+        for (int i = 0; i < 6; i++) inv->a[i][j] = e[i];
+    }
+    return 0;
+}
+
+double mat6_pivot_ratio(const mat6 *A)
+{
+    double a[6][6], mn, mx;
+    int piv[6];
+    memcpy(a, A->a, sizeof a);
+    if (lu6(a, piv, &mn, &mx)) return INFINITY;
+    return mx / mn;
+}
+
+void mat6_mulv(const mat6 *A, const double x[6], double y[6])
+{
+    double t[6];
+    for (int i = 0; i < 6; i++) {
+        t[i] = 0;
+        for (int j = 0; j < 6; j++) t[i] += A->a[i][j] * x[j];
+    }
+    memcpy(y, t, sizeof t);
+}
+
+void mat6_mul(const mat6 *A, const mat6 *B, mat6 *C)
+{
+    mat6 t;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) {
+            double s = 0;
+            for (int k = 0; k < 6; k++) s += A->a[i][k] * B->a[k][j];
+            t.a[i][j] = s;
+        }
+    *C = t;
+}
+
+void mat6_zero(mat6 *A) { memset(A, 0, sizeof *A); }
+
+void mat6_set_block(mat6 *A, int r, int c, m3 blk)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) A->a[3 * r + i][3 * c + j] = blk.m[i][j];
+}
+
+m3 mat6_get_block(const mat6 *A, int r, int c)
+{
+    m3 b;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) b.m[i][j] = A->a[3 * r + i][3 * c + j];
+    return b;
+}

@@ -1,0 +1,23 @@
+/* Small dense linear algebra for 6x6 systems (wrenches, twists). No allocation. */
+#ifndef FSS_MATH_LIN6_H
+#define FSS_MATH_LIN6_H
+
+#include "math/vec3.h"
+
+typedef struct { double a[6][6]; } mat6; /* row-major */
+
+/* Solve A x = b by LU with partial pivoting; A and b untouched. Returns 0, or -1 if
+ * A is singular to working precision (then x is left unchanged). */
+int mat6_solve(const mat6 *A, const double b[6], double x[6]);
+/* Inverse of A; returns 0 or -1 (singular). */
+int mat6_inverse(const mat6 *A, mat6 *inv);
+void mat6_mulv(const mat6 *A, const double x[6], double y[6]);
+void mat6_mul(const mat6 *A, const mat6 *B, mat6 *C);
+void mat6_zero(mat6 *A);
+/* Set the 3x3 block at (block row r, block col c), r, c in {0, 1}. */
+void mat6_set_block(mat6 *A, int r, int c, m3 blk);
+m3 mat6_get_block(const mat6 *A, int r, int c);
+/* Condition estimate: ratio of the largest to smallest pivot magnitude of the LU. */
+double mat6_pivot_ratio(const mat6 *A);
+
+#endif

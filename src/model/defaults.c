@@ -1,0 +1,196 @@
+/* The FAST prototype of Appendix B, and the two named presets.
+ * Every value not given by the paper is marked "assumed" and explained in
+ * docs/assumptions.md. */
+#include <string.h>
+
+#include "fss/def.h"
+
+static const char *const preset_names[] = {"paper", "physical"};
+
+const char *fss_preset_name(int preset)
+{
+    return (preset >= 0 && preset < 2) ? preset_names[preset] : NULL;
+}
+
+int fss_preset_from_name(const char *name)
+{
+    for (int i = 0; i < 2; i++)
+        if (name && strcmp(name, preset_names[i]) == 0) return i;
+    return -1;
+}
+
+static void set3(double d[3], double a, double b, double c)
+{
+    d[0] = a;
+    d[1] = b;
+    d[2] = c;
+}
+
+static void diag3(double I[3][3], double a, double b, double c)
+{
+    memset(I, 0, 9 * sizeof(double));
+    I[0][0] = a;
+    I[1][1] = b;
+    I[2][2] = c;
+}
+
+static fss_wind_def default_wind(void)
+{
+    fss_wind_def w;
+    memset(&w, 0, sizeof w);
+    w.v10_mps = 4.0;        /* Sect. 3.1: operational limit */
+    w.ref_height_m = 10.0;  /* Eq. (2) */
+    w.height_m = 145.0;     /* Sect. 3.1 */
+    w.alpha = 0.16;         /* Sect. 3.1 */
+    w.spectrum = FSS_SPECTRUM_DAVENPORT;
+    w.spectrum_speed = FSS_SPEED_CABIN; /* the speed the Eq. (4) filter fits */
+    w.kappa = 0.01;              /* Sect. 3.2 */
+    w.davenport_length_m = 1200; /* Sect. 3.2 */
+    w.kaimal_length_m = 340.2;   /* assumed: IEC 61400-1 ed. 3, 8.1 * 42 m */
+    w.karman_length_m = 147.0;   /* assumed: IEC 61400-1 ed. 2, 3.5 * 42 m */
+    w.generator = FSS_GEN_FILTER;
+    w.noise = FSS_NOISE_PSD;
+    /* Eq. (4) */
+    w.filter_num[0] = 1.869;
+    w.filter_num[1] = 1.147;
+    w.filter_num[2] = 0.002927;
+    w.filter_den[0] = 1.0;
+    w.filter_den[1] = 1.646;
+    w.filter_den[2] = 0.1057;
+    w.filter_den[3] = 0.0008963;
+    w.spectral_fmin_hz = 1e-4; /* the paper's fitting band, Sect. 3.2 */
+    w.spectral_fmax_hz = 10.0;
+    w.spectral_harmonics = 2000;
+    w.air_density_kgpm3 = 1.225; /* Sect. 3.3 */
+    w.area_m2 = 150.0;           /* Sect. 3.3 */
+    set3(w.direction, 1, 0, 0);  /* Sect. 7: global X */
+    set3(w.application_point_m, 0, 0, 0); /* Sect. 7: cable-platform centre */
+    w.mean_ramp_s = 0.0;
+    return w;
+}
+
+static fss_cable_def default_cable(void)
+{
+    /* App. B: base points c_j (global) and platform points d_j (in {C}) */
+    static const double c[6][3] = {{300, 0, 270},          {150, 259.8076, 270},   {-150, 259.8076, 270},
+                                   {-300, 0, 270},         {-150, -259.8076, 270}, {150, -259.8076, 270}};
+    static const double d[6][3] = {{5.6292, -3.25, 0}, {0, 6.5, 0},         {0, 6.5, 0},
+                                   {-5.6292, -3.25, 0}, {-5.6292, -3.25, 0}, {5.6292, -3.25, 0}};
+    fss_cable_def k;
+    memset(&k, 0, sizeof k);
+    memcpy(k.base_points_m, c, sizeof c);
+    memcpy(k.platform_points_m, d, sizeof d);
+    k.area_m2 = 8.04e-4;   /* Sect. 4 */
+    k.modulus_pa = 1.6e11; /* Sect. 4 */
+    k.damping_nspm = 200;  /* Sect. 4 */
+    k.convention = FSS_CABLE_PERTURBATION;
+    k.platform_equation = FSS_EQ_COMPLETE;
+    set3(k.nominal_position_m, 0, 0, 150.3); /* Sect. 2 */
+    set3(k.nominal_rotation_rad, 0, 0, 0);
+    return k;
+}
+
+static fss_cabin_def default_cabin(void)
+{
+    fss_cabin_def c;
+    memset(&c, 0, sizeof c);
+    /* cable platform: m_C (App. B); mass centre at its geometric centre and the inertia of a
+     * uniform flat disc of the attachment radius 6.5 m (assumed: not in the paper) */
+    c.platform.mass_kg = 15687.42379;
+    set3(c.platform.com_m, 0, 0, 0);
+    {
+        double R = 6.5, m = c.platform.mass_kg;
+        diag3(c.platform.inertia_kgm2, m * R * R / 4, m * R * R / 4, m * R * R / 2);
+    }
+    set3(c.rotator_offset_m, 0, 0, -5.6); /* App. B: C t_M */
+    /* framework (App. B) */
+    c.framework.mass_kg = 7901.29622;
+    set3(c.framework.com_m, 0.19136, 0, 0.42644);
+    {
+        static const double I[3][3] = {{1.1256e5, 1.476e2, -2.419e3}, {1.476e2, 1.2034e5, -2.6215e2}, {-2.419e3, -2.6215e2, 2.0123e5}};
+        memcpy(c.framework.inertia_kgm2, I, sizeof I);
+    }
+    set3(c.framework_offset_m, 0, 0, -1.58457);
+    /* SAS base (App. B) */
+    c.sas_base.mass_kg = 5929.84427;
+    set3(c.sas_base.com_m, -0.04748, 0.00033, 0.082894);
+    {
+        static const double I[3][3] = {{3.9620e4, 0, -4.2186e2}, {0, 7.1376e4, 0}, {-4.2186e2, 0, 8.6972e4}};
+        memcpy(c.sas_base.inertia_kgm2, I, sizeof I);
+    }
+    /* assumed: App. B's |t_B| = 1.25 m with the SAS base below the rotator axes puts the terminal at
+     * 140.15 m; 1.4 m makes the stack 5.6 + 1.4 + 3.3 = 10.3 m as Sect. 2 states */
+    set3(c.sas_base_offset_m, 0, 0, -1.4);
+    c.theta_a_rad = 0;
+    c.theta_b_rad = 0;
+    return c;
+}
+
+static fss_sas_def default_sas(void)
+{
+    static const double b[6][3] = {{2.8284, 2.8284, 0},   {1.0353, 3.8637, 0},   {-3.8637, 1.0353, 0},
+                                   {-3.8637, -1.0353, 0}, {1.0353, -3.8637, 0},  {2.8284, -2.8284, 0}};
+    static const double p[6][3] = {{2.4786, 0.3263, 0.5040},   {-0.9567, 2.3097, 0.5040},  {-1.5219, 1.9834, 0.5040},
+                                   {-1.5219, -1.9834, 0.5040}, {-0.9567, -2.3097, 0.5040}, {2.4786, -0.3263, 0.5040}};
+    fss_sas_def s;
+    memset(&s, 0, sizeof s);
+    memcpy(s.base_points_m, b, sizeof b);
+    memcpy(s.platform_points_m, p, sizeof p);
+    set3(s.nominal_position_m, 0, 0, -3.3); /* Sect. 2: 3.3 m; the SAS hangs below its base */
+    set3(s.nominal_angles_rad, 0, 0, 0);
+    /* leg parts, named by the joint they hang from (App. B labels resolved: see assumptions) */
+    s.leg_base_side.mass_kg = 461.16613;
+    set3(s.leg_base_side.com_m, 1.9909, 0, 0);
+    diag3(s.leg_base_side.inertia_kgm2, 1.83e3, 0.67e3, 0.67e3);
+    s.leg_platform_side.mass_kg = 44.10796;
+    set3(s.leg_platform_side.com_m, -1.0, 0, 0);
+    diag3(s.leg_platform_side.inertia_kgm2, 44.20, 58.86, 58.86);
+    /* end effector (App. B) */
+    s.end_effector.mass_kg = 3698.04273;
+    set3(s.end_effector.com_m, -0.04369, -0.02018, -0.25225);
+    {
+        static const double I[3][3] = {{7.86e3, -1.21e2, -12.13}, {-1.21e2, 7.76e3, -18.88}, {-12.13, -18.88, 1.412e4}};
+        memcpy(s.end_effector.inertia_kgm2, I, sizeof I);
+    }
+    s.workspace_radius_m = 0.25; /* Sect. 8.2 */
+    s.leg_stroke_m = 0.35;       /* assumed: covers the 0.25 m workspace sphere */
+    s.leg_force_max_n = 5.0e4;   /* assumed */
+    return s;
+}
+
+fss_model_def fss_default_model_def(fss_preset preset)
+{
+    fss_model_def d;
+    memset(&d, 0, sizeof d);
+    d.preset = preset;
+    set3(d.gravity_mps2, 0, 0, -9.80664); /* App. B */
+    d.wind = default_wind();
+    d.cable = default_cable();
+    d.cabin = default_cabin();
+    d.sas = default_sas();
+    d.sensors.pose_rate_hz = 10.0;   /* Sect. 8.1 */
+    d.sensors.accel_rate_hz = 100.0; /* Sect. 8.2 */
+    d.control.kind = FSS_CONTROL_NONE;
+    d.control.gain = 2.6;     /* Sect. 8.2 */
+    d.control.gain_rot = 2.6; /* Sect. 8.2: one lambda for both */
+    d.control.kinematic_mode = FSS_KIN_CYCLE;
+    d.sim.dt_s = 0.01;        /* Sect. 6 */
+    d.sim.duration_s = 600.0; /* assumed: the 10-min mean-wind averaging period */
+    d.sim.seed = 1;
+    d.sim.start = FSS_START_REST; /* Sect. 8: at rest when the wind starts */
+    d.sim.stats_from_s = 0.0;
+    d.sim.divergence_bound_m = 1.0;
+
+    if (preset == FSS_PRESET_PAPER) {
+        /* the paper read literally: white noise of unit standard deviation per sample (Sect. 3.2),
+         * Eq. (11) without pretension or gravity */
+        d.wind.noise = FSS_NOISE_UNIT_VARIANCE;
+        d.cable.convention = FSS_CABLE_PERTURBATION;
+    } else {
+        /* physical: gusts with the Davenport PSD, pretensioned cables carrying the weight */
+        d.wind.noise = FSS_NOISE_PSD;
+        d.wind.generator = FSS_GEN_SPECTRAL; /* exact Davenport at any mean speed */
+        d.cable.convention = FSS_CABLE_PRETENSIONED;
+    }
+    return d;
+}

@@ -1,0 +1,88 @@
+/* Building the immutable model: validate, then derive each subsystem. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "fss/model.h"
+#include "fss/modelfile.h"
+#include "math/vec3.h"
+
+const char *fss_status_string(int status)
+{
+    switch (status) {
+    case FSS_OK: return "ok";
+    case FSS_ERR_INVALID: return "invalid value";
+    case FSS_ERR_PARSE: return "parse error";
+    case FSS_ERR_IO: return "input/output error";
+    case FSS_ERR_SINGULAR: return "singular system";
+    case FSS_ERR_NOCONV: return "no convergence";
+    case FSS_ERR_WORKSPACE: return "outside the workspace";
+    case FSS_ERR_NOMEM: return "out of memory";
+    default: return "unknown status";
+    }
+}
+
+/* A symmetric, positive-definite inertia tensor. */
+static int check_inertia(const char *name, const double I[3][3], char *err, size_t errlen)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = i + 1; j < 3; j++)
+            if (fabs(I[i][j] - I[j][i]) > 1e-9 * (fabs(I[i][j]) + fabs(I[j][i]) + 1e-300)) {
+                if (err) snprintf(err, errlen, "%s.inertia_kgm2: must be symmetric ([%d][%d]=%g, [%d][%d]=%g)", name, i, j, I[i][j], j, i, I[j][i]);
+                return FSS_ERR_INVALID;
+            }
+    /* positive definite: leading principal minors */
+    double d1 = I[0][0], d2 = I[0][0] * I[1][1] - I[0][1] * I[1][0];
+    double d3 = m3_det(m3_load(I));
+    if (!(d1 > 0 && d2 > 0 && d3 > 0)) {
+        if (err) snprintf(err, errlen, "%s.inertia_kgm2: must be positive definite (kg m^2)", name);
+        return FSS_ERR_INVALID;
+    }
+    /* Not enforced: the triangle inequality of a physical body. App. B's leg inertia
+     * diag(1830, 670, 670) violates it (see docs/assumptions.md); it is kept as given. */
+    return FSS_OK;
+}
+
+static int cross_checks(const fss_model_def *d, char *err, size_t errlen)
+{
+    struct { const char *name; const fss_body_def *b; } bodies[] = {
+        {"cabin.platform", &d->cabin.platform},           {"cabin.framework", &d->cabin.framework},
+        {"cabin.sas_base", &d->cabin.sas_base},           {"sas.leg_base_side", &d->sas.leg_base_side},
+        {"sas.leg_platform_side", &d->sas.leg_platform_side}, {"sas.end_effector", &d->sas.end_effector}};
+    for (size_t i = 0; i < sizeof bodies / sizeof bodies[0]; i++) {
+        int st = check_inertia(bodies[i].name, bodies[i].b->inertia_kgm2, err, errlen);
+        if (st) return st;
+    }
+    if (!(v3_norm(v3_load(d->wind.direction)) > 0)) {
+        if (err) snprintf(err, errlen, "wind.direction=[0,0,0]: must be a non-zero vector");
+        return FSS_ERR_INVALID;
+    }
+    if (!(d->wind.spectral_fmax_hz > d->wind.spectral_fmin_hz)) {
+        if (err) snprintf(err, errlen, "wind.spectral_fmax_hz=%g: must be > wind.spectral_fmin_hz=%g (Hz)", d->wind.spectral_fmax_hz, d->wind.spectral_fmin_hz);
+        return FSS_ERR_INVALID;
+    }
+    if (!(d->wind.filter_den[0] != 0)) {
+        if (err) snprintf(err, errlen, "wind.filter_den[0]=0: the leading denominator coefficient must be non-zero");
+        return FSS_ERR_INVALID;
+    }
+    if (d->sim.duration_s < d->sim.dt_s) {
+        if (err) snprintf(err, errlen, "sim.duration_s=%g: must be >= sim.dt_s=%g (s)", d->sim.duration_s, d->sim.dt_s);
+        return FSS_ERR_INVALID;
+    }
+    return FSS_OK;
+}
+
+int fss_model_init(fss_model *m, const fss_model_def *def, char *err, size_t errlen)
+{
+    if (err && errlen) err[0] = 0;
+    memset(m, 0, sizeof *m);
+    int st = fss_model_def_validate(def, err, errlen);
+    if (!st) st = cross_checks(def, err, errlen);
+    if (st) return st;
+    m->def = *def;
+    if ((st = fss_wind_init(m, err, errlen))) return st;
+    if ((st = fss_cabin_init(m, err, errlen))) return st;
+    if ((st = fss_cable_init(m, err, errlen))) return st;
+    m->hash = fss_model_def_hash(def);
+    return FSS_OK;
+}
