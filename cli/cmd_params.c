@@ -37,9 +37,10 @@ static json_t *derived_block(const fss_model *m)
 
 int cmd_params(int argc, char **argv)
 {
-    int as_json = 0;
+    int as_json = 0, as_markdown = 0;
     const cli_opt opts[] = {
         {"--json", OPT_FLAG, &as_json, NULL, NULL, "print the full resolved model as JSON (itself a valid model file)"},
+        {"--markdown", OPT_FLAG, &as_markdown, NULL, NULL, "print the field table (path, value, unit, range, source) as Markdown"},
         {NULL, 0, NULL, NULL, NULL, NULL}};
     cli_model_opts mo;
     int r = cli_parse("params", "Print the resolved model: preset, then model file, then options.", opts, argc, argv, &mo);
@@ -56,6 +57,23 @@ int cmd_params(int argc, char **argv)
         free(s);
         free(ex);
         json_decref(extra);
+        return 0;
+    }
+    if (as_markdown) {
+        printf("| field | value (%s) | unit | accepted | source |\n|---|---|---|---|---|\n", fss_preset_name(m.def.preset));
+        for (int i = 0; i < fss_model_field_count(); i++) {
+            fss_field_info fi;
+            char val[1024];
+            fss_model_field_info(i, &fi);
+            fss_model_def_get_text(&m.def, fi.path, val, sizeof val);
+            if (strlen(val) > 60) snprintf(val, sizeof val, "(%s, see `fss params --json`)", fi.type);
+            printf("| `%s` | %s | %s | ", fi.path, val, fi.unit);
+            for (const char *q = fi.range; *q; q++) {
+                if (*q == '|') putchar('\\');
+                putchar(*q);
+            }
+            printf(" | %s |\n", fi.source);
+        }
         return 0;
     }
     printf("# resolved model (preset %s); fields, units and sources: docs/model-file.md\n", fss_preset_name(m.def.preset));
