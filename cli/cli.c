@@ -7,6 +7,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli_sim_opts.h"
 #include "fss_version.h"
 
 static void print_help(const char *cmd, const char *summary, const cli_opt *opts)
@@ -33,12 +34,13 @@ static void print_help(const char *cmd, const char *summary, const cli_opt *opts
     printf("\nPrecedence: command-line options > model file > preset. Units are SI unless a name says otherwise.\n");
 }
 
-static int add_override(cli_model_opts *mo, const char *path, const char *value)
+static int add_override(cli_model_opts *mo, const char *option, const char *path, const char *value)
 {
     if (mo->n >= CLI_MAX_OVERRIDES) {
         fprintf(stderr, "fss: too many model options (at most %d)\n", CLI_MAX_OVERRIDES);
         return 2;
     }
+    mo->option[mo->n] = option;
     mo->path[mo->n] = path;
     mo->value[mo->n] = value;
     mo->n++;
@@ -107,7 +109,7 @@ int cli_parse(const char *cmd, const char *summary, const cli_opt *opts, int arg
                 return 2;
             }
             snprintf(setbuf[nset], sizeof setbuf[nset], "%.*s", (int)(e - val), val);
-            if (add_override(mo, setbuf[nset], e + 1)) return 2;
+            if (add_override(mo, "--set", setbuf[nset], e + 1)) return 2;
             nset++;
             continue;
         }
@@ -138,7 +140,7 @@ int cli_parse(const char *cmd, const char *summary, const cli_opt *opts, int arg
             break;
         }
         case OPT_MODEL:
-            if (add_override(mo, o->model_path, val)) return 2;
+            if (add_override(mo, o->name, o->model_path, val)) return 2;
             break;
         }
     }
@@ -170,7 +172,10 @@ int cli_resolve_def(const cli_model_opts *mo, fss_model_def *def)
     for (int i = 0; i < mo->n; i++) {
         int st = fss_model_def_set(def, mo->path[i], mo->value[i], err, sizeof err);
         if (st) {
-            fprintf(stderr, "fss: %s\n", err);
+            if (strcmp(mo->option[i], "--set") == 0)
+                fprintf(stderr, "fss: --set %s=%s: %s\n", mo->path[i], mo->value[i], err);
+            else
+                fprintf(stderr, "fss: %s %s: %s\n", mo->option[i], mo->value[i], err);
             return 2;
         }
     }
@@ -184,7 +189,14 @@ int cli_resolve_model(const cli_model_opts *mo, fss_model *m)
     if (cli_resolve_def(mo, &def)) return 2;
     int st = fss_model_init(m, &def, err, sizeof err);
     if (st) {
-        fprintf(stderr, "fss: invalid model: %s\n", err);
+        /* name the command-line options behind the fields the message mentions */
+        char by[512] = "";
+        size_t k = 0;
+        for (int i = 0; i < mo->n; i++)
+            if (strstr(err, mo->path[i]) && strcmp(mo->option[i], "--set") != 0 && k < sizeof by)
+                k += (size_t)snprintf(by + k, sizeof by - k, "%s%s %s", k ? ", " : " (set by ", mo->option[i], mo->value[i]);
+        if (k && k < sizeof by) snprintf(by + k, sizeof by - k, ")");
+        fprintf(stderr, "fss: invalid model: %s%s\n", err, by);
         return 2;
     }
     return 0;
@@ -244,4 +256,17 @@ void cli_output_abort(cli_output *o)
     if (o->fp) fclose(o->fp);
     o->fp = NULL;
     remove(o->tmp);
+}
+
+int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gain_rot)
+{
+    const char *paths[3] = {gain ? "control.gain" : NULL, gain ? "control.gain_rot" : NULL,
+                            gain_rot ? "control.gain_rot" : NULL};
+    const char *vals[3] = {gain, gain, gain_rot};
+    const char *names[3] = {"--gain", "--gain", "--gain-rot"};
+    for (int i = 0; i < 3; i++) {
+        if (!paths[i]) continue;
+        if (add_override(mo, names[i], paths[i], vals[i])) return 2;
+    }
+    return 0;
 }

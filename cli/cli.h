@@ -34,6 +34,7 @@ typedef struct {
     int n;                 /* model overrides, in command-line order */
     const char *path[CLI_MAX_OVERRIDES];
     const char *value[CLI_MAX_OVERRIDES];
+    const char *option[CLI_MAX_OVERRIDES]; /* the option that gave it: "--v10", "--set" (named in errors) */
 } cli_model_opts;
 
 /* Parse argv (argv[0] = subcommand name). Every command also takes --preset,

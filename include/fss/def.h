@@ -28,11 +28,15 @@ typedef enum { FSS_SPECTRUM_DAVENPORT = 0, FSS_SPECTRUM_KAIMAL, FSS_SPECTRUM_KAR
 typedef enum { FSS_SPEED_CABIN = 0, FSS_SPEED_V10 } fss_spectrum_speed;
 typedef enum { FSS_GEN_FILTER = 0, FSS_GEN_SPECTRAL } fss_gust_generator;
 typedef enum { FSS_NOISE_PSD = 0, FSS_NOISE_UNIT_VARIANCE } fss_noise_convention;
+typedef enum { FSS_FILTER_SCALING_SIMILARITY = 0, FSS_FILTER_SCALING_NONE } fss_filter_scaling;
+typedef enum { FSS_FILTER_START_STATIONARY = 0, FSS_FILTER_START_ZERO } fss_filter_start;
 typedef enum { FSS_CABLE_PERTURBATION = 0, FSS_CABLE_PRETENSIONED } fss_cable_convention;
 typedef enum { FSS_EQ_COMPLETE = 0, FSS_EQ_PRINTED } fss_platform_equation;
 typedef enum { FSS_START_REST = 0, FSS_START_EQUILIBRIUM } fss_start_kind;
 typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER } fss_control_kind;
 typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS } fss_kinematic_mode;
+typedef enum { FSS_ACCEL_AVERAGE = 0, FSS_ACCEL_INSTANT } fss_accel_sampling;
+typedef enum { FSS_FRAME_MEASURED = 0, FSS_FRAME_NOMINAL } fss_control_frame;
 
 /* A rigid body's mass properties. The frame of com_m and inertia_kgm2 is
  * stated where the body is used. inertia_kgm2 is about the body's own mass centre. */
@@ -58,6 +62,9 @@ typedef struct {
     int noise;                  /* fss_noise_convention of the filter's white noise: psd | unit-variance */
     double filter_num[3];       /* Eq. (4) numerator coefficients of s^2, s^1, s^0 */
     double filter_den[4];       /* Eq. (4) denominator coefficients of s^3, s^2, s^1, s^0 */
+    int filter_scaling;         /* fss_filter_scaling: similarity (sqrt(r) TF(s/r), r = v / filter_fit_speed) | none */
+    double filter_fit_speed_mps; /* mean speed Eq. (4) fits Davenport at: v_m(145 m) for v10 = 4, 6.136 m/s (Sect. 3.2) */
+    int filter_initial;         /* fss_filter_start: filter state at t = 0 drawn from its stationary law | zero */
     double spectral_fmin_hz;    /* spectral method: lowest harmonic, assumed 1e-4 Hz (the paper's band) */
     double spectral_fmax_hz;    /* spectral method: highest harmonic, assumed 10 Hz (the paper's band) */
     int spectral_harmonics;     /* spectral method: number of harmonics (log-spaced), assumed 2000 */
@@ -114,6 +121,8 @@ typedef struct {
     double pose_noise_m;        /* its position noise std, 0 */
     double pose_noise_rad;      /* its orientation noise std, 0 */
     double accel_rate_hz;       /* platform accelerometer rate, 100 Hz (Sect. 8.2), sample and hold */
+    int accel_sampling;         /* fss_accel_sampling: average (mean over the last sample period, i.e. the
+                                   velocity increment / T) | instant (the acceleration at the sample time) */
     double accel_noise_mps2;    /* linear acceleration noise std, 0 */
     double accel_noise_radps2;  /* angular acceleration noise std, 0 */
 } fss_sensor_def;
@@ -124,6 +133,8 @@ typedef struct {
     double gain;         /* lambda: translational acceleration gain (Sect. 8.2), 2.6 */
     double gain_rot;     /* rotational acceleration gain, 2.6 (the paper uses one lambda) */
     int kinematic_mode;  /* fss_kinematic_mode: cycle (constant acceleration over next cycle) | continuous */
+    int frame;           /* fss_control_frame of the dynamic law's rotation (G R_C C R_B)^T: measured (the
+                            platform's measured orientation, as printed) | nominal (its initial orientation) */
 } fss_control_def;
 
 /* Simulation settings. */

@@ -29,11 +29,15 @@ static const char *const spectrum_names[] = {"davenport", "kaimal", "karman", NU
 static const char *const speed_names[] = {"cabin", "v10", NULL};
 static const char *const generator_names[] = {"filter", "spectral", NULL};
 static const char *const noise_names[] = {"psd", "unit-variance", NULL};
+static const char *const filter_scaling_names[] = {"similarity", "none", NULL};
+static const char *const filter_start_names[] = {"stationary", "zero", NULL};
 static const char *const convention_names[] = {"perturbation", "pretensioned", NULL};
 static const char *const equation_names[] = {"complete", "printed", NULL};
 static const char *const start_names[] = {"rest", "equilibrium", NULL};
 static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", NULL};
 static const char *const kinmode_names[] = {"cycle", "continuous", NULL};
+static const char *const accel_sampling_names[] = {"average", "instant", NULL};
+static const char *const frame_names[] = {"measured", "nominal", NULL};
 
 const model_field model_fields[] = {
     ENUM("preset", preset, preset_names, "the preset this model started from"),
@@ -53,9 +57,13 @@ const model_field model_fields[] = {
     ENUM("wind.noise", wind.noise, noise_names, "Sect. 3.2: white noise convention of the filter input"),
     ARR("wind.filter_num", wind.filter_num, 3, "1", "Eq. (4) numerator, coefficients of s^2, s, 1"),
     ARR("wind.filter_den", wind.filter_den, 4, "1", "Eq. (4) denominator, coefficients of s^3, s^2, s, 1"),
+    ENUM("wind.filter_scaling", wind.filter_scaling, filter_scaling_names,
+         "assumed: similarity = sqrt(r) TF(s/r), r = v/filter_fit_speed (exact Davenport scaling); none = Eq. (4) at every speed"),
+    NUM("wind.filter_fit_speed_mps", wind.filter_fit_speed_mps, POS, 0, 0, "m/s", "Sect. 3.2: Eq. (4) fits Davenport at v_m(145 m) = 6.136 m/s"),
+    ENUM("wind.filter_initial", wind.filter_initial, filter_start_names, "assumed: stationary = state drawn from its stationary law; zero"),
     NUM("wind.spectral_fmin_hz", wind.spectral_fmin_hz, POS, 0, 0, "Hz", "assumed: the paper's band 1e-4..10 Hz"),
     NUM("wind.spectral_fmax_hz", wind.spectral_fmax_hz, POS, 0, 0, "Hz", "assumed: the paper's band 1e-4..10 Hz"),
-    INT("wind.spectral_harmonics", wind.spectral_harmonics, 16, 1000000, "1", "assumed"),
+    INT("wind.spectral_harmonics", wind.spectral_harmonics, 16, 1000000, "1", "assumed: minimum number of FFT harmonics in the band"),
     NUM("wind.air_density_kgpm3", wind.air_density_kgpm3, POS, 0, 0, "kg/m^3", "Sect. 3.3"),
     NUM("wind.area_m2", wind.area_m2, NONNEG, 0, 0, "m^2", "Sect. 3.3"),
     VEC("wind.direction", wind.direction, RG_ANY, 0, 0, "1", "Sect. 7: global X (normalised on use)"),
@@ -101,6 +109,8 @@ const model_field model_fields[] = {
     NUM("sensors.pose_noise_m", sensors.pose_noise_m, NONNEG, 0, 0, "m", "assumed: 0, as the paper"),
     NUM("sensors.pose_noise_rad", sensors.pose_noise_rad, NONNEG, 0, 0, "rad", "assumed: 0, as the paper"),
     NUM("sensors.accel_rate_hz", sensors.accel_rate_hz, POS, 0, 0, "Hz", "Sect. 8.2"),
+    ENUM("sensors.accel_sampling", sensors.accel_sampling, accel_sampling_names,
+         "assumed: average (ideal integrating accelerometer; avoids a sampling drift, docs/sim.md)"),
     NUM("sensors.accel_noise_mps2", sensors.accel_noise_mps2, NONNEG, 0, 0, "m/s^2", "assumed: 0, as the paper"),
     NUM("sensors.accel_noise_radps2", sensors.accel_noise_radps2, NONNEG, 0, 0, "rad/s^2", "assumed: 0, as the paper"),
 
@@ -108,6 +118,7 @@ const model_field model_fields[] = {
     NUM("control.gain", control.gain, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda"),
     NUM("control.gain_rot", control.gain_rot, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda (rotation)"),
     ENUM("control.kinematic_mode", control.kinematic_mode, kinmode_names, "Sect. 8.1 interpretation"),
+    ENUM("control.frame", control.frame, frame_names, "Sect. 8.2: rotation of the dynamic law (measured as printed)"),
 
     NUM("sim.dt_s", sim.dt_s, POS | RG_HI, 0, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS | RG_HI, 0, 1e6, "s", "assumed: 600 s"),

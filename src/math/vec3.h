@@ -10,6 +10,9 @@
 typedef struct { double x, y, z; } v3;
 typedef struct { double m[3][3]; } m3; /* row-major: m[row][col] */
 
+/* Pass a double[3][3] to a const double[3][3] parameter (C17 does not convert implicitly). */
+#define CM33(a) ((const double(*)[3])(a))
+
 static inline v3 v3_make(double x, double y, double z) { v3 r = {x, y, z}; return r; }
 static inline v3 v3_zero(void) { v3 r = {0, 0, 0}; return r; }
 static inline v3 v3_load(const double a[3]) { v3 r = {a[0], a[1], a[2]}; return r; }

@@ -1,6 +1,7 @@
 /* The FAST prototype of Appendix B, and the two named presets.
  * Every value not given by the paper is marked "assumed" and explained in
  * docs/assumptions.md. */
+#include <math.h>
 #include <string.h>
 
 #include "fss/def.h"
@@ -58,6 +59,9 @@ static fss_wind_def default_wind(void)
     w.filter_den[1] = 1.646;
     w.filter_den[2] = 0.1057;
     w.filter_den[3] = 0.0008963;
+    w.filter_scaling = FSS_FILTER_SCALING_SIMILARITY; /* exact Davenport similarity; r = 1 at v10 = 4 */
+    w.filter_fit_speed_mps = 4.0 * pow(14.5, 0.16);   /* Sect. 3.2: v_m(145 m) at v10 = 4, 6.136 m/s */
+    w.filter_initial = FSS_FILTER_START_STATIONARY;   /* assumed: a stationary gust from t = 0 */
     w.spectral_fmin_hz = 1e-4; /* the paper's fitting band, Sect. 3.2 */
     w.spectral_fmax_hz = 10.0;
     w.spectral_harmonics = 2000;
@@ -174,6 +178,9 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.control.gain = 2.6;     /* Sect. 8.2 */
     d.control.gain_rot = 2.6; /* Sect. 8.2: one lambda for both */
     d.control.kinematic_mode = FSS_KIN_CYCLE;
+    /* assumed: the rotation of the dynamic law at the nominal state; the measured rotation adds a
+     * rectified second-order term that walks the SAS out of its workspace (docs/sim.md) */
+    d.control.frame = FSS_FRAME_NOMINAL;
     d.sim.dt_s = 0.01;        /* Sect. 6 */
     d.sim.duration_s = 600.0; /* assumed: the 10-min mean-wind averaging period */
     d.sim.seed = 1;

@@ -1,0 +1,18 @@
+# Helpers for the shell tests of the fss command line (source it; not a test itself):
+# a temporary directory $tmp removed at exit, pass/fail counters, ok, bad, expect_fail.
+# Usage: source "$(dirname "$0")/cli_test_lib.sh" ... ; cli_test_done NAME
+: "${FSS_BIN:?}"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+pass=0 fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
+expect_fail() { # expect_fail NEEDLE CMD...: non-zero exit and NEEDLE in stderr
+  local needle=$1; shift
+  if "$@" >"$tmp/out" 2>"$tmp/err"; then bad "$* succeeded"; return; fi
+  grep -qF -- "$needle" "$tmp/err" && ok || bad "$*: stderr lacks '$needle': $(cat "$tmp/err")"
+}
+cli_test_done() { # print the counts; the exit status of the test
+  echo "$1: $pass passed, $fail failed"
+  [ "$fail" -eq 0 ]
+}
