@@ -1,10 +1,272 @@
-/* fss id: not implemented yet (placeholder until its issue lands). */
+/* fss id: Newton-Euler inverse dynamics of the feed cabin along a given trajectory
+ * (Sect. 5.2): leg forces, A/B drive torques and the cabin's wrench on the cable platform. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
 #include "cli.h"
+
+/* Input columns: the first 19 are required; the rest default to the initial state. */
+enum { COL_REQUIRED = 19, COL_ROTATOR = 19, COL_PLATFORM = 25, NCOL = 43 };
+static const char *const col_names[NCOL] = {
+    "t_s",        "px_m",         "py_m",          "pz_m",       "vx_mps",       "vy_mps",        "vz_mps",
+    "ax_mps2",    "ay_mps2",      "az_mps2",       "psi_rad",    "theta_rad",    "phi_rad",       "wx_radps",
+    "wy_radps",   "wz_radps",     "ex_radps2",     "ey_radps2",  "ez_radps2",
+    "thetaA_rad", "thetaA_radps", "thetaA_radps2", "thetaB_rad", "thetaB_radps", "thetaB_radps2",
+    "xC_m",       "yC_m",         "zC_m",          "vxC_mps",    "vyC_mps",      "vzC_mps",       "axC_mps2",
+    "ayC_mps2",   "azC_mps2",     "aC_rad",        "bC_rad",     "cC_rad",       "wxC_radps",     "wyC_radps",
+    "wzC_radps",  "exC_radps2",   "eyC_radps2",    "ezC_radps2"};
+
+static const char *const summary =
+    "Inverse dynamics of the feed cabin (Sect. 5.2, Newton-Euler on the moving cable platform) along a trajectory.\n"
+    "\n"
+    "Input CSV (header row; '#' lines are comments; SI units):\n"
+    "  required: t_s, px_m,py_m,pz_m (B t_P: end-effector origin in the SAS base frame {B}, nominal [0,0,-3.3]),\n"
+    "            vx_mps,vy_mps,vz_mps, ax_mps2,ay_mps2,az_mps2 (its rates in {B}),\n"
+    "            psi_rad,theta_rad,phi_rad (B R_P = Rz(phi) Ry(theta) Rx(psi)),\n"
+    "            wx_radps,wy_radps,wz_radps, ex_radps2,ey_radps2,ez_radps2 (angular velocity of {P} relative to {B}\n"
+    "            and its rate, both in {B})\n"
+    "  optional: thetaA_rad,thetaA_radps,thetaA_radps2,thetaB_rad,thetaB_radps,thetaB_radps2 (A-B rotator);\n"
+    "            xC_m,yC_m,zC_m,vxC_mps,vyC_mps,vzC_mps,axC_mps2,ayC_mps2,azC_mps2 (cable-platform centre offset\n"
+    "            from its nominal position and its rates, global), aC_rad,bC_rad,cC_rad (orientation offset as a\n"
+    "            rotation vector: G R_C = exp([a b c]x) R_nom), wxC_radps..wzC_radps, exC_radps2..ezC_radps2\n"
+    "            (platform angular velocity and acceleration, global). Absent = fixed at the initial state.\n"
+    "  Angles, rates and accelerations are taken as given: nothing checks that they are derivatives of each other.\n"
+    "\n"
+    "Output CSV: t_s, L1_m..L6_m, F1_N..F6_N (leg drive forces, positive = extending), cabx_N,caby_N,cabz_N,\n"
+    "  cabmx_Nm,cabmy_Nm,cabmz_Nm (wrench the whole cabin exerts on the cable platform, global, moment about the\n"
+    "  platform centre), TA_Nm,TB_Nm (A drive torque on the SAS base, B drive torque on the framework, about their\n"
+    "  axes), FBx_N..FBz_N, MBx_Nm..MBz_Nm (the paper's F_B, M_B: platform on framework, moment about the rotator\n"
+    "  centre). Rows that are non-finite, outside the SAS workspace or singular are reported by row number and no\n"
+    "  output is written.";
+
+/* Split line in place at commas; trims blanks; returns the number of fields (at most max). */
+static int split_fields(char *line, char **f, int max)
+{
+    int n = 0;
+    char *p = line;
+    for (;;) {
+        char *q = strchr(p, ',');
+        if (q) *q = 0;
+        while (isspace((unsigned char)*p)) p++;
+        char *e = p + strlen(p);
+        while (e > p && isspace((unsigned char)e[-1])) *--e = 0;
+        if (n < max) f[n] = p;
+        n++;
+        if (!q) break;
+        p = q + 1;
+    }
+    return n;
+}
+
+static int is_blank_or_comment(const char *s)
+{
+    while (isspace((unsigned char)*s)) s++;
+    return *s == 0 || *s == '#';
+}
+
+/* The motion of one row: values v[] of every column (defaults filled in). */
+static void row_motion(const fss_model *m, const double v[NCOL], fss_cabin_motion *in)
+{
+    fss_cabin_motion_initial(m, in);
+    for (int j = 0; j < 3; j++) {
+        in->tP_m[j] = v[1 + j];
+        in->vP_mps[j] = v[4 + j];
+        in->aP_mps2[j] = v[7 + j];
+        in->angP_rad[j] = v[10 + j];
+        in->wP_radps[j] = v[13 + j];
+        in->eP_radps2[j] = v[16 + j];
+    }
+    const double *r = v + COL_ROTATOR;
+    in->thA_rad = r[0], in->thA_radps = r[1], in->thA_radps2 = r[2];
+    in->thB_rad = r[3], in->thB_radps = r[4], in->thB_radps2 = r[5];
+    const double *p = v + COL_PLATFORM;
+    fss_cabin_platform_pose(m, p, p + 9, in->tC_m, in->RC);
+    for (int j = 0; j < 3; j++) {
+        in->vC_mps[j] = p[3 + j];
+        in->aC_mps2[j] = p[6 + j];
+        in->wC_radps[j] = p[12 + j];
+        in->eC_radps2[j] = p[15 + j];
+    }
+}
+
+static void write_header(FILE *fp)
+{
+    fputs("t_s", fp);
+    for (int i = 1; i <= 6; i++) fprintf(fp, ",L%d_m", i);
+    for (int i = 1; i <= 6; i++) fprintf(fp, ",F%d_N", i);
+    fputs(",cabx_N,caby_N,cabz_N,cabmx_Nm,cabmy_Nm,cabmz_Nm,TA_Nm,TB_Nm,FBx_N,FBy_N,FBz_N,MBx_Nm,MBy_Nm,MBz_Nm\n", fp);
+}
+
+static void write_row(FILE *fp, double t, const fss_cabin_forces *f)
+{
+    fprintf(fp, "%.12g", t);
+    for (int i = 0; i < 6; i++) fprintf(fp, ",%.12g", f->L_m[i]);
+    for (int i = 0; i < 6; i++) fprintf(fp, ",%.12g", f->F_N[i]);
+    for (int j = 0; j < 3; j++) fprintf(fp, ",%.12g", f->cab_force_N[j]);
+    for (int j = 0; j < 3; j++) fprintf(fp, ",%.12g", f->cab_moment_Nm[j]);
+    fprintf(fp, ",%.12g,%.12g", f->TA_Nm, f->TB_Nm);
+    for (int j = 0; j < 3; j++) fprintf(fp, ",%.12g", f->FB_N[j]);
+    for (int j = 0; j < 3; j++) fprintf(fp, ",%.12g", f->MB_Nm[j]);
+    fputc('\n', fp);
+}
+
+/* Header: map each input field to a column id; report unknown, duplicate and missing columns. */
+static int parse_header(const char *path, long lineno, char **fld, int nf, int *map)
+{
+    int seen[NCOL] = {0}, bad = 0;
+    for (int k = 0; k < nf; k++) {
+        map[k] = -1;
+        for (int c = 0; c < NCOL; c++)
+            if (strcmp(fld[k], col_names[c]) == 0) map[k] = c;
+        if (map[k] < 0) {
+            fprintf(stderr, "fss id: %s line %ld: unknown column '%s' (accepted: see fss id --help)\n", path, lineno,
+                    fld[k]);
+            bad = 1;
+        } else if (seen[map[k]]++) {
+            fprintf(stderr, "fss id: %s line %ld: duplicate column '%s'\n", path, lineno, fld[k]);
+            bad = 1;
+        }
+    }
+    for (int c = 0; c < COL_REQUIRED; c++)
+        if (!seen[c]) {
+            fprintf(stderr, "fss id: %s line %ld: missing required column '%s'\n", path, lineno, col_names[c]);
+            bad = 1;
+        }
+    return bad;
+}
+
+enum { MAX_FIELDS = 64, MAX_REPORTED = 20 };
 
 int cmd_id(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "fss id: not yet implemented in this build\n");
-    return 2;
+    const char *traj = NULL, *csv = NULL;
+    const cli_opt opts[] = {
+        {"--trajectory", OPT_STRING, &traj, NULL, "FILE", "input trajectory CSV (columns above)"},
+        {"--csv", OPT_STRING, &csv, NULL, "FILE", "write the results to FILE (default: standard output)"},
+        {NULL, 0, NULL, NULL, NULL, NULL}};
+    cli_model_opts mo;
+    int r = cli_parse("id", summary, opts, argc, argv, &mo);
+    if (r) return r == 1 ? 0 : 2;
+    if (!traj) {
+        fprintf(stderr, "fss id: --trajectory FILE is required (see fss id --help)\n");
+        return 2;
+    }
+    fss_model m;
+    if (cli_resolve_model(&mo, &m)) return 2;
+    FILE *in = fopen(traj, "r");
+    if (!in) {
+        fprintf(stderr, "fss id: cannot open %s: %s\n", traj, strerror(errno));
+        return 2;
+    }
+    cli_output out = {0};
+    FILE *fp;
+    if (csv) {
+        if (cli_output_open(&out, csv)) {
+            fclose(in);
+            return 2;
+        }
+        fp = out.fp;
+    } else if (!(fp = tmpfile())) {
+        fprintf(stderr, "fss id: cannot create a temporary file: %s\n", strerror(errno));
+        fclose(in);
+        return 2;
+    }
+    cli_provenance_comment(fp, &m);
+    write_header(fp);
+
+    char *line = NULL, *fld[MAX_FIELDS];
+    size_t cap = 0;
+    long lineno = 0, row = 0, nbad = 0;
+    int map[MAX_FIELDS], ncols = -1, fatal = 0;
+    while (!fatal && getline(&line, &cap, in) > 0) {
+        lineno++;
+        if (is_blank_or_comment(line)) continue;
+        int nf = split_fields(line, fld, MAX_FIELDS);
+        if (nf > MAX_FIELDS) {
+            fprintf(stderr, "fss id: %s line %ld: %d fields, at most %d accepted\n", traj, lineno, nf, MAX_FIELDS);
+            fatal = 1;
+            break;
+        }
+        if (ncols < 0) {
+            ncols = nf;
+            fatal = parse_header(traj, lineno, fld, nf, map);
+            continue;
+        }
+        row++;
+        char why[320] = "";
+        double v[NCOL];
+        for (int c = 0; c < NCOL; c++) v[c] = 0;
+        v[COL_ROTATOR] = m.def.cabin.theta_a_rad;
+        v[COL_ROTATOR + 3] = m.def.cabin.theta_b_rad;
+        if (nf != ncols) snprintf(why, sizeof why, "%d fields, the header has %d", nf, ncols);
+        for (int k = 0; k < nf && !why[0]; k++) {
+            char *end;
+            errno = 0;
+            double x = strtod(fld[k], &end);
+            if (end == fld[k] || *end || errno == ERANGE || !isfinite(x))
+                snprintf(why, sizeof why, "column '%s' = '%.40s': expected a finite number", col_names[map[k]], fld[k]);
+            else
+                v[map[k]] = x;
+        }
+        fss_cabin_motion mot;
+        fss_cabin_forces f;
+        if (!why[0]) {
+            row_motion(&m, v, &mot);
+            char ws[256];
+            if (fss_sas_workspace_check(&m, mot.tP_m, mot.angP_rad, ws, sizeof ws))
+                snprintf(why, sizeof why, "outside the SAS workspace: %s", ws);
+        }
+        if (!why[0]) {
+            int st = fss_cabin_inverse_dynamics(&m, &mot, &f);
+            if (st == FSS_ERR_SINGULAR)
+                snprintf(why, sizeof why, "singular SAS pose (the leg-force system H F = N of Eq. (29) is not invertible)");
+            else if (st)
+                snprintf(why, sizeof why, "%s", fss_status_string(st));
+        }
+        if (why[0]) {
+            if (nbad < MAX_REPORTED) fprintf(stderr, "fss id: %s row %ld (line %ld): %s\n", traj, row, lineno, why);
+            nbad++;
+            continue;
+        }
+        write_row(fp, v[0], &f);
+    }
+    free(line);
+    int rerr = ferror(in);
+    fclose(in);
+    if (!fatal && rerr) {
+        fprintf(stderr, "fss id: error reading %s\n", traj);
+        fatal = 1;
+    }
+    if (!fatal && ncols < 0) {
+        fprintf(stderr, "fss id: %s: no header row (expected the columns of fss id --help)\n", traj);
+        fatal = 1;
+    }
+    if (!fatal && !nbad && row == 0) {
+        fprintf(stderr, "fss id: %s: no data rows\n", traj);
+        fatal = 1;
+    }
+    if (!fatal && nbad) {
+        fprintf(stderr, "fss id: %ld of %ld rows bad; no output written\n", nbad, row);
+        fatal = 1;
+    }
+    if (csv) {
+        if (fatal) {
+            cli_output_abort(&out);
+            return 2;
+        }
+        return cli_output_commit(&out) ? 2 : 0;
+    }
+    /* standard output: copy the complete result only */
+    if (!fatal) {
+        char buf[8192];
+        size_t n;
+        rewind(fp);
+        while ((n = fread(buf, 1, sizeof buf, fp)) > 0) fwrite(buf, 1, n, stdout);
+        if (ferror(fp) || fflush(stdout)) fatal = 1;
+    }
+    fclose(fp);
+    return fatal ? 2 : 0;
 }

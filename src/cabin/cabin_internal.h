@@ -1,0 +1,34 @@
+/* Private helpers shared by the cabin sources (src/cabin/). */
+#ifndef FSS_CABIN_INTERNAL_H
+#define FSS_CABIN_INTERNAL_H
+
+#include "fss/model.h"
+#include "math/vec3.h"
+
+/* Fill one body's kinematic record. */
+static inline void cabin_body_set(fss_cabin_body *b, double mass, v3 com, v3 v, v3 a, m3 R, v3 w, v3 e, m3 Ibody)
+{
+    b->mass_kg = mass;
+    v3_store(com, b->com_m);
+    v3_store(v, b->v_mps);
+    v3_store(a, b->a_mps2);
+    m3_store(R, b->R);
+    v3_store(w, b->w_radps);
+    v3_store(e, b->e_radps2);
+    m3_store(m3_rotate_tensor(R, Ibody), b->inertia_kgm2);
+}
+
+/* Velocity and acceleration of a point at r from a reference point (velocity v, acceleration a)
+ * of a body with angular velocity w and acceleration e: v + w x r, a + e x r + w x (w x r). */
+static inline v3 cabin_point_vel(v3 v, v3 w, v3 r) { return v3_add(v, v3_cross(w, r)); }
+static inline v3 cabin_point_acc(v3 a, v3 w, v3 e, v3 r)
+{
+    return v3_add(a, v3_add(v3_cross(e, r), v3_cross(w, v3_cross(w, r))));
+}
+
+/* A-B rotator: M, framework, SAS base (src/cabin/rotator.c). */
+void cabin_rotator_kinematics(const fss_model *m, const fss_cabin_motion *in, fss_cabin_kin *k);
+/* SAS: end effector, legs, leg parts (src/cabin/sas_kinematics.c); needs the rotator part of k. */
+int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, fss_cabin_kin *k);
+
+#endif
