@@ -1,24 +1,68 @@
-/* Cable robot: derived quantities at the nominal pose (Sect. 4). Placeholder
- * until the cable module lands: nominal lengths and stiffnesses (Eqs. 6, 7, 11). */
+/* Cable robot: derived quantities at the nominal pose (Sect. 4, Eqs. 6, 7, 11).
+ * perturbation: Eq. (11) as written, zero force at the nominal lengths, K_j = A E / L_Cj0.
+ * pretensioned: the six tensions T0 that carry the whole cabin's weight at the nominal
+ * pose are solved for, and the unstretched lengths follow from K_j (L0 - L_u) = T0 with
+ * K_j = A E / L_u, i.e. L_u = L0 / (1 + T0 / (A E)). */
+#include <stdio.h>
 #include <string.h>
 
+#include "fss/cable.h"
 #include "fss/model.h"
+#include "math/lin6.h"
 #include "math/rotation.h"
 
 int fss_cable_init(fss_model *m, char *err, size_t errlen)
 {
-    (void)err;
-    (void)errlen;
     const fss_cable_def *c = &m->def.cable;
     fss_cable_model *k = &m->cable;
     memset(k, 0, sizeof *k);
     m3 R = rot_exp(v3_load(c->nominal_rotation_rad));
     v3 t = v3_load(c->nominal_position_m);
+    double AE = c->area_m2 * c->modulus_pa;
+    mat6 J; /* structure matrix: column j = [s_j; r_j x s_j] */
     for (int j = 0; j < 6; j++) {
-        v3 S = v3_sub(v3_add(t, m3_mulv(R, v3_load(c->platform_points_m[j]))), v3_load(c->base_points_m[j])); /* Eq. (6) */
-        k->length0_m[j] = v3_norm(S);                                                                    /* Eq. (7) */
-        k->unstretched_m[j] = k->length0_m[j];
-        k->stiffness_npm[j] = c->area_m2 * c->modulus_pa / k->length0_m[j]; /* Eq. (11) */
+        v3 r = m3_mulv(R, v3_load(c->platform_points_m[j]));
+        v3 S = v3_sub(v3_add(t, r), v3_load(c->base_points_m[j])); /* Eq. (6) */
+        double L = v3_norm(S);                                     /* Eq. (7) */
+        if (!(L > 1e-6)) {
+            if (err) snprintf(err, errlen, "cable.nominal_position_m: cable %d has zero length at the nominal pose", j + 1);
+            return FSS_ERR_INVALID;
+        }
+        k->length0_m[j] = L;
+        k->unstretched_m[j] = L;
+        k->stiffness_npm[j] = AE / L; /* Eq. (11) */
+        v3 s = v3_scale(S, 1.0 / L);  /* Eq. (8) */
+        v3 n = v3_cross(r, s);
+        for (int i = 0; i < 3; i++) {
+            J.a[i][j] = v3_get(s, i);
+            J.a[3 + i][j] = v3_get(n, i);
+        }
+    }
+    if (c->convention != FSS_CABLE_PRETENSIONED) return FSS_OK;
+
+    /* pretensioned: J T0 = {m g; c x m g} (the cables' pull -T0_j s_j balances the weight) */
+    double mass = m->cabin.mass_kg;
+    v3 g = v3_load(m->def.gravity_mps2);
+    v3 cg = m3_mulv(R, v3_load(m->cabin.com_m));
+    v3 fg = v3_scale(g, mass), ng = v3_cross(cg, fg);
+    double wg[6] = {fg.x, fg.y, fg.z, ng.x, ng.y, ng.z}, T0[6];
+    if (mat6_solve(&J, wg, T0)) {
+        if (err)
+            snprintf(err, errlen, "cable.nominal_position_m=[%g,%g,%g]: the cable structure matrix is singular there "
+                     "(the six cables cannot carry the cabin)", t.x, t.y, t.z);
+        return FSS_ERR_WORKSPACE;
+    }
+    for (int j = 0; j < 6; j++) {
+        if (!(T0[j] > 0)) {
+            if (err)
+                snprintf(err, errlen, "cable.nominal_position_m=[%g,%g,%g]: cable %d would have to push (tension %g N) to "
+                         "carry the cabin there; the pretensioned convention needs six positive tensions", t.x, t.y, t.z,
+                         j + 1, T0[j]);
+            return FSS_ERR_WORKSPACE;
+        }
+        k->tension0_n[j] = T0[j];
+        k->unstretched_m[j] = k->length0_m[j] / (1.0 + T0[j] / AE);
+        k->stiffness_npm[j] = AE / k->unstretched_m[j];
     }
     return FSS_OK;
 }

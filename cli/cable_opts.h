@@ -1,0 +1,10 @@
+/* Command-line options shared by fss modes and fss step (cable-robot analyses). */
+#ifndef FSS_CLI_CABLE_OPTS_H
+#define FSS_CLI_CABLE_OPTS_H
+
+#define CABLE_MODEL_OPTS                                                                                          \
+    {"--convention", OPT_MODEL, NULL, "cable.convention", "NAME", "cable convention perturbation|pretensioned"}, \
+    {"--equation", OPT_MODEL, NULL, "cable.platform_equation", "NAME",                                           \
+     "platform Newton-Euler: complete|printed (the paper's force row M a only)"}
+
+#endif
