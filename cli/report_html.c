@@ -1,0 +1,229 @@
+/* DIR/report.html: one page; a section per experiment (figure, its rows),
+ * the summary table first, the run settings and provenance last. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "report.h"
+
+static void esc(FILE *fp, const char *s)
+{
+    for (; s && *s; s++) {
+        switch (*s) {
+        case '<': fputs("&lt;", fp); break;
+        case '>': fputs("&gt;", fp); break;
+        case '&': fputs("&amp;", fp); break;
+        case '"': fputs("&quot;", fp); break;
+        default: fputc(*s, fp);
+        }
+    }
+}
+
+static void fmt_num(char *buf, size_t n, double v)
+{
+    if (!isfinite(v))
+        snprintf(buf, n, "&mdash;");
+    else
+        snprintf(buf, n, "%.5g", v);
+}
+
+static void cell_paper(FILE *fp, const report_row *r)
+{
+    char b[64];
+    if (r->cmp == CMP_AT_MOST) {
+        fmt_num(b, sizeof b, r->tol);
+        fprintf(fp, "<td>&le; %s</td>", b);
+    } else if (!r->has_paper) {
+        fputs("<td class=na>none</td>", fp);
+    } else if (r->cmp == CMP_BOOL) {
+        fprintf(fp, "<td>%s</td>", r->paper != 0 ? "yes" : "no");
+    } else if (r->cmp == CMP_REL) {
+        fprintf(fp, "<td>%.10g <small>(&plusmn;%g %%)</small></td>", r->paper, 100 * r->tol);
+    } else if (r->cmp == CMP_ABS) {
+        fprintf(fp, "<td>%.10g <small>(&plusmn;%g)</small></td>", r->paper, r->tol);
+    } else {
+        fprintf(fp, "<td>%.10g</td>", r->paper);
+    }
+}
+
+static void cell_fss(FILE *fp, const report_row *r)
+{
+    char b[64], s[64];
+    if (r->kind == RV_NONE) {
+        fputs("<td class=na>&mdash;</td>", fp);
+    } else if (r->kind == RV_BOOL) {
+        fprintf(fp, "<td>%s</td>", r->fss != 0 ? "yes" : "no");
+    } else {
+        fmt_num(b, sizeof b, r->fss);
+        if (isfinite(r->spread)) {
+            fmt_num(s, sizeof s, r->spread);
+            fprintf(fp, "<td>%s &plusmn; %s</td>", b, s);
+        } else {
+            fprintf(fp, "<td>%s</td>", b);
+        }
+    }
+}
+
+static void cell_diff(FILE *fp, const report_row *r)
+{
+    if (r->kind == RV_NONE || (r->kind == RV_NUMBER && !isfinite(r->fss))) {
+        fputs("<td class=na>&mdash;</td>", fp);
+        return;
+    }
+    if (r->cmp == CMP_BOOL) {
+        fprintf(fp, "<td>%s</td>", !r->has_paper ? "&mdash;" : ((r->fss != 0) == (r->paper != 0) ? "same" : "opposite"));
+        return;
+    }
+    double ref = r->cmp == CMP_AT_MOST ? r->tol : r->paper;
+    if (r->cmp == CMP_NONE || (!r->has_paper && r->cmp != CMP_AT_MOST)) {
+        fputs("<td class=na>&mdash;</td>", fp);
+        return;
+    }
+    double d = r->fss - ref;
+    if (ref != 0)
+        fprintf(fp, "<td>%+.3g (%+.2g %%)</td>", d, 100.0 * d / fabs(ref));
+    else
+        fprintf(fp, "<td>%+.3g</td>", d);
+}
+
+static void row_table(FILE *fp, const report_ctx *ctx, const char *section)
+{
+    int any = 0;
+    for (int i = 0; i < ctx->nrows; i++) {
+        const report_row *r = &ctx->rows[i];
+        if (section && strcmp(r->section, section)) continue;
+        if (!any)
+            fputs("<table class=rows><tr><th>id</th><th>quantity</th><th>unit</th><th>paper</th><th>fss</th>"
+                  "<th>difference</th><th>status</th><th>note</th></tr>\n",
+                  fp);
+        any = 1;
+        int m = report_row_matches(r);
+        fputs("<tr><td>", fp);
+        if (!section) fprintf(fp, "<a href=\"#%s\">", r->section);
+        esc(fp, r->id);
+        if (!section) fputs("</a>", fp);
+        fputs("</td><td>", fp);
+        esc(fp, r->quantity);
+        fputs("</td><td>", fp);
+        esc(fp, r->unit);
+        fputs("</td>", fp);
+        cell_paper(fp, r);
+        cell_fss(fp, r);
+        cell_diff(fp, r);
+        fprintf(fp, "<td class=%s>%s</td><td>", m ? "match" : "differs", m ? "match" : "differs");
+        esc(fp, r->note);
+        fputs("</td></tr>\n", fp);
+    }
+    if (any) fputs("</table>\n", fp);
+}
+
+static void settings_table(FILE *fp, const report_ctx *ctx, const char *section)
+{
+    int any = 0;
+    for (int i = 0; i < ctx->nsettings; i++) {
+        const report_setting *s = &ctx->settings[i];
+        if (strcmp(s->section, section)) continue;
+        if (!any) fputs("<table class=settings>\n", fp);
+        any = 1;
+        fputs("<tr><th>", fp);
+        esc(fp, s->name);
+        fputs("</th><td>", fp);
+        esc(fp, s->value);
+        fputs("</td></tr>\n", fp);
+    }
+    if (any) fputs("</table>\n", fp);
+}
+
+static const char *style =
+    "body{font-family:sans-serif;max-width:1100px;margin:1em auto;padding:0 1em;color:#111;background:#fff}"
+    "table{border-collapse:collapse;margin:0.5em 0 1em}th,td{border:1px solid #bbb;padding:3px 6px;"
+    "vertical-align:top;font-size:90%}th{background:#eee;text-align:left}td.match{color:#060;font-weight:bold}"
+    "td.differs{color:#a00;font-weight:bold}td.na{color:#888}p.status{color:#555;font-style:italic}"
+    "figure{margin:0.5em 0 1em}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:90%;color:#333}";
+
+int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, const char *tmp_path)
+{
+    FILE *fp = fopen(tmp_path, "w");
+    if (!fp) {
+        snprintf(ctx->err, sizeof ctx->err, "cannot write %s", tmp_path);
+        return 2;
+    }
+    const char *preset = fss_preset_name(ctx->model->def.preset);
+    fprintf(fp, "<!DOCTYPE html>\n<html lang=en><head><meta charset=\"utf-8\"><title>fss report (preset %s)</title>"
+                "<style>%s</style></head><body>\n", preset, style);
+    fprintf(fp, "<h1>fss report: Shao et al., &ldquo;Dynamic modeling and wind vibration control of the feed support "
+                "system in FAST&rdquo; (2011)</h1>\n");
+    fprintf(fp, "<p>Preset <b>%s</b>, %d wind seed%s, %s run. Generated by <code>", preset, ctx->seeds,
+            ctx->seeds == 1 ? "" : "s", ctx->quick ? "<b>quick</b> (shortened durations and grids)" : "full");
+    fprintf(fp, "fss report --preset %s --seeds %d%s</code>; ", preset, ctx->seeds, ctx->quick ? " --quick" : "");
+    fputs("run settings and provenance at the <a href=\"#settings\">end</a>. ", fp);
+    fputs("A row <i>matches</i> when fss's number is within the tolerance shown beside the paper's (the precision "
+          "the paper prints its number with, or a figure can be read with), or within the stated bound; a row for "
+          "which the paper gives no number matches when fss has one. fss's &plusmn; is the standard deviation over "
+          "the wind seeds.</p>\n",
+          fp);
+
+    fputs("<h2 id=summary>Summary</h2>\n", fp);
+    row_table(fp, ctx, NULL);
+
+    for (int e = 0; e < nexp; e++) {
+        const report_experiment *x = &exps[e];
+        fprintf(fp, "<h2 id=\"%s\">", x->key);
+        esc(fp, x->title);
+        fputs(" <small>(", fp);
+        esc(fp, x->ref);
+        fputs(")</small></h2>\n<p class=status>", fp);
+        if (ctx->exp_status[e] == REPORT_NOT_IMPLEMENTED)
+            fputs("Not yet implemented in this build.", fp);
+        else if (ctx->exp_status[e] != 0) {
+            fputs("Failed: ", fp);
+            esc(fp, ctx->exp_message[e]);
+        } else
+            fprintf(fp, "Computed in %.2f s.", ctx->exp_seconds[e]);
+        fputs("</p>\n", fp);
+        for (int i = 0; i < ctx->nfigs; i++) {
+            const report_fig *g = &ctx->figs[i];
+            if (strcmp(g->section, x->key)) continue;
+            fputs("<figure><a href=\"", fp);
+            esc(fp, g->file);
+            fputs("\"><img src=\"", fp);
+            esc(fp, g->file);
+            fputs("\" alt=\"", fp);
+            esc(fp, g->caption);
+            fputs("\"></a><figcaption>", fp);
+            esc(fp, g->caption);
+            if (g->svg[0]) {
+                fputs(" <a href=\"", fp);
+                esc(fp, g->svg);
+                fputs("\">[SVG]</a>", fp);
+            }
+            fputs("</figcaption></figure>\n", fp);
+        }
+        row_table(fp, ctx, x->key);
+        settings_table(fp, ctx, x->key);
+    }
+
+    fputs("<h2 id=settings>Run settings</h2>\n", fp);
+    settings_table(fp, ctx, "");
+    fputs("<h2 id=provenance>Provenance</h2>\n<table class=settings>\n", fp);
+    json_t *prov = cli_provenance(ctx->model);
+    const char *k;
+    json_t *v;
+    json_object_foreach(prov, k, v)
+    {
+        fputs("<tr><th>", fp);
+        esc(fp, k);
+        fputs("</th><td>", fp);
+        if (json_is_string(v))
+            esc(fp, json_string_value(v));
+        else if (json_is_integer(v))
+            fprintf(fp, "%lld", (long long)json_integer_value(v));
+        fputs("</td></tr>\n", fp);
+    }
+    json_decref(prov);
+    fputs("</table>\n</body></html>\n", fp);
+    int bad = ferror(fp);
+    if (fclose(fp)) bad = 1;
+    if (bad) snprintf(ctx->err, sizeof ctx->err, "cannot write %s", tmp_path);
+    return bad ? 2 : 0;
+}

@@ -1,0 +1,489 @@
+/* Figures through PLplot (see report_plot.h). Every figure gets its own PLplot
+ * stream (plmkstrm ... plend1), so figures can be drawn one after another in
+ * one process; PLplot itself is not thread-safe, so figures are drawn from one
+ * thread at a time (a mutex guards rp_write). */
+#include "report_plot.h"
+
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+void rp_figure_init(rp_figure *f, int nx, int ny)
+{
+    memset(f, 0, sizeof *f);
+    f->nx = nx < 1 ? 1 : nx;
+    f->ny = ny < 1 ? 1 : ny;
+}
+
+rp_panel *rp_add_panel(rp_figure *f, const char *title, const char *xlabel, const char *ylabel)
+{
+    if (f->npanels >= RP_MAX_PANELS || f->npanels >= f->nx * f->ny) return NULL;
+    rp_panel *p = &f->panel[f->npanels++];
+    memset(p, 0, sizeof *p);
+    p->title = title;
+    p->xlabel = xlabel;
+    p->ylabel = ylabel;
+    return p;
+}
+
+rp_series *rp_add_series(rp_panel *p, const double *x, const double *y, int n, const char *label)
+{
+    if (!p || p->nseries >= RP_MAX_SERIES) return NULL;
+    rp_series *s = &p->series[p->nseries++];
+    memset(s, 0, sizeof *s);
+    s->x = x;
+    s->y = y;
+    s->n = n;
+    s->label = label;
+    return s;
+}
+
+rp_marker *rp_add_marker(rp_panel *p, rp_mark_kind kind, double x, double y, const char *label)
+{
+    if (!p || p->nmarkers >= RP_MAX_MARKERS) return NULL;
+    rp_marker *mk = &p->markers[p->nmarkers++];
+    mk->kind = kind;
+    mk->x = x;
+    mk->y = y;
+    mk->label = label;
+    return mk;
+}
+
+#ifdef FSS_HAVE_PLPLOT
+#include <plplot.h>
+
+/* cmap0: 0 background (white), 1 foreground (black), 2 grid (light grey),
+ * 3 footer (grey), 4 paper marker (red), 5.. series (colour-blind-safe set). */
+enum { C_BG = 0, C_FG = 1, C_GRID = 2, C_FOOT = 3, C_PAPER = 4, C_SERIES = 5, C_COUNT = C_SERIES + RP_PALETTE };
+static const int palette[C_COUNT][3] = {
+    {255, 255, 255}, {0, 0, 0},      {215, 215, 215}, {110, 110, 110}, {200, 0, 0},
+    {0, 90, 181},    {230, 120, 0},  {0, 150, 100},   {150, 70, 160},  {90, 90, 90},
+    {0, 170, 220},   {170, 120, 40}, {220, 80, 150},  {120, 160, 0}};
+
+/* legend symbols: series points are open circles, the paper's values red
+ * discs (in the plot both are drawn by disc(), exactly centred) */
+#define SYM_SERIES "#(840)"
+#define SYM_PAPER "\xe2\x97\x8f" /* U+25CF black circle: only in the legend */
+
+static pthread_mutex_t plot_lock = PTHREAD_MUTEX_INITIALIZER;
+
+int rp_device_available(const char *device)
+{
+    const char *menu_buf[128], *name_buf[128];
+    const char **menu = menu_buf, **names = name_buf;
+    int n = 128;
+    pthread_mutex_lock(&plot_lock);
+    plgDevs(&menu, &names, &n);
+    int found = 0;
+    for (int i = 0; i < n; i++)
+        if (names[i] && !strcmp(names[i], device)) found = 1;
+    pthread_mutex_unlock(&plot_lock);
+    return found;
+}
+
+static int is_bad(double v, int logaxis) { return !isfinite(v) || (logaxis && v <= 0); }
+static double axis_value(double v, int logaxis) { return logaxis ? log10(v) : v; }
+
+/* Data range of one axis over the series and markers (axis 0: x, 1: y). */
+static void data_range(const rp_panel *p, int axis, double *lo, double *hi)
+{
+    int lg = axis ? p->logy : p->logx;
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (int s = 0; s < p->nseries; s++) {
+        const rp_series *sr = &p->series[s];
+        for (int i = 0; i < sr->n; i++) {
+            double xv = sr->x[i], yv = sr->y[i];
+            if (is_bad(xv, p->logx) || is_bad(yv, p->logy)) continue;
+            double v = axis ? yv : xv;
+            if (v < *lo) *lo = v;
+            if (v > *hi) *hi = v;
+        }
+    }
+    for (int k = 0; k < p->nmarkers; k++) {
+        const rp_marker *mk = &p->markers[k];
+        int uses = mk->kind == RP_MARK_POINT || (axis ? mk->kind == RP_MARK_HLINE : mk->kind == RP_MARK_VLINE);
+        double v = axis ? mk->y : mk->x;
+        if (!uses || is_bad(v, lg)) continue;
+        if (v < *lo) *lo = v;
+        if (v > *hi) *hi = v;
+    }
+}
+
+/* The plotted window of one axis, in plot coordinates (log10 on a log axis). */
+static void window(const rp_panel *p, int axis, double *lo, double *hi)
+{
+    int lg = axis ? p->logy : p->logx;
+    double fmin = axis ? p->ymin : p->xmin, fmax = axis ? p->ymax : p->xmax;
+    if (fmin < fmax && !is_bad(fmin, lg) && !is_bad(fmax, lg)) {
+        *lo = axis_value(fmin, lg);
+        *hi = axis_value(fmax, lg);
+        return;
+    }
+    double a, b;
+    data_range(p, axis, &a, &b);
+    if (!(a <= b)) { /* no data */
+        a = lg ? 1 : 0;
+        b = lg ? 10 : 1;
+    }
+    a = axis_value(a, lg);
+    b = axis_value(b, lg);
+    double span = b - a;
+    if (span <= 1e-12 * (fabs(a) + fabs(b)) || span == 0) span = fabs(a) > 0 ? 0.1 * fabs(a) : 1;
+    /* x of a linear axis fits the data exactly; y gets a margin */
+    double pad = (axis || lg) ? 0.05 * span : 0;
+    *lo = a - pad;
+    *hi = b + pad;
+}
+
+/* Estimated legend box as fractions of the viewport (width, height), from the
+ * legend's text size and spacing (see the pllegend call); 0 when no legend. */
+static void legend_size(const rp_panel *p, double *wf, double *hf)
+{
+    int n = 0;
+    size_t len = 0;
+    for (int s = 0; s < p->nseries; s++)
+        if (p->series[s].label) {
+            n++;
+            if (strlen(p->series[s].label) > len) len = strlen(p->series[s].label);
+        }
+    for (int k = 0; k < p->nmarkers; k++)
+        if (p->markers[k].label) {
+            n++;
+            if (strlen(p->markers[k].label) > len) len = strlen(p->markers[k].label);
+        }
+    *wf = *hf = 0;
+    if (!n || p->legend == RP_LEGEND_NONE) return;
+    PLFLT sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1, def, ht;
+    plgspa(&sx0, &sx1, &sy0, &sy1);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    plgchr(&def, &ht);
+    double vw = (vx1 - vx0) * (sx1 - sx0), vh = (vy1 - vy0) * (sy1 - sy0); /* viewport in mm */
+    *wf = 0.02 + 0.07 + (0.55 * 0.85 * ht * (double)len + 3 * ht) / vw;
+    *hf = 0.03 + (1.8 * 0.85 * ht * n + ht) / vh;
+    if (*wf > 1) *wf = 1;
+    if (*hf > 0.8) *hf = 0.8;
+}
+
+/* 1 when a data point (plot coordinates) falls in the box [x0,x1] x [y0,y1]. */
+static int data_in_box(const rp_panel *p, double x0, double x1, double y0, double y1)
+{
+    for (int s = 0; s < p->nseries; s++) {
+        const rp_series *sr = &p->series[s];
+        for (int i = 0; i < sr->n; i++) {
+            if (is_bad(sr->x[i], p->logx) || is_bad(sr->y[i], p->logy)) continue;
+            double x = axis_value(sr->x[i], p->logx), y = axis_value(sr->y[i], p->logy);
+            if (x >= x0 && x <= x1 && y >= y0 && y <= y1) return 1;
+        }
+    }
+    return 0;
+}
+
+/* The y window, raised (legend at the top) or lowered (at the bottom) just
+ * enough to clear the legend when it would cover data; fixed ranges stay. */
+static void window_y(const rp_panel *p, double x0, double x1, double *lo, double *hi)
+{
+    window(p, 1, lo, hi);
+    if (p->ymin < p->ymax) return;
+    double wf, hf;
+    legend_size(p, &wf, &hf);
+    if (hf <= 0) return;
+    int top = p->legend == RP_LEGEND_TOP_RIGHT || p->legend == RP_LEGEND_TOP_LEFT;
+    int right = p->legend == RP_LEGEND_TOP_RIGHT || p->legend == RP_LEGEND_BOTTOM_RIGHT;
+    double bx0 = right ? x1 - wf * (x1 - x0) : x0, bx1 = right ? x1 : x0 + wf * (x1 - x0);
+    double span = *hi - *lo;
+    double by0 = top ? *hi - hf * span : *lo, by1 = top ? *hi : *lo + hf * span;
+    if (!data_in_box(p, bx0, bx1, by0, by1)) return;
+    double room = span * hf / (1 - hf);
+    if (top)
+        *hi += room;
+    else
+        *lo -= room;
+}
+
+static void disc(double x, double y, double r_mm, int fill, int line);
+
+/* Draw a polyline in plot coordinates, broken at invalid points. */
+static void draw_series(const rp_panel *p, const rp_series *s, int color, double *bx, double *by)
+{
+    plcol0(color);
+    pllsty(s->dashed ? 2 : 1);
+    int m = 0;
+    for (int i = 0; i <= s->n; i++) {
+        int ok = i < s->n && !is_bad(s->x[i], p->logx) && !is_bad(s->y[i], p->logy);
+        if (ok) {
+            bx[m] = axis_value(s->x[i], p->logx);
+            by[m] = axis_value(s->y[i], p->logy);
+            m++;
+        }
+        if ((!ok || i == s->n) && m > 0) {
+            if (s->draw != RP_POINTS && m > 1) plline(m, bx, by);
+            if (s->draw != RP_LINE)
+                for (int k = 0; k < m; k++) disc(bx[k], by[k], 1.5, C_BG, color);
+            m = 0;
+        }
+    }
+    pllsty(1);
+}
+
+/* The viewport of panel i in normalised page coordinates: a cell of the grid
+ * above the footer band, less margins (in character heights) for the labels. */
+static void panel_viewport(const rp_figure *f, int i, double foot)
+{
+    PLFLT xmm0, xmm1, ymm0, ymm1, def, ht;
+    plgspa(&xmm0, &xmm1, &ymm0, &ymm1);
+    plgchr(&def, &ht);
+    double w = xmm1 - xmm0, h = ymm1 - ymm0;
+    int col = i % f->nx, row = i / f->nx;
+    double cw = 1.0 / f->nx, ch = (1.0 - foot) / f->ny;
+    double cx = col * cw, cy = 1.0 - (row + 1) * ch;
+    plvpor(cx + 6.8 * ht / w, cx + cw - 2.0 * ht / w, cy + 4.2 * ht / h, cy + ch - 2.6 * ht / h);
+}
+
+/* A circle of radius r_mm centred exactly on (x, y), filled with colour fill
+ * (< 0: open) and outlined in colour line (font and Hershey glyphs sit a few
+ * pixels off their point). */
+static void disc(double x, double y, double r_mm, int fill, int line)
+{
+    PLFLT sx0, sx1, sy0, sy1, vx0, vx1, vy0, vy1, wx0, wx1, wy0, wy1;
+    plgspa(&sx0, &sx1, &sy0, &sy1); /* page in mm */
+    plgvpd(&vx0, &vx1, &vy0, &vy1); /* viewport, normalised */
+    plgvpw(&wx0, &wx1, &wy0, &wy1); /* window, plot coordinates */
+    double ux = r_mm * (wx1 - wx0) / ((vx1 - vx0) * (sx1 - sx0));
+    double uy = r_mm * (wy1 - wy0) / ((vy1 - vy0) * (sy1 - sy0));
+    enum { N = 25 };
+    PLFLT px[N], py[N];
+    for (int i = 0; i < N; i++) {
+        double a = 2 * M_PI * i / (N - 1);
+        px[i] = x + ux * cos(a);
+        py[i] = y + uy * sin(a);
+    }
+    if (fill >= 0) {
+        plcol0(fill);
+        plfill(N, px, py);
+    }
+    px[N - 1] = px[0]; /* close the outline */
+    py[N - 1] = py[0];
+    plcol0(line);
+    plline(N, px, py);
+}
+
+static void draw_panel(const rp_panel *p, double *bx, double *by)
+{
+    double x0, x1, y0, y1;
+    window(p, 0, &x0, &x1);
+    window_y(p, x0, x1, &y0, &y1);
+    plwind(x0, x1, y0, y1);
+    /* grid first (light), then the frame and numbers (black) */
+    char gx[16], gy[16], bxopt[16], byopt[16];
+    snprintf(gx, sizeof gx, "g%s", p->logx ? "l" : "");
+    snprintf(gy, sizeof gy, "g%s", p->logy ? "l" : "");
+    snprintf(bxopt, sizeof bxopt, "bcnst%s", p->logx ? "l" : "");
+    snprintf(byopt, sizeof byopt, "bcnstv%s", p->logy ? "l" : "");
+    plcol0(C_GRID);
+    plwidth(1.0);
+    plbox(gx, 0, 0, gy, 0, 0);
+    plcol0(C_FG);
+    plwidth(1.5);
+    plbox(bxopt, 0, 0, byopt, 0, 0);
+    pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "", "");
+    if (p->title) plmtex("t", 1.2, 0.5, 0.5, p->title);
+
+    /* the paper's markers, under the data */
+    plwidth(2.0);
+    for (int k = 0; k < p->nmarkers; k++) {
+        const rp_marker *mk = &p->markers[k];
+        plcol0(C_PAPER);
+        if (mk->kind == RP_MARK_HLINE && !is_bad(mk->y, p->logy)) {
+            double xs[2] = {x0, x1}, ys[2] = {axis_value(mk->y, p->logy), axis_value(mk->y, p->logy)};
+            pllsty(3);
+            plline(2, xs, ys);
+        } else if (mk->kind == RP_MARK_VLINE && !is_bad(mk->x, p->logx)) {
+            double xs[2] = {axis_value(mk->x, p->logx), axis_value(mk->x, p->logx)}, ys[2] = {y0, y1};
+            pllsty(3);
+            plline(2, xs, ys);
+        }
+        pllsty(1);
+    }
+
+    /* series */
+    int autocolor = 0;
+    int colors[RP_MAX_SERIES];
+    plwidth(2.6);
+    for (int s = 0; s < p->nseries; s++) {
+        const rp_series *sr = &p->series[s];
+        int c = sr->color >= 1 && sr->color <= RP_PALETTE ? sr->color - 1 : autocolor++ % RP_PALETTE;
+        colors[s] = C_SERIES + c;
+        draw_series(p, sr, colors[s], bx, by);
+    }
+
+    /* marker points on top of the data */
+    plwidth(1.0);
+    for (int k = 0; k < p->nmarkers; k++) {
+        const rp_marker *mk = &p->markers[k];
+        if (mk->kind != RP_MARK_POINT || is_bad(mk->x, p->logx) || is_bad(mk->y, p->logy)) continue;
+        disc(axis_value(mk->x, p->logx), axis_value(mk->y, p->logy), 2.6, C_PAPER, C_FG);
+    }
+
+    /* legend: series then markers that carry a label */
+    if (p->legend == RP_LEGEND_NONE) return;
+    enum { NL = RP_MAX_SERIES + RP_MAX_MARKERS };
+    PLINT opt[NL], tcol[NL], lcol[NL], lsty[NL], scol[NL], snum[NL], bcol[NL], bpat[NL];
+    PLFLT lwid[NL], sscale[NL], bscale[NL], bwid[NL];
+    const char *text[NL], *sym[NL];
+    int n = 0;
+    for (int s = 0; s < p->nseries; s++) {
+        const rp_series *sr = &p->series[s];
+        if (!sr->label) continue;
+        opt[n] = (sr->draw != RP_POINTS ? PL_LEGEND_LINE : 0) | (sr->draw != RP_LINE ? PL_LEGEND_SYMBOL : 0);
+        lcol[n] = scol[n] = colors[s];
+        lsty[n] = sr->dashed ? 2 : 1;
+        sym[n] = SYM_SERIES;
+        sscale[n] = 0.6;
+        text[n] = sr->label;
+        n++;
+    }
+    for (int k = 0; k < p->nmarkers; k++) {
+        const rp_marker *mk = &p->markers[k];
+        if (!mk->label) continue;
+        opt[n] = mk->kind == RP_MARK_POINT ? PL_LEGEND_SYMBOL : PL_LEGEND_LINE;
+        lcol[n] = scol[n] = C_PAPER;
+        lsty[n] = 3;
+        sym[n] = SYM_PAPER;
+        sscale[n] = 0.75;
+        text[n] = mk->label;
+        n++;
+    }
+    if (n == 0) return;
+    for (int i = 0; i < n; i++) {
+        tcol[i] = C_FG;
+        lwid[i] = 2.6;
+        snum[i] = 1;
+        bcol[i] = bpat[i] = 0;
+        bscale[i] = bwid[i] = 0;
+    }
+    PLINT pos = PL_POSITION_INSIDE;
+    switch (p->legend) {
+    case RP_LEGEND_TOP_LEFT: pos |= PL_POSITION_TOP | PL_POSITION_LEFT; break;
+    case RP_LEGEND_BOTTOM_RIGHT: pos |= PL_POSITION_BOTTOM | PL_POSITION_RIGHT; break;
+    case RP_LEGEND_BOTTOM_LEFT: pos |= PL_POSITION_BOTTOM | PL_POSITION_LEFT; break;
+    default: pos |= PL_POSITION_TOP | PL_POSITION_RIGHT; break;
+    }
+    PLFLT lw, lh;
+    plwidth(1.0);
+    pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.03, 0.07, C_BG, C_FG, 1, 0, 0, n,
+             opt, 0.8, 0.85, 1.8, 0.0, tcol, text, bcol, bpat, bscale, bwid, lcol, lsty, lwid, scol, sscale, snum,
+             sym);
+}
+
+/* Check the finished file: non-empty and of the device's format. */
+static int check_output(const char *path, const char *device, char *err, size_t errlen)
+{
+    FILE *fp = fopen(path, "rb");
+    unsigned char head[8] = {0};
+    size_t got = fp ? fread(head, 1, sizeof head, fp) : 0;
+    if (fp) fclose(fp);
+    static const unsigned char png_sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    int ok = got == sizeof head;
+    if (ok && !strcmp(device, "pngcairo")) ok = !memcmp(head, png_sig, 8);
+    if (ok && !strcmp(device, "svgcairo")) ok = head[0] == '<';
+    if (!ok) snprintf(err, errlen, "%s: PLplot (%s) did not produce a valid file", path, device);
+    return !ok;
+}
+
+int rp_write(const rp_figure *f, const char *device, const char *path, char *err, size_t errlen)
+{
+    char part[1200];
+    snprintf(part, sizeof part, "%s.part", path);
+    if (strchr(path, '%')) { /* PLplot would read it as a family pattern */
+        snprintf(err, errlen, "%s: a figure path may not contain '%%'", path);
+        return 1;
+    }
+    if (!rp_device_available(device)) {
+        snprintf(err, errlen, "PLplot device %s is not installed (Debian package plplot-driver-cairo)", device);
+        return 1;
+    }
+    /* PLplot exits the process when it cannot open its file: check first */
+    FILE *probe = fopen(part, "wb");
+    if (!probe) {
+        snprintf(err, errlen, "cannot write %s: %s", part, strerror(errno));
+        return 1;
+    }
+    fclose(probe);
+
+    size_t maxn = 2;
+    for (int i = 0; i < f->npanels; i++)
+        for (int s = 0; s < f->panel[i].nseries; s++)
+            if ((size_t)f->panel[i].series[s].n > maxn) maxn = (size_t)f->panel[i].series[s].n;
+    double *bx = malloc(maxn * sizeof *bx), *by = malloc(maxn * sizeof *by);
+    if (!bx || !by) {
+        free(bx);
+        free(by);
+        remove(part);
+        snprintf(err, errlen, "out of memory drawing %s", path);
+        return 1;
+    }
+
+    pthread_mutex_lock(&plot_lock);
+    PLINT old, strm;
+    plgstrm(&old);
+    plmkstrm(&strm);
+    plsdev(device);
+    plsfnam(part);
+    plspage(0, 0, f->width_px > 0 ? f->width_px : 1000, f->height_px > 0 ? f->height_px : 700, 0, 0);
+    plscmap0n(C_COUNT);
+    for (int c = 0; c < C_COUNT; c++) plscol0(c, palette[c][0], palette[c][1], palette[c][2]);
+    plinit();
+    pladv(0);
+    int grid = f->nx * f->ny;
+    /* character height in mm: legible at 1000 px wide, a little smaller in grids */
+    double chr = grid == 1 ? 1.0 : (grid <= 4 ? 0.9 : 0.8);
+    double foot = f->footer ? 0.045 : 0.0;
+    for (int i = 0; i < f->npanels; i++) {
+        plschr(0, chr);
+        panel_viewport(f, i, foot);
+        draw_panel(&f->panel[i], bx, by);
+    }
+    if (f->footer) { /* small grey line along the bottom of the page */
+        plvpor(0, 1, 0, 1);
+        plwind(0, 1, 0, 1);
+        plschr(0, 0.75);
+        plcol0(C_FOOT);
+        plptex(0.995, 0.02, 1, 0, 1.0, f->footer);
+    }
+    plend1();
+    plsstrm(old);
+    pthread_mutex_unlock(&plot_lock);
+    free(bx);
+    free(by);
+
+    if (check_output(part, device, err, errlen)) {
+        remove(part);
+        return 1;
+    }
+    if (rename(part, path)) {
+        snprintf(err, errlen, "cannot rename %s to %s: %s", part, path, strerror(errno));
+        remove(part);
+        return 1;
+    }
+    return 0;
+}
+
+#else /* no PLplot: figures are reported as unavailable */
+
+int rp_device_available(const char *device)
+{
+    (void)device;
+    return 0;
+}
+
+int rp_write(const rp_figure *f, const char *device, const char *path, char *err, size_t errlen)
+{
+    (void)f;
+    snprintf(err, errlen, "%s: this fss was built without PLplot (device %s); install libplplot-dev", path, device);
+    return 1;
+}
+#endif

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# fss report --quick: every figure a valid PNG referenced by report.html (and
+# every PNG referenced), summary.json with every required id, deterministic
+# rows, clean failure on bad options and an unwritable --out, no temporary or
+# half-finished files after an interrupted run.
+set -uo pipefail
+source "$(dirname "$0")/cli_test_lib.sh"
+# 1 once every experiment has landed: then every required row must have a finite fss.
+REQUIRE_ALL_FINITE=${REQUIRE_ALL_FINITE:-0}
+
+# Under LeakSanitizer: fontconfig (loaded by PLplot's cairo driver for text)
+# keeps its font cache until exit by design; suppress that library only.
+printf 'leak:libfontconfig.so\n' >"$tmp/lsan.supp"
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$tmp/lsan.supp"
+
+# --- the quick report ---
+out="$tmp/r"
+if "$FSS_BIN" report --quick --out "$out" 2>"$tmp/progress"; then ok; else bad "report --quick failed: $(cat "$tmp/progress")"; fi
+grep -qE '^\[1/[0-9]+\] .* \.\.\. ' "$tmp/progress" && ok || bad "no progress lines on stderr"
+[ -s "$out/report.html" ] && ok || bad "report.html missing"
+[ -s "$out/summary.json" ] && ok || bad "summary.json missing"
+
+# figures: referenced <-> present, each a non-empty PNG
+python3 - "$out" <<'PY' && ok || bad "figures and report.html disagree"
+import os, re, sys
+d = sys.argv[1]
+html = open(os.path.join(d, "report.html"), encoding="utf-8").read()
+refs = set(re.findall(r'(?:src|href)="([^"#]+\.(?:png|svg))"', html))
+pngs = {f for f in os.listdir(d) if f.endswith(".png")}
+assert refs, "report.html references no figure"
+for f in sorted(refs):
+    p = os.path.join(d, f)
+    assert os.path.isfile(p), f"{f} referenced but missing"
+    data = open(p, "rb").read()
+    assert len(data) > 1000, f"{f}: only {len(data)} bytes"
+    if f.endswith(".png"):
+        assert data[:8] == b"\x89PNG\r\n\x1a\n", f"{f}: not a PNG"
+    else:
+        assert data.lstrip()[:1] == b"<", f"{f}: not an SVG"
+missing = pngs - refs
+assert not missing, f"PNGs not referenced by report.html: {sorted(missing)}"
+assert "fig05_mean_wind.png" in refs, "Fig. 5 missing"
+PY
+
+# summary.json: schema, required ids, finite numbers where there is data
+python3 - "$out/summary.json" "$REQUIRE_ALL_FINITE" <<'PY' && ok || bad "summary.json"
+import json, math, sys
+s = json.load(open(sys.argv[1]))
+all_finite = sys.argv[2] == "1"
+required = """mean_wind_operational mean_wind_survival freq_x freq_y freq_z freq_a freq_b freq_c
+platform_offset_max terminal_offset_max kinematic_diverges best_gain best_rms sas_displacement_max
+leg_force_max pointing_rms""".split()
+assert s["preset"] == "paper", s["preset"]
+assert isinstance(s["seeds"], int) and s["seeds"] >= 1
+rows = {r["id"]: r for r in s["rows"]}
+assert len(rows) == len(s["rows"]), "duplicate ids"
+for i in required:
+    assert i in rows, f"required id {i} missing"
+keys = {"id", "quantity", "unit", "paper", "fss", "fss_spread", "status", "note"}
+for r in s["rows"]:
+    assert keys <= set(r), f"{r.get('id')}: keys {sorted(set(r))}"
+    assert r["status"] in ("match", "differs"), r
+    assert r["quantity"] and r["unit"] and r["note"], r
+    v = r["fss"]
+    if v is None:
+        assert not all_finite or r["id"] not in required, f"{r['id']}: fss null"
+        assert r["status"] == "differs" and "not yet implemented" in r["note"], r
+        continue
+    if isinstance(v, bool):
+        continue
+    assert isinstance(v, (int, float)) and math.isfinite(v), f"{r['id']}: fss {v!r}"
+    for k in ("paper", "fss_spread"):
+        assert r[k] is None or isinstance(r[k], bool) or math.isfinite(r[k]), f"{r['id']}: {k} {r[k]!r}"
+# Eq. (2) checked independently: v10 (145/10)^0.16
+for i, v10 in (("mean_wind_operational", 4), ("mean_wind_survival", 8)):
+    want = v10 * 14.5 ** 0.16
+    assert abs(rows[i]["fss"] - want) < 1e-9 * want, (i, rows[i]["fss"], want)
+    assert rows[i]["status"] == "match", rows[i]
+PY
+
+# no temporary files left behind
+left=$(find "$out" -name '*.tmp.*' -o -name '*.part' | head -3)
+[ -z "$left" ] && ok || bad "temporary files left: $left"
+
+# deterministic: the same rows with one thread and several, also re-using the directory
+"$FSS_BIN" report --quick --jobs 1 --no-svg --out "$tmp/j1" 2>/dev/null && ok || bad "report --jobs 1"
+"$FSS_BIN" report --quick --jobs 3 --no-svg --out "$out" 2>/dev/null && ok || bad "report --jobs 3 (rerun)"
+python3 - "$tmp/j1/summary.json" "$out/summary.json" <<'PY' && ok || bad "rows differ between --jobs 1 and --jobs 3"
+import json, sys
+a, b = (json.load(open(p))["rows"] for p in sys.argv[1:3])
+assert a == b
+PY
+# the other preset
+"$FSS_BIN" report --quick --preset physical --no-svg --out "$tmp/phys" 2>/dev/null && ok || bad "report --preset physical"
+python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["preset"] == "physical"' "$tmp/phys/summary.json" \
+  && ok || bad "summary.json of --preset physical"
+# the rerun without SVG removed the previous run's SVGs
+[ -z "$(find "$out" -name '*.svg')" ] && ok || bad "stale SVG files after a rerun with --no-svg"
+
+# --- bad input ---
+expect_fail "unknown option '--bogus'" "$FSS_BIN" report --bogus
+expect_fail "--seeds 0: must be 1..1000" "$FSS_BIN" report --seeds 0 --out "$tmp/x"
+expect_fail "--jobs 999: must be 1..256" "$FSS_BIN" report --jobs 999 --out "$tmp/x"
+expect_fail "--preset 'nope'" "$FSS_BIN" report --preset nope --out "$tmp/x"
+expect_fail "expected an integer" "$FSS_BIN" report --seeds two --out "$tmp/x"
+[ ! -e "$tmp/x" ] && ok || bad "a rejected command created its output directory"
+touch "$tmp/afile"
+expect_fail "--out '$tmp/afile/sub': cannot create the directory" "$FSS_BIN" report --quick --out "$tmp/afile/sub"
+expect_fail "--out '$tmp/afile': exists and is not a directory" "$FSS_BIN" report --quick --out "$tmp/afile"
+expect_fail "--out '/proc/fss-report': cannot create the directory" "$FSS_BIN" report --quick --out /proc/fss-report
+
+# --- interrupted: never a finished-looking report with missing parts, never temporary files ---
+for delay in 0.02 0.1 0.3; do
+  d="$tmp/int$delay"
+  timeout -s TERM "$delay" "$FSS_BIN" report --quick --out "$d" 2>/dev/null
+  python3 - "$d" <<'PY' && ok || bad "interrupted report after $delay s left an inconsistent directory"
+import os, re, sys
+d = sys.argv[1]
+if os.path.isdir(d):
+    names = os.listdir(d)
+    assert not [n for n in names if ".tmp." in n or n.endswith(".part")], names
+    if "report.html" in names:
+        html = open(os.path.join(d, "report.html")).read()
+        assert "summary.json" in names
+        for f in re.findall(r'src="([^"]+)"', html):
+            assert f in names, f
+PY
+done
+
+cli_test_done test_report
