@@ -1,10 +1,257 @@
-/* fss simulate: not implemented yet (placeholder until its issue lands). */
+/* fss simulate: the coupled FSS under wind with a vibration controller (Sects. 7, 8). */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
 #include "cli.h"
+#include "cli_sim_opts.h"
+#include "cli_wind_opts.h"
+#include "fss/sim.h"
+
+/* Read a wind CSV (header row; columns t_s and force_N or v_mps; '#' lines skipped). */
+int cli_read_wind_csv(const char *path, double **t_out, double **v_out, int *n_out, int *is_speed)
+{
+    FILE *fp = fopen(path, "r");
+    if (!fp) {
+        fprintf(stderr, "fss: --wind %s: cannot open: %s\n", path, strerror(errno));
+        return 2;
+    }
+    char line[4096];
+    int tcol = -1, vcol = -1, ncol = 0, row = 0, n = 0, cap = 0;
+    double *t = NULL, *v = NULL;
+    *is_speed = 0;
+    while (fgets(line, sizeof line, fp)) {
+        row++;
+        if (line[0] == '#' || line[0] == '\n' || line[0] == '\r') continue;
+        line[strcspn(line, "\r\n")] = 0;
+        if (tcol < 0) { /* header */
+            char *save = NULL;
+            int c = 0;
+            for (char *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), c++) {
+                while (*tok == ' ') tok++;
+                if (!strcmp(tok, "t_s")) tcol = c;
+                if (!strcmp(tok, "force_N")) vcol = c, *is_speed = 0;
+                if (!strcmp(tok, "v_mps") && vcol < 0) vcol = c, *is_speed = 1;
+            }
+            ncol = c;
+            if (tcol < 0 || vcol < 0) {
+                fprintf(stderr, "fss: --wind %s: line %d: the header must name the columns t_s and force_N (or v_mps)\n", path, row);
+                goto fail;
+            }
+            continue;
+        }
+        double vals[64];
+        int c = 0;
+        char *save = NULL;
+        for (char *tok = strtok_r(line, ",", &save); tok && c < 64; tok = strtok_r(NULL, ",", &save), c++) {
+            char *end;
+            errno = 0;
+            vals[c] = strtod(tok, &end);
+            while (*end == ' ') end++;
+            if (end == tok || *end || errno || !isfinite(vals[c])) {
+                fprintf(stderr, "fss: --wind %s: line %d, column %d: '%s' is not a finite number\n", path, row, c + 1, tok);
+                goto fail;
+            }
+        }
+        if (c != ncol) {
+            fprintf(stderr, "fss: --wind %s: line %d: %d columns, the header has %d\n", path, row, c, ncol);
+            goto fail;
+        }
+        if (n && !(vals[tcol] > t[n - 1])) {
+            fprintf(stderr, "fss: --wind %s: line %d: t_s=%g must be greater than the previous %g\n", path, row, vals[tcol], t[n - 1]);
+            goto fail;
+        }
+        if (n == cap) {
+            cap = cap ? 2 * cap : 1024;
+            double *nt = realloc(t, (size_t)cap * sizeof *t), *nv = realloc(v, (size_t)cap * sizeof *v);
+            if (!nt || !nv) {
+                free(nt ? nt : t);
+                free(nv ? nv : v);
+                fclose(fp);
+                fprintf(stderr, "fss: out of memory\n");
+                return 2;
+            }
+            t = nt;
+            v = nv;
+        }
+        t[n] = vals[tcol];
+        v[n] = vals[vcol];
+        n++;
+    }
+    fclose(fp);
+    if (n < 1) {
+        fprintf(stderr, "fss: --wind %s: no data rows\n", path);
+        free(t);
+        free(v);
+        return 2;
+    }
+    *t_out = t;
+    *v_out = v;
+    *n_out = n;
+    return 0;
+fail:
+    fclose(fp);
+    free(t);
+    free(v);
+    return 2;
+}
+
+static void write_header(FILE *fp)
+{
+    fprintf(fp, "t_s,xC_m,yC_m,zC_m,aC_rad,bC_rad,cC_rad,axC_mps2,ayC_mps2,azC_mps2,exC_radps2,eyC_radps2,ezC_radps2,"
+                "ex_m,ey_m,ez_m,err_m,point_arcmin,ux_m,uy_m,uz_m,uax_mps2,uay_mps2,uaz_mps2");
+    for (int i = 1; i <= 6; i++) fprintf(fp, ",F%d_N", i);
+    for (int i = 1; i <= 6; i++) fprintf(fp, ",L%d_m", i);
+    for (int i = 1; i <= 6; i++) fprintf(fp, ",T%d_N", i);
+    fprintf(fp, ",sasfx_N,sasfy_N,sasfz_N,sasmx_Nm,sasmy_Nm,sasmz_Nm,TA_Nm,TB_Nm,wind_N,slack,limits\n");
+}
+
+static void write_row(FILE *fp, const fss_sim_record *r)
+{
+    fprintf(fp, "%.4f", r->t_s);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->platform_offset_m[i]);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->platform_phi_rad[i]);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->platform_a_mps2[i]);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->platform_e_radps2[i]);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->terminal_error_m[i]);
+    fprintf(fp, ",%.9g,%.9g", r->terminal_error_norm_m, r->pointing_error_rad * 180.0 * 60.0 / M_PI);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->sas_disp_m[i]);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->sas_cmd_a_mps2[i]);
+    for (int i = 0; i < 6; i++) fprintf(fp, ",%.9g", r->leg_force_N[i]);
+    for (int i = 0; i < 6; i++) fprintf(fp, ",%.9g", r->leg_length_m[i]);
+    for (int i = 0; i < 6; i++) fprintf(fp, ",%.9g", r->cable_tension_N[i]);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->feedback_force_N[i]);
+    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->feedback_moment_Nm[i]);
+    fprintf(fp, ",%.9g,%.9g,%.9g,%d,%d\n", r->TA_Nm, r->TB_Nm, r->wind_force_N, r->slack_count, r->limits);
+}
+
+json_t *cli_sim_summary_json(const fss_sim_summary *s)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "terminal_error_rms_m", json_real(s->terminal_error_rms_m));
+    json_object_set_new(o, "terminal_error_max_m", json_real(s->terminal_error_max_m));
+    json_object_set_new(o, "terminal_error_rms_xyz_m",
+                        json_pack("[f,f,f]", s->terminal_error_rms_xyz_m[0], s->terminal_error_rms_xyz_m[1],
+                                  s->terminal_error_rms_xyz_m[2]));
+    json_object_set_new(o, "pointing_error_rms_arcmin", json_real(s->pointing_error_rms_arcmin));
+    json_object_set_new(o, "pointing_error_max_arcmin", json_real(s->pointing_error_max_arcmin));
+    json_object_set_new(o, "platform_offset_max_m", json_real(s->platform_offset_max_m));
+    json_object_set_new(o, "platform_offset_max_xyz_m",
+                        json_pack("[f,f,f]", s->platform_offset_max_xyz_m[0], s->platform_offset_max_xyz_m[1],
+                                  s->platform_offset_max_xyz_m[2]));
+    json_object_set_new(o, "sas_displacement_max_m", json_real(s->sas_displacement_max_m));
+    json_object_set_new(o, "leg_force_max_N", json_real(s->leg_force_max_N));
+    json_object_set_new(o, "leg_force_deviation_max_N", json_real(s->leg_force_deviation_max_N));
+    json_object_set_new(o, "cable_slack_steps", json_integer(s->cable_slack_steps));
+    json_object_set_new(o, "workspace_violations", json_integer(s->workspace_violations));
+    json_object_set_new(o, "diverged", json_boolean(s->diverged));
+    json_object_set_new(o, "diverged_at_s", s->diverged ? json_real(s->diverged_at_s) : json_null());
+    json_object_set_new(o, "steps", json_integer(s->steps));
+    json_object_set_new(o, "t_end_s", json_real(s->t_end_s));
+    return o;
+}
 
 int cmd_simulate(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "fss simulate: not yet implemented in this build\n");
-    return 2;
+    const char *csv = NULL, *wind_file = NULL, *gain = NULL, *gain_rot = NULL;
+    int as_json = 0, every = 1;
+    const cli_opt opts[] = {
+        CLI_WIND_OPTIONS,
+        CLI_SIM_OPTIONS,
+        {"--gain", OPT_STRING, &gain, NULL, "LAMBDA", "dynamic-control gain lambda; sets --gain-rot too [2.6]"},
+        {"--gain-rot", OPT_STRING, &gain_rot, NULL, "LAMBDA", "rotational gain, overriding --gain [2.6]"},
+        {"--wind", OPT_STRING, &wind_file, NULL, "FILE.csv",
+         "measured wind instead of the generator: columns t_s,force_N (or t_s,v_mps), interpolated linearly"},
+        {"--csv", OPT_STRING, &csv, NULL, "FILE", "write the time series (columns with units; see docs/cli.md)"},
+        {"--every", OPT_INT, &every, NULL, "N", "write every N-th step to the CSV [1]"},
+        {"--json", OPT_FLAG, &as_json, NULL, NULL, "print the summary as JSON"},
+        {NULL, 0, NULL, NULL, NULL, NULL}};
+    cli_model_opts mo;
+    int r = cli_parse("simulate",
+                      "Coupled FSS simulation under wind: cable robot + A-B rotator + SAS with a vibration controller\n"
+                      "(Sects. 7, 8). Without --csv and --json a one-line summary is printed.",
+                      opts, argc, argv, &mo);
+    if (r) return r == 1 ? 0 : 2;
+    if (every < 1) {
+        fprintf(stderr, "fss simulate: --every %d: must be >= 1\n", every);
+        return 2;
+    }
+    if (cli_add_gain_overrides(&mo, gain, gain_rot)) return 2;
+    fss_model *m = malloc(sizeof *m);
+    if (!m || cli_resolve_model(&mo, m)) {
+        free(m);
+        return 2;
+    }
+    double *wt = NULL, *wv = NULL;
+    int wn = 0, is_speed = 0;
+    if (wind_file && cli_read_wind_csv(wind_file, &wt, &wv, &wn, &is_speed)) {
+        free(m);
+        return 2;
+    }
+    char err[512];
+    fss_sim *s;
+    int st = fss_sim_create(m, NULL, &s, err, sizeof err);
+    if (!st && wn) st = fss_sim_set_wind_series(s, wn, wt, wv, is_speed, err, sizeof err);
+    free(wt);
+    free(wv);
+    if (st) {
+        fprintf(stderr, "fss simulate: %s\n", err);
+        fss_sim_free(s);
+        free(m);
+        return 2;
+    }
+    cli_output out;
+    if (csv) {
+        if (cli_output_open(&out, csv)) {
+            fss_sim_free(s);
+            free(m);
+            return 2;
+        }
+        cli_provenance_comment(out.fp, m);
+        fprintf(out.fp, "# control=%s gain=%g gain_rot=%g wind=%s\n", fss_control_name(m->def.control.kind),
+                m->def.control.gain, m->def.control.gain_rot, wind_file ? wind_file : "generator");
+        write_header(out.fp);
+    } else {
+        fss_sim_set_detail(s, 0);
+    }
+    int tty = isatty(2);
+    long total = fss_sim_total_steps(s), k = 0;
+    while (fss_sim_step(s)) {
+        if (csv && k % every == 0) write_row(out.fp, fss_sim_last(s));
+        k++;
+        if (tty && k % 2000 == 0) fprintf(stderr, "\rsimulate: %.0f / %.0f s", fss_sim_time(s), total * m->def.sim.dt_s);
+    }
+    if (tty) fprintf(stderr, "\r%60s\r", "");
+    fss_sim_summary sum;
+    fss_sim_get_summary(s, &sum);
+    if (sum.diverged) {
+        if (csv) write_row(out.fp, fss_sim_last(s)); /* the state that exceeded the bound */
+        fprintf(stderr, "fss simulate: warning: the run diverged at t = %.2f s (terminal error beyond %g m or non-finite); "
+                        "outputs cover the run up to then\n", sum.diverged_at_s, m->def.sim.divergence_bound_m);
+    }
+    if (csv && cli_output_commit(&out)) {
+        fss_sim_free(s);
+        free(m);
+        return 2;
+    }
+    if (as_json) {
+        json_t *o = cli_sim_summary_json(&sum);
+        json_object_set_new(o, "control", json_string(fss_control_name(m->def.control.kind)));
+        json_object_set_new(o, "gain", json_real(m->def.control.gain));
+        json_object_set_new(o, "gain_rot", json_real(m->def.control.gain_rot));
+        json_object_set_new(o, "provenance", cli_provenance(m));
+        cli_print_json(o);
+        json_decref(o);
+    } else if (!csv) {
+        printf("terminal error %.2f mm RMS (max %.2f mm), pointing %.2f arcmin RMS, platform offset max %.2f mm, "
+               "SAS displacement max %.2f mm, leg force max %.0f N%s\n",
+               sum.terminal_error_rms_m * 1e3, sum.terminal_error_max_m * 1e3, sum.pointing_error_rms_arcmin,
+               sum.platform_offset_max_m * 1e3, sum.sas_displacement_max_m * 1e3, sum.leg_force_max_N,
+               sum.diverged ? " (diverged)" : "");
+    }
+    fss_sim_free(s);
+    free(m);
+    return 0;
 }

@@ -1,10 +1,173 @@
-/* fss sweep: not implemented yet (placeholder until its issue lands). */
+/* fss sweep: terminal RMS error against the dynamic controller's gain over wind seeds (Fig. 20). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
 #include "cli.h"
+#include "cli_sim_opts.h"
+#include "cli_wind_opts.h"
+#include "fss/sweep.h"
+
+static void progress(int done, int total, void *user)
+{
+    (void)user;
+    fprintf(stderr, "\rsweep: %d / %d runs", done, total);
+    if (done == total) fprintf(stderr, "\n");
+}
 
 int cmd_sweep(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    fprintf(stderr, "fss sweep: not yet implemented in this build\n");
-    return 2;
+    double from = 0, to = 4, step = 0.1;
+    const char *gain_rot = NULL, *csv = NULL;
+    int seeds = 1, jobs = 0, as_json = 0;
+    const cli_opt opts[] = {
+        CLI_WIND_OPTIONS,
+        CLI_SIM_OPTIONS,
+        {"--gain-from", OPT_DOUBLE, &from, NULL, "LAMBDA", "first gain of the grid [0]"},
+        {"--gain-to", OPT_DOUBLE, &to, NULL, "LAMBDA", "last gain of the grid, inclusive [4]"},
+        {"--gain-step", OPT_DOUBLE, &step, NULL, "LAMBDA", "grid spacing, > 0 [0.1]"},
+        {"--gain-rot", OPT_STRING, &gain_rot, NULL, "LAMBDA", "fix the rotational gain (default: equal to each gain)"},
+        {"--seeds", OPT_INT, &seeds, NULL, "N", "wind seeds per gain: --seed, --seed+1, ... [1]"},
+        {"--jobs", OPT_INT, &jobs, NULL, "J", "threads (results are identical for any J) [number of CPUs]"},
+        {"--csv", OPT_STRING, &csv, NULL, "FILE", "write one row per run: gain, gain_rot, seed, summary columns"},
+        {"--json", OPT_FLAG, &as_json, NULL, NULL, "print the sweep as JSON"},
+        {NULL, 0, NULL, NULL, NULL, NULL}};
+    cli_model_opts mo;
+    int r = cli_parse("sweep",
+                      "Sweep the dynamic controller's gain lambda (Fig. 20): one coupled simulation per gain and seed;\n"
+                      "a diverged run counts in diverged_count and makes its gain ineligible for best_gain.",
+                      opts, argc, argv, &mo);
+    if (r) return r == 1 ? 0 : 2;
+    if (!(step > 0) || !(to >= from)) {
+        fprintf(stderr, "fss sweep: --gain-step must be > 0 and --gain-to >= --gain-from (got %g, %g..%g)\n", step, from, to);
+        return 2;
+    }
+    if (seeds < 1 || seeds > 10000) {
+        fprintf(stderr, "fss sweep: --seeds %d: must be in [1, 10000]\n", seeds);
+        return 2;
+    }
+    if (jobs < 0 || jobs > 1024) {
+        fprintf(stderr, "fss sweep: --jobs %d: must be in [1, 1024]\n", jobs);
+        return 2;
+    }
+    if (jobs == 0) jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
+    int ng = (int)floor((to - from) / step + 1e-9) + 1;
+    if (ng > 100000) {
+        fprintf(stderr, "fss sweep: %d gains: too many (at most 100000)\n", ng);
+        return 2;
+    }
+    double fixed_rot = NAN;
+    if (gain_rot) {
+        char *end;
+        fixed_rot = strtod(gain_rot, &end);
+        if (end == gain_rot || *end || !isfinite(fixed_rot)) {
+            fprintf(stderr, "fss sweep: --gain-rot '%s': expected a finite number\n", gain_rot);
+            return 2;
+        }
+    }
+    fss_model_def def;
+    if (cli_resolve_def(&mo, &def)) return 2;
+    for (int i = 0; i < mo.n; i++)
+        if (!strcmp(mo.path[i], "control.kind") && strcmp(mo.value[i], "dynamic")) {
+            fprintf(stderr, "fss sweep: --control %s: the sweep varies the dynamic controller's gain; use --control dynamic\n", mo.value[i]);
+            return 2;
+        }
+    def.control.kind = FSS_CONTROL_DYNAMIC; /* the gain sweep is of the dynamic controller (Sect. 8.2) */
+    fss_model *m = malloc(sizeof *m);
+    char err[512];
+    if (!m || fss_model_init(m, &def, err, sizeof err)) {
+        fprintf(stderr, "fss: invalid model: %s\n", m ? err : "out of memory");
+        free(m);
+        return 2;
+    }
+    double *gains = malloc((size_t)ng * sizeof *gains);
+    fss_sweep_run *runs = malloc((size_t)ng * (size_t)seeds * sizeof *runs);
+    if (!gains || !runs) {
+        fprintf(stderr, "fss sweep: out of memory\n");
+        free(gains);
+        free(runs);
+        free(m);
+        return 2;
+    }
+    for (int i = 0; i < ng; i++) gains[i] = from + i * step;
+    fss_sweep_gains(&def, gains, ng, seeds, fixed_rot, jobs, runs, isatty(2) ? progress : NULL, NULL);
+
+    json_t *jg = json_array(), *jmean = json_array(), *jstd = json_array(), *jdiv = json_array(), *jsas = json_array();
+    double best_rms = INFINITY, best_gain = NAN;
+    int total_div = 0, failed = 0;
+    for (int i = 0; i < ng; i++) {
+        double s1 = 0, s2 = 0, sas = 0;
+        int nd = 0;
+        for (int k = 0; k < seeds; k++) {
+            const fss_sweep_run *u = &runs[i * seeds + k];
+            if (u->status) failed++;
+            if (u->status || u->summary.diverged) {
+                nd++;
+                continue;
+            }
+            s1 += u->summary.terminal_error_rms_m;
+            s2 += u->summary.terminal_error_rms_m * u->summary.terminal_error_rms_m;
+            sas = fmax(sas, u->summary.sas_displacement_max_m);
+        }
+        int ok = seeds - nd;
+        double mean = ok ? s1 / ok : NAN, sd = ok > 1 ? sqrt(fmax(0, (s2 - s1 * s1 / ok) / (ok - 1))) : (ok ? 0 : NAN);
+        json_array_append_new(jg, json_real(gains[i]));
+        json_array_append_new(jmean, ok ? json_real(mean) : json_null());
+        json_array_append_new(jstd, ok ? json_real(sd) : json_null());
+        json_array_append_new(jdiv, json_integer(nd));
+        json_array_append_new(jsas, ok ? json_real(sas) : json_null());
+        total_div += nd;
+        if (nd == 0 && mean < best_rms) {
+            best_rms = mean;
+            best_gain = gains[i];
+        }
+    }
+    if (failed) fprintf(stderr, "fss sweep: warning: %d runs failed to start (counted as diverged)\n", failed);
+    if (csv) {
+        cli_output out;
+        if (cli_output_open(&out, csv) == 0) {
+            cli_provenance_comment(out.fp, m);
+            fprintf(out.fp, "gain,gain_rot,seed,terminal_error_rms_m,terminal_error_max_m,pointing_error_rms_arcmin,"
+                            "sas_displacement_max_m,leg_force_max_N,diverged,diverged_at_s\n");
+            for (int i = 0; i < ng * seeds; i++) {
+                const fss_sweep_run *u = &runs[i];
+                fprintf(out.fp, "%.6g,%.6g,%llu,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.4f\n", u->gain, u->gain_rot,
+                        (unsigned long long)u->seed, u->summary.terminal_error_rms_m, u->summary.terminal_error_max_m,
+                        u->summary.pointing_error_rms_arcmin, u->summary.sas_displacement_max_m,
+                        u->summary.leg_force_max_N, u->summary.diverged || u->status, u->summary.diverged_at_s);
+            }
+            cli_output_commit(&out);
+        }
+    }
+    json_t *o = json_object();
+    json_object_set_new(o, "control", json_string(fss_control_name(FSS_CONTROL_DYNAMIC)));
+    json_object_set_new(o, "seeds", json_integer(seeds));
+    json_object_set_new(o, "first_seed", json_integer((json_int_t)def.sim.seed));
+    json_object_set_new(o, "gain_rot", isfinite(fixed_rot) ? json_real(fixed_rot) : json_string("equal to gain"));
+    json_object_set_new(o, "gains", jg);
+    json_object_set_new(o, "terminal_error_rms_m_mean", jmean);
+    json_object_set_new(o, "terminal_error_rms_m_std", jstd);
+    json_object_set_new(o, "diverged_count", jdiv);
+    json_object_set_new(o, "sas_displacement_max_m", jsas);
+    json_object_set_new(o, "diverged_total", json_integer(total_div));
+    json_object_set_new(o, "best_gain", isfinite(best_gain) ? json_real(best_gain) : json_null());
+    json_object_set_new(o, "best_rms_m", isfinite(best_gain) ? json_real(best_rms) : json_null());
+    json_object_set_new(o, "provenance", cli_provenance(m));
+    if (as_json) {
+        cli_print_json(o);
+    } else {
+        for (int i = 0; i < ng; i++) {
+            json_t *mv = json_array_get(json_object_get(o, "terminal_error_rms_m_mean"), (size_t)i);
+            printf("gain %6.3f  terminal error %8.3f mm RMS  diverged %lld/%d\n", gains[i],
+                   json_is_real(mv) ? json_real_value(mv) * 1e3 : NAN,
+                   json_integer_value(json_array_get(json_object_get(o, "diverged_count"), (size_t)i)), seeds);
+        }
+        if (isfinite(best_gain)) printf("best gain %.3f: %.3f mm RMS\n", best_gain, best_rms * 1e3);
+    }
+    json_decref(o);
+    free(gains);
+    free(runs);
+    free(m);
+    return 0;
 }

@@ -1,0 +1,26 @@
+/* Options shared by `fss simulate`, `fss sweep` and the report: rows of a cli_opt table
+ * that set model fields (validated by the field table). */
+#ifndef FSS_CLI_SIM_OPTS_H
+#define FSS_CLI_SIM_OPTS_H
+
+#include "cli.h"
+#include "fss/sim.h"
+
+#define CLI_SIM_OPTIONS                                                                                          \
+    {"--control", OPT_MODEL, NULL, "control.kind", "NAME", "vibration controller: none | kinematic | dynamic"},    \
+    {"--kinematic-mode", OPT_MODEL, NULL, "control.kinematic_mode", "NAME",                                        \
+     "kinematic compensation: cycle (Sect. 8.1) | continuous (ideal, exact)"},                                     \
+    {"--start", OPT_MODEL, NULL, "sim.start", "NAME", "initial state: rest | equilibrium (mean-wind static)"},       \
+    {"--stats-from", OPT_MODEL, NULL, "sim.stats_from_s", "T", "start of the statistics window (s)"}
+
+/* Append the --gain / --gain-rot overrides: --gain sets both gains, --gain-rot then overrides the
+ * rotational one (either may be NULL). Returns non-zero (message printed) on a bad value. */
+int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gain_rot);
+
+/* The simulation summary as JSON (the keys of docs/cli.md). */
+json_t *cli_sim_summary_json(const fss_sim_summary *s);
+
+/* Read a wind CSV for --wind; returns non-zero (message printed) on bad input. */
+int cli_read_wind_csv(const char *path, double **t, double **v, int *n, int *is_speed);
+
+#endif

@@ -1,0 +1,64 @@
+/* fss — vibration controllers behind one small interface (Sect. 8).
+ *
+ * A controller sees the sensor readings (never the true state) and returns the
+ * commanded acceleration of the SAS end effector relative to its base, in {B}.
+ * The SAS is rigid and ideally servoed: it executes the commanded relative
+ * acceleration exactly; the command is held until the next update. The paper's
+ * two strategies (kinematic compensation, dynamic suppression) and a user's own
+ * controller plug in the same way. */
+#ifndef FSS_CONTROL_H
+#define FSS_CONTROL_H
+
+#include "fss/def.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What the sensors report at an update (all SI; global frame unless stated). */
+typedef struct {
+    double t_s;                 /* time of this update */
+    int pose_new;               /* 1 when a new pose measurement arrived at this update */
+    double pose_t_m[3];         /* last measured cable-platform position offset from nominal */
+    double pose_phi_rad[3];     /* last measured orientation offset (rotation vector) */
+    double pose_time_s;         /* when that measurement was taken (t minus latency) */
+    int accel_new;              /* 1 when a new accelerometer sample arrived at this update */
+    double accel_mps2[3];       /* last sampled linear acceleration of the platform centre (gravity excluded) */
+    double accel_radps2[3];     /* last sampled angular acceleration of the platform */
+    double R_GB[3][3];          /* G R_C * C R_B from the last pose measurement (rotates {B} to global) */
+    /* the SAS's own state (from its encoders; exact): relative to its base, in {B} */
+    double sas_t_m[3], sas_v_mps[3];     /* B t_P and its rate */
+    double sas_rho_rad[3], sas_w_radps[3]; /* orientation offset from nominal (rotation vector, {B}) and B w_P */
+} fss_measurement;
+
+/* Command: SAS end-effector acceleration relative to its base, in {B}, held until the next update. */
+typedef struct {
+    double a_mps2[3];   /* B t_P double-dot */
+    double e_radps2[3]; /* B eps_P */
+} fss_sas_command;
+
+/* A controller: init once per run, update at every control tick (every step). ctx is the caller's. */
+typedef struct {
+    const char *name;
+    void (*init)(void *ctx, const fss_model *m);
+    void (*update)(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd);
+    void *ctx;
+} fss_controller;
+
+/* Built-in controllers. Context storage for them lives in fss_builtin_ctx. */
+typedef struct {
+    double a_mps2[3], e_radps2[3]; /* kinematic: the constant acceleration of the current cycle */
+    double t_cycle_end_s;
+    double R_GB0[3][3];            /* G R_C C R_B at the nominal initial state */
+} fss_builtin_ctx;
+
+/* "none", "kinematic", "dynamic", "user" */
+const char *fss_control_name(int kind);
+
+/* The controller for m->def.control.kind (none | kinematic | dynamic); ctx must outlive the run. */
+fss_controller fss_builtin_controller(const fss_model *m, fss_builtin_ctx *ctx);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,130 @@
+/* fss — the coupled FSS simulation under wind (Sects. 7 and 8).
+ *
+ * The cable platform (6 DOF, on its elastic cables, Sect. 4) carries the feed cabin:
+ * framework and SAS base turned by the A-B rotator (prescribed angles), and the SAS
+ * end effector moved relative to its base by the controller's command (Sect. 5).
+ * At every Runge-Kutta stage the platform acceleration is solved together with the
+ * cabin's reaction, which is affine in it (no one-step lag):
+ *     (M_platform + A_cabin) [a; eps] = W_cables + W_wind + W_gravity + W_cabin(0) - bias.
+ * In the perturbation convention gravity is excluded from the platform dynamics (it and
+ * the tensions that balance it are implicit), so the cabin's reaction enters without
+ * its weight, i.e. minus its value at the static initial state; leg forces are still
+ * reported with gravity. See docs/sim.md.
+ *
+ * State: platform pose and twist, SAS end-effector pose and velocity relative to its
+ * base (the commanded acceleration is held between control updates), sensor and
+ * controller memory, the wind generator's RNG. fss_sim_step() never allocates. */
+#ifndef FSS_SIM_H
+#define FSS_SIM_H
+
+#include "fss/cable.h"
+#include "fss/control.h"
+#include "fss/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* What happened at one time (the start of the step just taken). SI; global frame unless stated. */
+typedef struct {
+    double t_s;
+    double platform_offset_m[3];   /* O_C minus its nominal position */
+    double platform_phi_rad[3];    /* orientation offset (rotation vector) */
+    double platform_a_mps2[3];     /* acceleration of O_C */
+    double platform_e_radps2[3];   /* angular acceleration */
+    double terminal_m[3];          /* origin of {P} */
+    double terminal_error_m[3];    /* terminal minus target */
+    double terminal_error_norm_m;
+    double pointing_error_rad;     /* angle between actual and target end-effector z axes */
+    double sas_disp_m[3];          /* B t_P minus its nominal value, in {B} */
+    double sas_rot_rad[3];         /* end-effector orientation offset relative to the base (rotation vector, {B}) */
+    double sas_cmd_a_mps2[3];      /* commanded relative acceleration, {B} */
+    double leg_length_m[6];
+    double leg_rate_mps[6];
+    double leg_force_N[6];         /* leg drive forces with gravity, positive extending */
+    double leg_force_coupling_N[6];/* the leg forces of the platform coupling (without gravity in the
+                                      perturbation convention; equal to leg_force_N otherwise) */
+    double cable_tension_N[6];     /* Eq. (11): perturbation tensions, or total tensions (pretensioned) */
+    double cable_rate_mps[6];
+    double feedback_force_N[3];    /* cabin reaction on the platform minus that with the SAS locked at
+                                      nominal under the same platform motion (Figs. 18, 21) */
+    double feedback_moment_Nm[3];  /* the same for the moment about O_C */
+    double TA_Nm, TB_Nm;           /* A- and B-axis drive torques */
+    double wind_force_N;           /* magnitude of the wind force along wind.direction */
+    double wind_point_velocity_mps[3]; /* velocity of the wind's point of application */
+    double work_J[3];              /* since t = 0: work of the wind, work of the SAS actuators (sum of
+                                      F_i Ldot_i, coupling forces), energy lost in the cable dampers */
+    int slack_count;               /* cables slack at this time (pretensioned) */
+    int limits;                    /* bit flags: 1 workspace sphere, 2 leg stroke, 4 leg force */
+} fss_sim_record;
+
+/* Statistics over the window [sim.stats_from_s, end]. */
+typedef struct {
+    long steps;                         /* records in the window */
+    double t_end_s;                     /* time reached */
+    double terminal_error_rms_m;        /* RMS over time of |terminal error| (mean not removed) */
+    double terminal_error_max_m;
+    double terminal_error_rms_xyz_m[3];
+    double pointing_error_rms_arcmin;
+    double pointing_error_max_arcmin;
+    double platform_offset_max_m;       /* max |O_C offset| */
+    double platform_offset_max_xyz_m[3];/* max |offset| per axis */
+    double sas_displacement_max_m;      /* max |B t_P - nominal| */
+    double leg_force_max_N;             /* max |F_i| */
+    double leg_force_deviation_max_N;   /* max |F_i - F_i(0)| */
+    long cable_slack_steps;             /* steps with any slack cable */
+    long workspace_violations;          /* steps with any limit exceeded */
+    int diverged;                       /* the run stopped: terminal error beyond the bound or non-finite */
+    double diverged_at_s;               /* when (NAN if not) */
+} fss_sim_summary;
+
+typedef struct fss_sim fss_sim;
+
+/* Create a simulation of m (which must outlive it). controller: NULL for the built-in one of
+ * control.kind; otherwise the user's (copied; its ctx is the caller's). Allocates the wind
+ * generator and all scratch here; nothing is allocated later. The initial state follows
+ * sim.start. Returns FSS_OK or an error with a message in err. */
+int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim **out, char *err, size_t errlen);
+void fss_sim_free(fss_sim *s);
+
+/* Replace the wind generator by a measured series: n samples (t_s ascending) of the force (N,
+ * along wind.direction; is_speed = 0) or of the total wind speed (m/s; is_speed = 1, force by
+ * Eq. 5), interpolated linearly onto the steps (held at the ends). Copies the data. */
+int fss_sim_set_wind_series(fss_sim *s, int n, const double *t_s, const double *value, int is_speed, char *err,
+                            size_t errlen);
+
+/* Advance one step of sim.dt_s. Returns 1 when a step was taken (the record of its start time
+ * is then in fss_sim_last), 0 when the run has stopped: duration reached, or diverged (see
+ * fss_sim_summary; the record then shows the state that exceeded the bound). Never allocates. */
+int fss_sim_step(fss_sim *s);
+
+/* The record of the last step taken (valid after the first fss_sim_step). */
+const fss_sim_record *fss_sim_last(const fss_sim *s);
+/* Statistics so far. */
+void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *out);
+/* Energy flows since t = 0 at the current time (J), integrated by the same RK4 as the state:
+ * work of the wind, work of the SAS actuators, energy dissipated in the cable dampers. */
+void fss_sim_work(const fss_sim *s, double work_J[3]);
+/* Current time and platform state. */
+double fss_sim_time(const fss_sim *s);
+void fss_sim_platform(const fss_sim *s, fss_platform_state *out);
+/* SAS state relative to its base, in {B}: position, orientation offset, velocity, angular velocity. */
+void fss_sim_sas(const fss_sim *s, double tP_m[3], double rho_rad[3], double vP_mps[3], double wP_radps[3]);
+/* Number of steps of the whole run: round(sim.duration_s / sim.dt_s). */
+long fss_sim_total_steps(const fss_sim *s);
+
+/* 1 (default): every record has the SAS feedback force (two more inverse-dynamics calls a step);
+ * 0: skip it (gain sweeps). */
+void fss_sim_set_detail(fss_sim *s, int detail);
+
+/* Copy the complete state of src (same model) into dst, RNG included: both then continue identically. */
+int fss_sim_copy(fss_sim *dst, const fss_sim *src);
+
+/* Run to the end; summary may be NULL. on_step (may be NULL) sees every record. */
+int fss_sim_run(const fss_model *m, const fss_controller *controller, fss_sim_summary *summary,
+                void (*on_step)(const fss_sim_record *rec, void *user), void *user, char *err, size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

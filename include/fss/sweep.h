@@ -1,0 +1,36 @@
+/* fss — parallel sweeps of coupled simulations (Fig. 20: terminal error against the
+ * dynamic controller's gain, over several wind seeds). Results are bit-identical for
+ * any number of threads: every run is independent and written to its own slot. */
+#ifndef FSS_SWEEP_H
+#define FSS_SWEEP_H
+
+#include "fss/sim.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    double gain;                 /* control.gain of this run */
+    double gain_rot;             /* control.gain_rot of this run */
+    uint64_t seed;
+    fss_sim_summary summary;
+    int status;                  /* FSS_OK, or the error of fss_model_init / fss_sim_create */
+} fss_sweep_run;
+
+/* Run ngains x nseeds simulations of base with control.gain = gains[i] (and control.gain_rot =
+ * gains[i] too, unless fixed_gain_rot is finite: then that) and sim.seed = base seed + k, on
+ * jobs threads (>= 1). runs[i * nseeds + k] receives each result. progress (may be NULL) is
+ * called from the worker threads, serialised, with (done, total, user). Returns FSS_OK or
+ * FSS_ERR_NOMEM; a run that fails has its own status. */
+int fss_sweep_gains(const fss_model_def *base, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
+                    int jobs, fss_sweep_run *runs, void (*progress)(int done, int total, void *user), void *user);
+
+/* Generic parallel map: run(i, user) for i in [0, n) on jobs threads. */
+int fss_parallel_for(int n, int jobs, void (*run)(int i, void *user), void *user,
+                     void (*progress)(int done, int total, void *user), void *puser);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,95 @@
+/* Parallel sweeps (Fig. 20): see fss/sweep.h. */
+#include "fss/sweep.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct {
+    int n, next, done;
+    void (*run)(int, void *);
+    void *user;
+    void (*progress)(int, int, void *);
+    void *puser;
+    pthread_mutex_t lock;
+} pool;
+
+static void *worker(void *arg)
+{
+    pool *p = arg;
+    for (;;) {
+        pthread_mutex_lock(&p->lock);
+        int i = p->next < p->n ? p->next++ : -1;
+        pthread_mutex_unlock(&p->lock);
+        if (i < 0) return NULL;
+        p->run(i, p->user);
+        pthread_mutex_lock(&p->lock);
+        p->done++;
+        if (p->progress) p->progress(p->done, p->n, p->puser);
+        pthread_mutex_unlock(&p->lock);
+    }
+}
+
+int fss_parallel_for(int n, int jobs, void (*run)(int i, void *user), void *user,
+                     void (*progress)(int done, int total, void *user), void *puser)
+{
+    pool p = {n, 0, 0, run, user, progress, puser, PTHREAD_MUTEX_INITIALIZER};
+    if (jobs < 1) jobs = 1;
+    if (jobs > n) jobs = n > 0 ? n : 1;
+    pthread_t *th = calloc((size_t)jobs, sizeof *th);
+    if (!th) return FSS_ERR_NOMEM;
+    int started = 0;
+    for (int j = 1; j < jobs; j++)
+        if (pthread_create(&th[j], NULL, worker, &p) == 0) started = j;
+    worker(&p); /* the calling thread works too */
+    for (int j = 1; j <= started; j++) pthread_join(th[j], NULL);
+    free(th);
+    pthread_mutex_destroy(&p.lock);
+    return FSS_OK;
+}
+
+typedef struct {
+    const fss_model_def *base;
+    const double *gains;
+    int nseeds;
+    double fixed_gain_rot;
+    fss_sweep_run *runs;
+} sweep_ctx;
+
+static void sweep_one(int i, void *user)
+{
+    sweep_ctx *c = user;
+    fss_sweep_run *r = &c->runs[i];
+    fss_model_def d = *c->base;
+    d.control.gain = c->gains[i / c->nseeds];
+    d.control.gain_rot = isfinite(c->fixed_gain_rot) ? c->fixed_gain_rot : d.control.gain;
+    d.sim.seed = c->base->sim.seed + (uint64_t)(i % c->nseeds);
+    r->gain = d.control.gain;
+    r->gain_rot = d.control.gain_rot;
+    r->seed = d.sim.seed;
+    fss_model *m = malloc(sizeof *m);
+    fss_sim *s = NULL;
+    if (!m) {
+        r->status = FSS_ERR_NOMEM;
+        return;
+    }
+    r->status = fss_model_init(m, &d, NULL, 0);
+    if (!r->status) r->status = fss_sim_create(m, NULL, &s, NULL, 0);
+    if (!r->status) {
+        fss_sim_set_detail(s, 0);
+        while (fss_sim_step(s)) {
+        }
+        fss_sim_get_summary(s, &r->summary);
+    }
+    fss_sim_free(s);
+    free(m);
+}
+
+int fss_sweep_gains(const fss_model_def *base, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
+                    int jobs, fss_sweep_run *runs, void (*progress)(int done, int total, void *user), void *user)
+{
+    sweep_ctx c = {base, gains, nseeds, fixed_gain_rot, runs};
+    memset(runs, 0, (size_t)ngains * (size_t)nseeds * sizeof *runs);
+    return fss_parallel_for(ngains * nseeds, jobs, sweep_one, &c, progress, user);
+}

@@ -1,0 +1,96 @@
+/* The paper's vibration controllers (Sect. 8) behind the fss_controller interface.
+ *   none:      the SAS is held at its nominal pose;
+ *   kinematic: Sect. 8.1 — from each pose measurement, the SAS pose that puts the terminal
+ *              back on target; the motion to it is executed during the next control cycle
+ *              with constant acceleration (task space: B t_P and the orientation offset);
+ *   dynamic:   Sect. 8.2 — B t_P'' = lambda (G R_C C R_B)^T a_C, B eps_P = lambda_rot (...)^T eps_C.
+ * The "continuous" kinematic mode (ideal, continuous exact measurement) is not a controller:
+ * the simulation prescribes the SAS pose from the true platform state (src/sim/sim.c). */
+#include <string.h>
+
+#include "fss/control.h"
+#include "fss/model.h"
+#include "math/rotation.h"
+#include "sim/compensation.h"
+
+static void builtin_init(void *ctx, const fss_model *m)
+{
+    fss_builtin_ctx *c = ctx;
+    memset(c, 0, sizeof *c);
+    fss_comp_frame f;
+    fss_comp_frame_init(m, &f);
+    m3_store(m3_mul(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), f.RCB), c->R_GB0);
+}
+
+static void none_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
+{
+    (void)ctx;
+    (void)m;
+    (void)meas;
+    memset(cmd, 0, sizeof *cmd);
+}
+
+/* Sect. 8.2: acceleration feedback, rotated from the global frame into {B}. */
+static void dynamic_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
+{
+    (void)ctx;
+    fss_builtin_ctx *c = ctx;
+    if (!meas->accel_new) return; /* hold the last command */
+    m3 RGB = m3_load(m->def.control.frame == FSS_FRAME_NOMINAL ? CM33(c->R_GB0) : meas->R_GB);
+    v3 a = m3_tmulv(RGB, v3_load(meas->accel_mps2));
+    v3 e = m3_tmulv(RGB, v3_load(meas->accel_radps2));
+    v3_store(v3_scale(a, m->def.control.gain), cmd->a_mps2);
+    v3_store(v3_scale(e, m->def.control.gain_rot), cmd->e_radps2);
+}
+
+/* Sect. 8.1: constant acceleration that reaches the compensating pose at the end of the next
+ * cycle T from the SAS's present position and velocity: p* = p + v T + a T^2 / 2. */
+static void kinematic_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
+{
+    fss_builtin_ctx *c = ctx;
+    if (!meas->pose_new) return;
+    double T = 1.0 / m->def.sensors.pose_rate_hz;
+    double p_star[3], rho_star[3];
+    fss_compensation_pose(m, meas->pose_t_m, meas->pose_phi_rad, p_star, rho_star);
+    v3 p = v3_load(meas->sas_t_m), v = v3_load(meas->sas_v_mps);
+    v3 r = v3_load(meas->sas_rho_rad), w = v3_load(meas->sas_w_radps);
+    double k = 2.0 / (T * T);
+    v3 a = v3_scale(v3_sub(v3_sub(v3_load(p_star), p), v3_scale(v, T)), k);
+    /* orientation: the same profile on the rotation-vector offset (small angles: rho' ~ w) */
+    v3 e = v3_scale(v3_sub(v3_sub(v3_load(rho_star), r), v3_scale(w, T)), k);
+    v3_store(a, cmd->a_mps2);
+    v3_store(e, cmd->e_radps2);
+    v3_store(a, c->a_mps2);
+    v3_store(e, c->e_radps2);
+    c->t_cycle_end_s = meas->t_s + T;
+}
+
+const char *fss_control_name(int kind)
+{
+    static const char *const names[] = {"none", "kinematic", "dynamic", "user"};
+    return kind >= 0 && kind < 4 ? names[kind] : "unknown";
+}
+
+fss_controller fss_builtin_controller(const fss_model *m, fss_builtin_ctx *ctx)
+{
+    fss_controller c;
+    memset(&c, 0, sizeof c);
+    memset(ctx, 0, sizeof *ctx);
+    c.ctx = ctx;
+    c.init = builtin_init;
+    switch (m->def.control.kind) {
+    case FSS_CONTROL_DYNAMIC:
+        c.name = "dynamic";
+        c.update = dynamic_update;
+        break;
+    case FSS_CONTROL_KINEMATIC:
+        c.name = "kinematic";
+        c.update = kinematic_update;
+        break;
+    default:
+        c.name = "none";
+        c.update = none_update;
+        break;
+    }
+    return c;
+}

@@ -1,0 +1,33 @@
+/* Kinematic compensation: the SAS pose (relative to its base) that puts the terminal on
+ * its target for a given cable-platform pose, and its rates (Sect. 8.1). Internal. */
+#ifndef FSS_SIM_COMPENSATION_H
+#define FSS_SIM_COMPENSATION_H
+
+#include "fss/cable.h"
+#include "fss/model.h"
+#include "math/vec3.h"
+
+/* Frames of the compensation at the model's (fixed) rotator angles. */
+typedef struct {
+    m3 RCB;        /* C R_B = R(Y, theta_B) R(X, theta_A) (Eq. 18) */
+    v3 rB_C;       /* origin of {B} in {C}: t_M + C R_B t_B */
+    m3 RP0;        /* nominal B R_P */
+    v3 tP0;        /* nominal B t_P */
+    v3 target;     /* terminal target: its global position at the nominal initial state */
+    m3 RP_target;  /* target end-effector orientation (global) */
+} fss_comp_frame;
+
+void fss_comp_frame_init(const fss_model *m, fss_comp_frame *f);
+
+/* Compensating pose for a platform at nominal + offset_m with rotation offset phi_rad:
+ * B t_P (p) and the orientation offset rho ({B}, B R_P = exp([rho]x) RP0). */
+void fss_compensation_pose(const fss_model *m, const double offset_m[3], const double phi_rad[3], double p[3],
+                           double rho[3]);
+
+/* The compensating motion and its rates for platform state ps and platform acceleration
+ * acc = {a; eps} (global): p, p', p'' in {B}, rho, B w_P, B eps_P. */
+void fss_compensation_motion(const fss_comp_frame *f, const fss_model *m, const fss_platform_state *ps,
+                             const double acc[6], double p[3], double vp[3], double ap[3], double rho[3],
+                             double wp[3], double ep[3]);
+
+#endif

@@ -1,0 +1,690 @@
+/* The coupled FSS simulation (Sects. 7, 8): see fss/sim.h and docs/sim.md. */
+#include "fss/sim.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fss/cable_analysis.h"
+#include "fss/wind.h"
+#include "math/lin6.h"
+#include "math/rotation.h"
+#include "sim/compensation.h"
+
+enum { NY = 27 }; /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping */
+
+/* Everything one evaluation of the equations of motion produces. */
+typedef struct {
+    double R[3][3];
+    fss_cable_forces cable;
+    fss_cabin_motion mo;
+    fss_cabin_kin kin;
+    fss_cabin_forces cab;   /* with the platform acceleration set to zero */
+    fss_cabin_forces cabf;  /* at the solved platform acceleration (leg forces, joint forces, torques) */
+    double power[3];        /* wind, SAS actuators (sum F_i Ldot_i), cable damping loss (W) */
+    double wind_wrench[6];
+    double acc[6];          /* platform {a; eps} */
+    double sas_acc[6];      /* SAS relative {B t_P''; B eps_P} actually used */
+} eval_out;
+
+struct fss_sim {
+    const fss_model *m;
+    fss_model mc;            /* model of the platform coupling: gravity 0 in the perturbation convention */
+    int perturbation;
+    int continuous;          /* ideal kinematic compensation (control.kinematic_mode = continuous) */
+    fss_controller ctrl;
+    fss_builtin_ctx bctx;
+    fss_comp_frame comp;
+    fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
+    fss_wind_gen *wind;
+    int wind_n, wind_is_speed;
+    double *wind_t, *wind_v;
+    gsl_rng *rng;            /* sensor noise */
+    int hist_n;              /* pose history for the measurement latency */
+    double (*hist)[6];
+    /* state */
+    long n, total;
+    double y[NY];
+    fss_sas_command cmd;
+    double wind_force;
+    long next_pose_k, next_accel_k;
+    double v_prev[6]; /* platform {v; w} at the previous accelerometer sample (average sampling) */
+    double t_prev;
+    fss_measurement meas;
+    /* scratch and outputs */
+    eval_out ev, ev2;
+    fss_cabin_motion mo2;
+    fss_cabin_forces cab2;
+    fss_sim_record rec;
+    double F0[6];
+    /* statistics */
+    long ns;
+    double sum_e2, sum_exyz2[3], sum_p2, max_e, max_p, max_off, max_off_xyz[3], max_sas, max_F, max_dF;
+    long slack_steps, limit_steps;
+    int stopped, diverged;
+    double diverged_at;
+    int detail; /* 1: compute the feedback force for every record */
+};
+
+static void platform_of(const double y[NY], fss_platform_state *p) { fss_platform_state_unpack(y, p); }
+
+/* The cabin motion for platform state p (zero platform acceleration), SAS state y[12..23] and
+ * the SAS's relative acceleration sas_acc. */
+static void fill_motion(const fss_sim *s, const fss_platform_state *p, const double R[3][3], const double *sy,
+                        const double sas_acc[6], fss_cabin_motion *mo)
+{
+    const fss_model *m = s->m;
+    memset(mo, 0, sizeof *mo);
+    memcpy(mo->tC_m, p->t_m, sizeof mo->tC_m);
+    memcpy(mo->vC_mps, p->v_mps, sizeof mo->vC_mps);
+    memcpy(mo->RC, R, sizeof mo->RC);
+    memcpy(mo->wC_radps, p->w_radps, sizeof mo->wC_radps);
+    mo->thA_rad = m->def.cabin.theta_a_rad;
+    mo->thB_rad = m->def.cabin.theta_b_rad;
+    memcpy(mo->tP_m, sy, 3 * sizeof(double));
+    m3 Rrel = m3_mul(rot_exp(v3_make(sy[3], sy[4], sy[5])), s->comp.RP0);
+    rot_zyx_angles(Rrel, mo->angP_rad);
+    memcpy(mo->vP_mps, sy + 6, 3 * sizeof(double));
+    memcpy(mo->wP_radps, sy + 9, 3 * sizeof(double));
+    memcpy(mo->aP_mps2, sas_acc, 3 * sizeof(double));
+    memcpy(mo->eP_radps2, sas_acc + 3, 3 * sizeof(double));
+}
+
+/* Platform mass matrix and velocity terms of the cable platform alone (Sect. 4, all terms). */
+static void platform_terms(const fss_sim *s, const double R[3][3], const double w[3], double M[6][6], double bias[6])
+{
+    fss_platform_mass_matrix(s->m, &s->platform, R, M);
+    m3 Rm = m3_load(R);
+    v3 c = m3_mulv(Rm, v3_load(s->platform.com_m));
+    m3 IO = m3_rotate_tensor(Rm, m3_load(s->platform.inertia_kgm2));
+    v3 wv = v3_load(w);
+    v3 fb = v3_scale(v3_cross(wv, v3_cross(wv, c)), s->platform.mass_kg);
+    if (s->m->def.cable.platform_equation == FSS_EQ_PRINTED) fb = v3_zero();
+    v3 mb = v3_cross(wv, m3_mulv(IO, wv));
+    v3_store(fb, bias);
+    v3_store(mb, bias + 3);
+}
+
+/* One evaluation of the coupled equations of motion at y with SAS command cmd and wind force F.
+ * Returns FSS_OK or an error status (singular pose). */
+static int evaluate(fss_sim *s, const double y[NY], const fss_sas_command *cmd, double F, eval_out *o)
+{
+    const fss_model *m = s->m;
+    fss_platform_state p;
+    platform_of(y, &p);
+    fss_platform_rotation(m, p.phi_rad, o->R);
+    fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
+    double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
+    fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
+    double wg[6];
+    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    double Mp[6][6], bias[6];
+    platform_terms(s, CM33(o->R), p.w_radps, Mp, bias);
+
+    double sy[12], zero6[6] = {0};
+    memcpy(sy, y + 12, sizeof sy);
+    if (s->continuous) {
+        double ap[3], ep[3];
+        fss_compensation_motion(&s->comp, m, &p, zero6, sy, sy + 6, ap, sy + 3, sy + 9, ep);
+        memcpy(o->sas_acc, ap, sizeof ap);
+        memcpy(o->sas_acc + 3, ep, sizeof ep);
+    } else {
+        memcpy(o->sas_acc, cmd->a_mps2, 3 * sizeof(double));
+        memcpy(o->sas_acc + 3, cmd->e_radps2, 3 * sizeof(double));
+    }
+    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo);
+    int st = fss_cabin_kinematics(&s->mc, &o->mo, &o->kin);
+    if (!st) st = fss_cabin_dynamics(&s->mc, &o->kin, &o->cab);
+    if (st) return st;
+    mat6 A;
+    if (s->continuous) {
+        /* the SAS's relative acceleration depends on the platform's: the cabin reaction is still
+         * affine in {a; eps}; its columns by six exact evaluations */
+        for (int k = 0; k < 6; k++) {
+            double e[6] = {0}, ap[3], ep[3], d3[3];
+            fss_platform_state pk = p;
+            e[k] = 1.0;
+            fss_compensation_motion(&s->comp, m, &pk, e, d3, d3, ap, d3, d3, ep);
+            s->mo2 = o->mo;
+            memcpy(s->mo2.aC_mps2, e, 3 * sizeof(double));
+            memcpy(s->mo2.eC_radps2, e + 3, 3 * sizeof(double));
+            memcpy(s->mo2.aP_mps2, ap, sizeof ap);
+            memcpy(s->mo2.eP_radps2, ep, sizeof ep);
+            st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &s->cab2);
+            if (st) return st;
+            for (int i = 0; i < 3; i++) {
+                A.a[i][k] = o->cab.cab_force_N[i] - s->cab2.cab_force_N[i];
+                A.a[i + 3][k] = o->cab.cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
+            }
+        }
+    } else {
+        fss_cabin_kin_reaction_inertia(&o->kin, A.a);
+    }
+    /* (M_platform + A_cabin) [a; eps] = W_cables + W_wind + W_gravity + W_cabin(0) - bias */
+    double rhs[6];
+    for (int i = 0; i < 3; i++) {
+        rhs[i] = o->cable.force_N[i] + o->wind_wrench[i] + wg[i] + o->cab.cab_force_N[i] - bias[i];
+        rhs[i + 3] = o->cable.moment_Nm[i] + o->wind_wrench[i + 3] + wg[i + 3] + o->cab.cab_moment_Nm[i] - bias[i + 3];
+    }
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) A.a[i][j] += Mp[i][j];
+    if (mat6_solve(&A, rhs, o->acc)) return FSS_ERR_SINGULAR;
+    if (s->continuous) {
+        double d3[3], ap[3], ep[3];
+        fss_compensation_motion(&s->comp, m, &p, o->acc, d3, d3, ap, d3, d3, ep);
+        memcpy(o->sas_acc, ap, sizeof ap);
+        memcpy(o->sas_acc + 3, ep, sizeof ep);
+    }
+    /* the cabin's forces at the solved platform acceleration (they are affine in it too) */
+    s->mo2 = o->mo;
+    memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
+    memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
+    memcpy(s->mo2.aP_mps2, o->sas_acc, 3 * sizeof(double));
+    memcpy(s->mo2.eP_radps2, o->sas_acc + 3, 3 * sizeof(double));
+    st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &o->cabf);
+    if (st) return st;
+    /* power flows: wind at its point, the SAS actuators, the cable dampers */
+    v3 w = v3_load(p.w_radps);
+    v3 vpt = v3_add(v3_load(p.v_mps), v3_cross(w, m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m))));
+    o->power[0] = v3_dot(v3_load(Fv), vpt);
+    o->power[1] = 0;
+    o->power[2] = 0;
+    for (int i = 0; i < 6; i++) {
+        o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
+        double zeta = m->def.cable.damping_nspm;
+        int taut = s->perturbation || o->cable.tension_N[i] > 0;
+        if (taut) o->power[2] += zeta * o->cable.rate_mps[i] * o->cable.rate_mps[i];
+    }
+    return FSS_OK;
+}
+
+/* dy/dt from an evaluation. */
+static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, double dy[NY])
+{
+    m3 Jp = rot_left_jacobian_inv(v3_make(y[3], y[4], y[5]));
+    v3 dphi = m3_mulv(Jp, v3_make(y[9], y[10], y[11]));
+    for (int i = 0; i < 3; i++) {
+        dy[i] = y[6 + i];
+        dy[6 + i] = o->acc[i];
+        dy[9 + i] = o->acc[3 + i];
+    }
+    v3_store(dphi, dy + 3);
+    for (int i = 0; i < 3; i++) dy[24 + i] = o->power[i];
+    if (s->continuous) { /* the SAS pose follows the platform: not integrated */
+        memset(dy + 12, 0, 12 * sizeof(double));
+        return;
+    }
+    m3 Jr = rot_left_jacobian_inv(v3_make(y[15], y[16], y[17]));
+    v3 drho = m3_mulv(Jr, v3_make(y[21], y[22], y[23]));
+    for (int i = 0; i < 3; i++) {
+        dy[12 + i] = y[18 + i];
+        dy[18 + i] = o->sas_acc[i];
+        dy[21 + i] = o->sas_acc[3 + i];
+    }
+    v3_store(drho, dy + 15);
+}
+
+static double wind_at(fss_sim *s, double t)
+{
+    const fss_model *m = s->m;
+    if (!s->wind_n) return fss_wind_force(m, t, fss_wind_gen_next(s->wind));
+    double v;
+    if (t <= s->wind_t[0]) {
+        v = s->wind_v[0];
+    } else if (t >= s->wind_t[s->wind_n - 1]) {
+        v = s->wind_v[s->wind_n - 1];
+    } else {
+        int lo = 0, hi = s->wind_n - 1;
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (s->wind_t[mid] <= t) lo = mid; else hi = mid;
+        }
+        double u = (t - s->wind_t[lo]) / (s->wind_t[hi] - s->wind_t[lo]);
+        v = s->wind_v[lo] + u * (s->wind_v[hi] - s->wind_v[lo]);
+    }
+    if (!s->wind_is_speed) return v;
+    const fss_wind_def *w = &m->def.wind;
+    return 0.5 * w->air_density_kgpm3 * fabs(v) * v * w->area_m2; /* Eq. (5) */
+}
+
+static void set_initial_state(fss_sim *s)
+{
+    const fss_model *m = s->m;
+    fss_platform_state p = fss_platform_nominal(m);
+    memset(s->y, 0, sizeof s->y);
+    fss_platform_state_pack(&p, s->y);
+    memcpy(s->y + 12, m->def.sas.nominal_position_m, 3 * sizeof(double));
+}
+
+int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    fss_sim *s = calloc(1, sizeof *s);
+    if (!s) return FSS_ERR_NOMEM;
+    s->m = m;
+    s->mc = *m;
+    s->perturbation = m->def.cable.convention == FSS_CABLE_PERTURBATION;
+    if (s->perturbation) memset(s->mc.def.gravity_mps2, 0, sizeof s->mc.def.gravity_mps2);
+    s->continuous = m->def.control.kind == FSS_CONTROL_KINEMATIC && m->def.control.kinematic_mode == FSS_KIN_CONTINUOUS;
+    fss_comp_frame_init(m, &s->comp);
+    /* the cable platform alone: inertia about O_C (parallel axes) in {C} */
+    const fss_body_def *pb = &m->def.cabin.platform;
+    s->platform.mass_kg = pb->mass_kg;
+    memcpy(s->platform.com_m, pb->com_m, sizeof s->platform.com_m);
+    m3_store(m3_add(m3_load(pb->inertia_kgm2), m3_parallel_axis(pb->mass_kg, v3_load(pb->com_m))),
+             s->platform.inertia_kgm2);
+    if (controller) {
+        s->ctrl = *controller;
+    } else {
+        s->ctrl = fss_builtin_controller(m, &s->bctx);
+    }
+    if (s->ctrl.init) s->ctrl.init(s->ctrl.ctx, m);
+    s->total = (long)floor(m->def.sim.duration_s / m->def.sim.dt_s + 0.5);
+    int st = fss_wind_gen_create(m, m->def.sim.seed, m->def.sim.dt_s, m->def.sim.duration_s, &s->wind);
+    if (st) {
+        if (err) snprintf(err, errlen, "cannot create the wind generator: %s", fss_status_string(st));
+        fss_sim_free(s);
+        return st;
+    }
+    s->rng = gsl_rng_alloc(gsl_rng_mt19937);
+    s->hist_n = (int)floor(m->def.sensors.pose_latency_s / m->def.sim.dt_s + 0.5) + 1;
+    s->hist = calloc((size_t)s->hist_n, sizeof *s->hist);
+    if (!s->rng || !s->hist) {
+        fss_sim_free(s);
+        return FSS_ERR_NOMEM;
+    }
+    gsl_rng_set(s->rng, (unsigned long)(m->def.sim.seed * 2654435761u + 12345u));
+    set_initial_state(s);
+    if (m->def.sim.start == FSS_START_EQUILIBRIUM) {
+        /* the mean-wind static equilibrium with the SAS at nominal (the rigid composite) */
+        fss_rigid_body b = fss_cabin_rigid_body(m);
+        fss_platform_state eq;
+        double Fm = fss_wind_force(m, 1e30, 0.0); /* mean force, ramp complete */
+        double Fv[3] = {Fm * m->wind.direction[0], Fm * m->wind.direction[1], Fm * m->wind.direction[2]}, ext[6];
+        double R[3][3];
+        fss_platform_rotation(m, (double[3]){0, 0, 0}, R);
+        fss_wrench_at_point(CM33(R), m->def.wind.application_point_m, Fv, ext);
+        st = fss_cable_equilibrium(m, &b, ext, &eq, NULL, NULL, err, errlen);
+        if (st) {
+            fss_sim_free(s);
+            return st;
+        }
+        fss_platform_state_pack(&eq, s->y);
+    }
+    for (int k = 0; k < s->hist_n; k++) {
+        memcpy(s->hist[k], s->y, 3 * sizeof(double));
+        memcpy(s->hist[k] + 3, s->y + 3, 3 * sizeof(double));
+    }
+    s->diverged_at = NAN;
+    s->detail = 1;
+    *out = s;
+    return FSS_OK;
+}
+
+void fss_sim_free(fss_sim *s)
+{
+    if (!s) return;
+    fss_wind_gen_free(s->wind);
+    if (s->rng) gsl_rng_free(s->rng);
+    free(s->hist);
+    free(s->wind_t);
+    free(s->wind_v);
+    free(s);
+}
+
+int fss_sim_set_wind_series(fss_sim *s, int n, const double *t_s, const double *value, int is_speed, char *err,
+                            size_t errlen)
+{
+    if (n < 1) {
+        if (err) snprintf(err, errlen, "wind series: no samples");
+        return FSS_ERR_INVALID;
+    }
+    for (int i = 0; i < n; i++) {
+        if (!isfinite(t_s[i]) || !isfinite(value[i]) || (i && !(t_s[i] > t_s[i - 1]))) {
+            if (err) snprintf(err, errlen, "wind series: sample %d: times must be finite and strictly increasing, values finite", i + 1);
+            return FSS_ERR_INVALID;
+        }
+    }
+    double *t = malloc((size_t)n * sizeof *t), *v = malloc((size_t)n * sizeof *v);
+    if (!t || !v) {
+        free(t);
+        free(v);
+        return FSS_ERR_NOMEM;
+    }
+    memcpy(t, t_s, (size_t)n * sizeof *t);
+    memcpy(v, value, (size_t)n * sizeof *v);
+    free(s->wind_t);
+    free(s->wind_v);
+    s->wind_t = t;
+    s->wind_v = v;
+    s->wind_n = n;
+    s->wind_is_speed = is_speed;
+    return FSS_OK;
+}
+
+/* Sensors at step n (Sect. 8): pose at pose_rate_hz with latency and noise; accelerometer at
+ * accel_rate_hz, sample and hold, reading the platform's acceleration at t_n under the command
+ * held until then (gravity excluded). */
+static int sense(fss_sim *s, double t)
+{
+    const fss_model *m = s->m;
+    const fss_sensor_def *sd = &m->def.sensors;
+    double dt = m->def.sim.dt_s;
+    int h = (int)(s->n % s->hist_n);
+    memcpy(s->hist[h], s->y, 3 * sizeof(double));
+    memcpy(s->hist[h] + 3, s->y + 3, 3 * sizeof(double));
+    s->meas.t_s = t;
+    s->meas.pose_new = s->meas.accel_new = 0;
+    if (t + 1e-9 * dt >= (double)s->next_pose_k / sd->pose_rate_hz) {
+        s->next_pose_k++;
+        /* the pose lag steps ago; before that, the initial pose (slot hist_n - 1 is first
+         * overwritten at step lag) */
+        int lag = s->hist_n - 1;
+        const double *q = s->hist[s->n >= lag ? (s->n - lag) % s->hist_n : s->hist_n - 1];
+        for (int i = 0; i < 3; i++) {
+            s->meas.pose_t_m[i] = q[i] - m->def.cable.nominal_position_m[i] +
+                                  (sd->pose_noise_m > 0 ? gsl_ran_gaussian(s->rng, sd->pose_noise_m) : 0.0);
+            s->meas.pose_phi_rad[i] = q[3 + i] + (sd->pose_noise_rad > 0 ? gsl_ran_gaussian(s->rng, sd->pose_noise_rad) : 0.0);
+        }
+        s->meas.pose_time_s = t - lag * dt;
+        double R[3][3];
+        fss_platform_rotation(m, s->meas.pose_phi_rad, R);
+        m3_store(m3_mul(m3_load(CM33(R)), s->comp.RCB), s->meas.R_GB);
+        s->meas.pose_new = 1;
+    }
+    if (t + 1e-9 * dt >= (double)s->next_accel_k / sd->accel_rate_hz) {
+        s->next_accel_k++;
+        double acc[6];
+        if (sd->accel_sampling == FSS_ACCEL_INSTANT) {
+            /* the acceleration at t_n under the command held until then */
+            int st = evaluate(s, s->y, &s->cmd, s->wind_force, &s->ev2);
+            if (st) return st;
+            memcpy(acc, s->ev2.acc, sizeof acc);
+        } else {
+            /* the mean acceleration over the last sample period: (v(t_n) - v(t_n - T)) / T; the
+             * system was at rest before t = 0 */
+            double T = t - s->t_prev;
+            for (int i = 0; i < 6; i++) {
+                double v = s->y[6 + i];
+                acc[i] = T > 0 ? (v - s->v_prev[i]) / T : 0.0;
+                s->v_prev[i] = v;
+            }
+            s->t_prev = t;
+        }
+        for (int i = 0; i < 3; i++) {
+            s->meas.accel_mps2[i] = acc[i] + (sd->accel_noise_mps2 > 0 ? gsl_ran_gaussian(s->rng, sd->accel_noise_mps2) : 0.0);
+            s->meas.accel_radps2[i] = acc[3 + i] + (sd->accel_noise_radps2 > 0 ? gsl_ran_gaussian(s->rng, sd->accel_noise_radps2) : 0.0);
+        }
+        s->meas.accel_new = 1;
+    }
+    memcpy(s->meas.sas_t_m, s->y + 12, 3 * sizeof(double));
+    memcpy(s->meas.sas_rho_rad, s->y + 15, 3 * sizeof(double));
+    memcpy(s->meas.sas_v_mps, s->y + 18, 3 * sizeof(double));
+    memcpy(s->meas.sas_w_radps, s->y + 21, 3 * sizeof(double));
+    return FSS_OK;
+}
+
+/* Fill the record of time t from the evaluation at the step's start. */
+static int record(fss_sim *s, double t, const eval_out *o)
+{
+    const fss_model *m = s->m;
+    fss_sim_record *r = &s->rec;
+    memset(r, 0, sizeof *r);
+    r->t_s = t;
+    for (int i = 0; i < 3; i++) {
+        r->platform_offset_m[i] = s->y[i] - m->def.cable.nominal_position_m[i];
+        r->platform_phi_rad[i] = s->y[3 + i];
+        r->platform_a_mps2[i] = o->acc[i];
+        r->platform_e_radps2[i] = o->acc[3 + i];
+        r->terminal_m[i] = o->kin.tP_m[i];
+        r->terminal_error_m[i] = o->kin.tP_m[i] - v3_get(s->comp.target, i);
+        r->sas_disp_m[i] = o->mo.tP_m[i] - m->def.sas.nominal_position_m[i];
+        r->sas_cmd_a_mps2[i] = o->sas_acc[i];
+    }
+    m3 Rrel = m3_mul(rot_zyx(o->mo.angP_rad[0], o->mo.angP_rad[1], o->mo.angP_rad[2]), m3_transpose(s->comp.RP0));
+    v3_store(rot_log(Rrel), r->sas_rot_rad);
+    r->terminal_error_norm_m = v3_norm(v3_load(r->terminal_error_m));
+    v3 z = m3_col(m3_load(o->kin.RP), 2), z0 = m3_col(s->comp.RP_target, 2);
+    r->pointing_error_rad = atan2(v3_norm(v3_cross(z, z0)), v3_dot(z, z0));
+    for (int i = 0; i < 6; i++) {
+        r->leg_length_m[i] = o->kin.L_m[i];
+        r->leg_rate_mps[i] = o->kin.Ldot_mps[i];
+        r->leg_force_coupling_N[i] = o->cabf.F_N[i];
+        r->leg_force_N[i] = o->cabf.F_N[i];
+        r->cable_tension_N[i] = o->cable.tension_N[i];
+        r->cable_rate_mps[i] = o->cable.rate_mps[i];
+    }
+    r->TA_Nm = o->cabf.TA_Nm;
+    r->TB_Nm = o->cabf.TB_Nm;
+    for (int i = 0; i < 3; i++) r->work_J[i] = s->y[24 + i];
+    if (s->perturbation) {
+        /* leg forces and drive torques with gravity: add the static gravity part at this configuration */
+        s->mo2 = o->mo;
+        memset(s->mo2.vC_mps, 0, sizeof s->mo2.vC_mps);
+        memset(s->mo2.wC_radps, 0, sizeof s->mo2.wC_radps);
+        memset(s->mo2.vP_mps, 0, sizeof s->mo2.vP_mps);
+        memset(s->mo2.wP_radps, 0, sizeof s->mo2.wP_radps);
+        memset(s->mo2.aP_mps2, 0, sizeof s->mo2.aP_mps2);
+        memset(s->mo2.eP_radps2, 0, sizeof s->mo2.eP_radps2);
+        int st = fss_cabin_inverse_dynamics(m, &s->mo2, &s->cab2);
+        if (st) return st;
+        for (int i = 0; i < 6; i++) r->leg_force_N[i] += s->cab2.F_N[i];
+        r->TA_Nm += s->cab2.TA_Nm;
+        r->TB_Nm += s->cab2.TB_Nm;
+    }
+    /* feedback force: the reaction minus that of a SAS locked at nominal, same platform motion */
+    if (s->detail) {
+        const fss_cabin_forces *actual = &o->cabf;
+        s->mo2 = o->mo;
+        memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
+        memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
+        v3_store(s->comp.tP0, s->mo2.tP_m);
+        rot_zyx_angles(s->comp.RP0, s->mo2.angP_rad);
+        memset(s->mo2.vP_mps, 0, sizeof s->mo2.vP_mps);
+        memset(s->mo2.aP_mps2, 0, sizeof s->mo2.aP_mps2);
+        memset(s->mo2.wP_radps, 0, sizeof s->mo2.wP_radps);
+        memset(s->mo2.eP_radps2, 0, sizeof s->mo2.eP_radps2);
+        int st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &s->cab2);
+        if (st) return st;
+        for (int i = 0; i < 3; i++) {
+            r->feedback_force_N[i] = actual->cab_force_N[i] - s->cab2.cab_force_N[i];
+            r->feedback_moment_Nm[i] = actual->cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
+        }
+    }
+    r->wind_force_N = s->wind_force;
+    {
+        v3 w = v3_make(s->y[9], s->y[10], s->y[11]);
+        v3 rp = m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m));
+        v3_store(v3_add(v3_make(s->y[6], s->y[7], s->y[8]), v3_cross(w, rp)), r->wind_point_velocity_mps);
+    }
+    r->slack_count = o->cable.slack_count;
+    const fss_sas_def *sd = &m->def.sas;
+    if (v3_norm(v3_load(r->sas_disp_m)) > sd->workspace_radius_m) r->limits |= 1;
+    for (int i = 0; i < 6; i++) {
+        if (fabs(r->leg_length_m[i] - m->cabin.leg_length0_m[i]) > sd->leg_stroke_m) r->limits |= 2;
+        if (fabs(r->leg_force_N[i]) > sd->leg_force_max_n) r->limits |= 4;
+    }
+    return FSS_OK;
+}
+
+static void accumulate(fss_sim *s)
+{
+    const fss_sim_record *r = &s->rec;
+    if (s->n == 0) memcpy(s->F0, r->leg_force_N, sizeof s->F0);
+    if (r->slack_count) s->slack_steps++;
+    if (r->limits) s->limit_steps++;
+    if (r->t_s + 1e-9 < s->m->def.sim.stats_from_s) return;
+    s->ns++;
+    double e = r->terminal_error_norm_m;
+    s->sum_e2 += e * e;
+    s->max_e = fmax(s->max_e, e);
+    double p = r->pointing_error_rad * (180.0 * 60.0 / M_PI);
+    s->sum_p2 += p * p;
+    s->max_p = fmax(s->max_p, p);
+    s->max_off = fmax(s->max_off, v3_norm(v3_load(r->platform_offset_m)));
+    for (int i = 0; i < 3; i++) {
+        s->sum_exyz2[i] += r->terminal_error_m[i] * r->terminal_error_m[i];
+        s->max_off_xyz[i] = fmax(s->max_off_xyz[i], fabs(r->platform_offset_m[i]));
+    }
+    s->max_sas = fmax(s->max_sas, v3_norm(v3_load(r->sas_disp_m)));
+    for (int i = 0; i < 6; i++) {
+        s->max_F = fmax(s->max_F, fabs(r->leg_force_N[i]));
+        s->max_dF = fmax(s->max_dF, fabs(r->leg_force_N[i] - s->F0[i]));
+    }
+}
+
+static int all_finite(const double *y, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(y[i])) return 0;
+    return 1;
+}
+
+static void stop_diverged(fss_sim *s, double t)
+{
+    s->diverged = 1;
+    s->diverged_at = t;
+    s->stopped = 1;
+}
+
+int fss_sim_step(fss_sim *s)
+{
+    if (s->stopped || s->n >= s->total) {
+        s->stopped = 1;
+        return 0;
+    }
+    const fss_model *m = s->m;
+    double h = m->def.sim.dt_s, t = (double)s->n * h;
+    s->wind_force = wind_at(s, t); /* held over the step */
+    if (sense(s, t)) {
+        stop_diverged(s, t);
+        return 0;
+    }
+    if (s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
+
+    /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
+    double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
+    if (evaluate(s, s->y, &s->cmd, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
+        stop_diverged(s, t);
+        return 0;
+    }
+    if (!all_finite(s->y, NY) || !(s->rec.terminal_error_norm_m <= m->def.sim.divergence_bound_m)) {
+        stop_diverged(s, t);
+        return 0;
+    }
+    accumulate(s);
+    derivative(s, s->y, &s->ev, k1);
+    for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k1[i];
+    int st = evaluate(s, yt, &s->cmd, s->wind_force, &s->ev2);
+    derivative(s, yt, &s->ev2, k2);
+    for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k2[i];
+    st = st ? st : evaluate(s, yt, &s->cmd, s->wind_force, &s->ev2);
+    derivative(s, yt, &s->ev2, k3);
+    for (int i = 0; i < NY; i++) yt[i] = s->y[i] + h * k3[i];
+    st = st ? st : evaluate(s, yt, &s->cmd, s->wind_force, &s->ev2);
+    derivative(s, yt, &s->ev2, k4);
+    for (int i = 0; i < NY; i++) s->y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    s->n++;
+    if (s->continuous) { /* the SAS pose follows the platform exactly */
+        fss_platform_state p;
+        double zero6[6] = {0}, ap[3], ep[3];
+        platform_of(s->y, &p);
+        fss_compensation_motion(&s->comp, m, &p, zero6, s->y + 12, s->y + 18, ap, s->y + 15, s->y + 21, ep);
+    }
+    if (st || !all_finite(s->y, NY)) {
+        stop_diverged(s, (double)s->n * h);
+        return 0;
+    }
+    if (s->n >= s->total) s->stopped = 1;
+    return 1;
+}
+
+const fss_sim_record *fss_sim_last(const fss_sim *s) { return &s->rec; }
+
+void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *o)
+{
+    memset(o, 0, sizeof *o);
+    double n = s->ns > 0 ? (double)s->ns : 1.0;
+    o->steps = s->ns;
+    o->t_end_s = (double)s->n * s->m->def.sim.dt_s;
+    o->terminal_error_rms_m = sqrt(s->sum_e2 / n);
+    o->terminal_error_max_m = s->max_e;
+    for (int i = 0; i < 3; i++) {
+        o->terminal_error_rms_xyz_m[i] = sqrt(s->sum_exyz2[i] / n);
+        o->platform_offset_max_xyz_m[i] = s->max_off_xyz[i];
+    }
+    o->pointing_error_rms_arcmin = sqrt(s->sum_p2 / n);
+    o->pointing_error_max_arcmin = s->max_p;
+    o->platform_offset_max_m = s->max_off;
+    o->sas_displacement_max_m = s->max_sas;
+    o->leg_force_max_N = s->max_F;
+    o->leg_force_deviation_max_N = s->max_dF;
+    o->cable_slack_steps = s->slack_steps;
+    o->workspace_violations = s->limit_steps;
+    o->diverged = s->diverged;
+    o->diverged_at_s = s->diverged ? s->diverged_at : NAN;
+}
+
+void fss_sim_work(const fss_sim *s, double work_J[3]) { memcpy(work_J, s->y + 24, 3 * sizeof(double)); }
+
+double fss_sim_time(const fss_sim *s) { return (double)s->n * s->m->def.sim.dt_s; }
+
+void fss_sim_platform(const fss_sim *s, fss_platform_state *out) { platform_of(s->y, out); }
+
+void fss_sim_sas(const fss_sim *s, double tP_m[3], double rho_rad[3], double vP_mps[3], double wP_radps[3])
+{
+    memcpy(tP_m, s->y + 12, 3 * sizeof(double));
+    memcpy(rho_rad, s->y + 15, 3 * sizeof(double));
+    memcpy(vP_mps, s->y + 18, 3 * sizeof(double));
+    memcpy(wP_radps, s->y + 21, 3 * sizeof(double));
+}
+
+long fss_sim_total_steps(const fss_sim *s) { return s->total; }
+
+void fss_sim_set_detail(fss_sim *s, int detail) { s->detail = detail; }
+
+int fss_sim_copy(fss_sim *dst, const fss_sim *src)
+{
+    if (dst->m != src->m || dst->hist_n != src->hist_n) return FSS_ERR_INVALID;
+    if (src->wind_n) {
+        int st = fss_sim_set_wind_series(dst, src->wind_n, src->wind_t, src->wind_v, src->wind_is_speed, NULL, 0);
+        if (st) return st;
+    }
+    int st = fss_wind_gen_copy(dst->wind, src->wind);
+    if (st) return st;
+    gsl_rng_memcpy(dst->rng, src->rng);
+    memcpy(dst->hist, src->hist, (size_t)src->hist_n * sizeof *src->hist);
+    /* plain members */
+    fss_wind_gen *wind = dst->wind;
+    gsl_rng *rng = dst->rng;
+    double(*hist)[6] = dst->hist;
+    double *wt = dst->wind_t, *wv = dst->wind_v;
+    int wn = dst->wind_n, ws = dst->wind_is_speed;
+    int own_ctx = src->ctrl.ctx == &src->bctx;
+    *dst = *src;
+    dst->wind = wind;
+    dst->rng = rng;
+    dst->hist = hist;
+    dst->wind_t = wt;
+    dst->wind_v = wv;
+    dst->wind_n = wn;
+    dst->wind_is_speed = ws;
+    if (own_ctx) dst->ctrl.ctx = &dst->bctx;
+    return FSS_OK;
+}
+
+int fss_sim_run(const fss_model *m, const fss_controller *controller, fss_sim_summary *summary,
+                void (*on_step)(const fss_sim_record *rec, void *user), void *user, char *err, size_t errlen)
+{
+    fss_sim *s;
+    int st = fss_sim_create(m, controller, &s, err, errlen);
+    if (st) return st;
+    while (fss_sim_step(s))
+        if (on_step) on_step(&s->rec, user);
+    if (summary) fss_sim_get_summary(s, summary);
+    fss_sim_free(s);
+    return FSS_OK;
+}

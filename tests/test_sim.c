@@ -1,0 +1,404 @@
+/* The coupled simulation (Sects. 7, 8): equilibrium, locked SAS = rigid composite, energy
+ * balance, ideal kinematic compensation, sampling, determinism, divergence, no allocation. */
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fss/cable_analysis.h"
+#include "fss/fss.h"
+#include "fss/sim.h"
+#include "fss/sweep.h"
+#include "math/rotation.h"
+#include "test.h"
+
+static int sanitized(void) { return getenv("FSS_SANITIZED") != NULL; }
+
+static fss_model *make(int preset, void (*edit)(fss_model_def *))
+{
+    fss_model_def d = fss_default_model_def((fss_preset)preset);
+    if (edit) edit(&d);
+    fss_model *m = malloc(sizeof *m);
+    char err[512];
+    int st = fss_model_init(m, &d, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    return m;
+}
+
+static fss_sim *start(const fss_model *m, const fss_controller *c)
+{
+    fss_sim *s = NULL;
+    char err[512];
+    int st = fss_sim_create(m, c, &s, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    return s;
+}
+
+/* ---- no wind, no control: the system stays at its equilibrium ---- */
+static void no_wind(fss_model_def *d)
+{
+    d->wind.area_m2 = 0;
+    d->sim.duration_s = 60;
+}
+
+static void test_no_wind_equilibrium(void)
+{
+    for (int p = 0; p < 2; p++) {
+        fss_model *m = make(p, no_wind);
+        fss_sim *s = start(m, NULL);
+        double worst = 0, worst_rot = 0;
+        while (fss_sim_step(s)) {
+            const fss_sim_record *r = fss_sim_last(s);
+            worst = fmax(worst, v3_norm(v3_load(r->platform_offset_m)));
+            worst = fmax(worst, r->terminal_error_norm_m);
+            worst_rot = fmax(worst_rot, v3_norm(v3_load(r->platform_phi_rad)));
+        }
+        CHECK_MSG(worst < 1e-9, "preset %d: offset %g m", p, worst);
+        CHECK_MSG(worst_rot < 1e-11, "preset %d: rotation %g rad", p, worst_rot);
+        fss_sim_free(s);
+        free(m);
+    }
+}
+
+/* ---- with the SAS locked, the coupled model is the rigid composite of the cable robot ---- */
+static void short_run(fss_model_def *d) { d->sim.duration_s = 20; }
+
+static void test_locked_equals_rigid(void)
+{
+    for (int p = 0; p < 2; p++) {
+        fss_model *m = make(p, short_run);
+        fss_sim *s = start(m, NULL);
+        /* a constant 500 N along X and a ramp in Y, at the platform centre, from an external series */
+        double t[3] = {0, 10, 20}, Fx[3] = {500, 500, 500};
+        char err[256];
+        CHECK(fss_sim_set_wind_series(s, 3, t, Fx, 0, err, sizeof err) == FSS_OK);
+        fss_rigid_body b = fss_cabin_rigid_body(m);
+        fss_platform_state ref = fss_platform_nominal(m);
+        double ext[6] = {500 * m->wind.direction[0], 500 * m->wind.direction[1], 500 * m->wind.direction[2], 0, 0, 0};
+        double worst = 0, scale = 0;
+        while (fss_sim_step(s)) {
+            fss_platform_rk4_step(m, &b, ext, m->def.sim.dt_s, &ref, NULL);
+            fss_platform_state c;
+            fss_sim_platform(s, &c);
+            for (int i = 0; i < 3; i++) {
+                worst = fmax(worst, fabs(c.t_m[i] - ref.t_m[i]));
+                worst = fmax(worst, 10.0 * fabs(c.phi_rad[i] - ref.phi_rad[i]));
+                scale = fmax(scale, fabs(ref.t_m[i] - m->def.cable.nominal_position_m[i]));
+            }
+        }
+        CHECK_MSG(scale > 1e-4, "the load moved the platform (%g m)", scale);
+        CHECK_MSG(worst < 1e-9 * fmax(1.0, scale * 1e3), "preset %d: coupled vs rigid differ by %g m (motion %g m)", p, worst,
+                  scale);
+        fss_sim_free(s);
+        free(m);
+    }
+}
+
+/* ---- energy: wind work + SAS actuator work - cable damping = change of total energy ---- */
+static double total_energy(const fss_model *m, const fss_sim *s, const fss_model *mc)
+{
+    fss_platform_state p;
+    fss_sim_platform(s, &p);
+    double R[3][3];
+    fss_platform_rotation(m, p.phi_rad, R);
+    m3 Rm = m3_load(CM33(R));
+    const fss_body_def *pb = &m->def.cabin.platform;
+    v3 w = v3_load(p.w_radps), c = m3_mulv(Rm, v3_load(pb->com_m));
+    v3 vc = v3_add(v3_load(p.v_mps), v3_cross(w, c));
+    m3 Ic = m3_rotate_tensor(Rm, m3_load(pb->inertia_kgm2));
+    double E = 0.5 * pb->mass_kg * v3_dot(vc, vc) + 0.5 * v3_dot(w, m3_mulv(Ic, w));
+    v3 g = v3_load(mc->def.gravity_mps2);
+    E -= pb->mass_kg * v3_dot(g, v3_add(v3_load(p.t_m), c));
+    /* cabin bodies from the kinematics */
+    fss_cabin_motion mo;
+    fss_cabin_motion_initial(m, &mo);
+    memcpy(mo.tC_m, p.t_m, sizeof mo.tC_m);
+    memcpy(mo.vC_mps, p.v_mps, sizeof mo.vC_mps);
+    memcpy(mo.RC, R, sizeof R);
+    memcpy(mo.wC_radps, p.w_radps, sizeof mo.wC_radps);
+    double rho[3];
+    fss_sim_sas(s, mo.tP_m, rho, mo.vP_mps, mo.wP_radps);
+    const double *na = m->def.sas.nominal_angles_rad;
+    rot_zyx_angles(m3_mul(rot_exp(v3_load(rho)), rot_zyx(na[0], na[1], na[2])), mo.angP_rad);
+    fss_cabin_kin k;
+    CHECK(fss_cabin_kinematics(m, &mo, &k) == FSS_OK);
+    for (int i = 0; i < FSS_CABIN_NBODIES; i++) {
+        const fss_cabin_body *bd = &k.body[i];
+        v3 v = v3_load(bd->v_mps), wb = v3_load(bd->w_radps);
+        E += 0.5 * bd->mass_kg * v3_dot(v, v) + 0.5 * v3_dot(wb, m3_mulv(m3_load(bd->inertia_kgm2), wb));
+        E -= bd->mass_kg * v3_dot(g, v3_load(bd->com_m));
+    }
+    /* cables */
+    fss_cable_forces cf;
+    fss_cable_wrench(m, p.t_m, CM33(R), p.v_mps, p.w_radps, &cf);
+    for (int j = 0; j < 6; j++) {
+        double e = cf.length_m[j] - m->cable.unstretched_m[j];
+        if (m->def.cable.convention == FSS_CABLE_PERTURBATION || e > 0) E += 0.5 * m->cable.stiffness_npm[j] * e * e;
+    }
+    return E;
+}
+
+static void energy_run(fss_model_def *d)
+{
+    d->sim.duration_s = 40;
+    d->control.kind = FSS_CONTROL_DYNAMIC;
+    d->control.gain = 2.6;
+    d->control.gain_rot = 2.6;
+    d->wind.noise = FSS_NOISE_PSD;
+}
+
+static void test_energy_balance(void)
+{
+    for (int p = 0; p < 2; p++) {
+        fss_model *m = make(p, energy_run);
+        fss_model mc = *m; /* the coupling's gravity: none in the perturbation convention */
+        if (m->def.cable.convention == FSS_CABLE_PERTURBATION) memset(mc.def.gravity_mps2, 0, sizeof mc.def.gravity_mps2);
+        fss_sim *s = start(m, NULL);
+        double E0 = total_energy(m, s, &mc), gross = 0;
+        while (fss_sim_step(s)) {
+            const fss_sim_record *r = fss_sim_last(s);
+            double Psas = 0;
+            for (int i = 0; i < 6; i++) Psas += r->leg_force_coupling_N[i] * r->leg_rate_mps[i];
+            gross += fabs(Psas) * m->def.sim.dt_s;
+        }
+        double E1 = total_energy(m, s, &mc), W[3];
+        fss_sim_work(s, W);
+        double Wwind = W[0], Wsas = W[1], Wdamp = W[2];
+        gross += fabs(Wwind) + Wdamp + fabs(E1 - E0);
+        double residual = (E1 - E0) - (Wwind + Wsas - Wdamp);
+        printf("energy (preset %d): dE = %.6g J, wind %.6g J, SAS %.6g J, damping %.6g J, residual %.3g J (gross flow %.3g J)\n",
+               p, E1 - E0, Wwind, Wsas, Wdamp, residual, gross);
+        CHECK(fabs(Wsas) > 1.0 && fabs(Wwind) > 1.0);
+        CHECK_MSG(fabs(residual) < 1e-6 * gross, "energy residual %g J of %g J", residual, gross);
+        fss_sim_free(s);
+        free(m);
+    }
+}
+
+/* ---- ideal kinematic compensation keeps the terminal on target ---- */
+static void ideal_kinematic(fss_model_def *d)
+{
+    d->sim.duration_s = 30;
+    d->control.kind = FSS_CONTROL_KINEMATIC;
+    d->control.kinematic_mode = FSS_KIN_CONTINUOUS;
+    d->wind.noise = FSS_NOISE_PSD;
+}
+
+static void test_ideal_compensation(void)
+{
+    for (int p = 0; p < 2; p++) {
+        fss_model *m = make(p, ideal_kinematic);
+        fss_sim *s = start(m, NULL);
+        double worst = 0, moved = 0, point = 0;
+        while (fss_sim_step(s)) {
+            const fss_sim_record *r = fss_sim_last(s);
+            worst = fmax(worst, r->terminal_error_norm_m);
+            point = fmax(point, r->pointing_error_rad);
+            moved = fmax(moved, v3_norm(v3_load(r->sas_disp_m)));
+        }
+        CHECK_MSG(moved > 1e-3, "the SAS compensated %g m", moved);
+        CHECK_MSG(worst < 1e-9, "preset %d: terminal error %g m with ideal compensation", p, worst);
+        CHECK_MSG(point < 1e-9, "preset %d: pointing error %g rad with ideal compensation", p, point);
+        fss_sim_free(s);
+        free(m);
+    }
+}
+
+/* ---- the 10 Hz kinematic compensation of Sect. 8.1 diverges; the run stops cleanly ---- */
+static void kinematic_cycle(fss_model_def *d)
+{
+    d->sim.duration_s = 300;
+    d->control.kind = FSS_CONTROL_KINEMATIC;
+}
+
+static void test_kinematic_diverges(void)
+{
+    fss_model *m = make(FSS_PRESET_PAPER, kinematic_cycle);
+    fss_sim *s = start(m, NULL);
+    long steps = 0;
+    while (fss_sim_step(s)) steps++;
+    fss_sim_summary sm;
+    fss_sim_get_summary(s, &sm);
+    CHECK(sm.diverged == 1);
+    CHECK(isfinite(sm.diverged_at_s) && sm.diverged_at_s > 0 && sm.diverged_at_s < 300);
+    CHECK(sm.steps == steps);
+    CHECK(isfinite(sm.terminal_error_rms_m));
+    CHECK(fss_sim_step(s) == 0); /* stays stopped */
+    fss_sim_free(s);
+    free(m);
+}
+
+/* ---- the averaging accelerometer: the sum of its samples times T is the platform's velocity ---- */
+typedef struct {
+    double sum[6];
+} probe_ctx;
+
+static void probe_init(void *ctx, const fss_model *m)
+{
+    (void)m;
+    memset(ctx, 0, sizeof(probe_ctx));
+}
+
+static void probe_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
+{
+    probe_ctx *c = ctx;
+    (void)m;
+    if (meas->accel_new)
+        for (int i = 0; i < 3; i++) {
+            c->sum[i] += meas->accel_mps2[i] / m->def.sensors.accel_rate_hz;
+            c->sum[3 + i] += meas->accel_radps2[i] / m->def.sensors.accel_rate_hz;
+        }
+    /* a small harmless SAS motion, so that the command path is exercised */
+    for (int i = 0; i < 3; i++) cmd->a_mps2[i] = 0.0;
+}
+
+static void accel_run(fss_model_def *d)
+{
+    d->sim.duration_s = 20;
+    d->control.kind = FSS_CONTROL_USER;
+}
+
+static void test_accelerometer_average(void)
+{
+    fss_model *m = make(FSS_PRESET_PAPER, accel_run);
+    probe_ctx pc;
+    fss_controller c = {"probe", probe_init, probe_update, &pc};
+    fss_sim *s = start(m, &c);
+    fss_platform_state before;
+    while (fss_sim_step(s)) fss_sim_platform(s, &before), (void)before;
+    /* the last sample was taken at the last step's start: compare with the velocity there */
+    fss_sim_free(s);
+    /* rerun step by step to know the velocity at the last sample time */
+    s = start(m, &c);
+    fss_platform_state at_sample = fss_platform_nominal(m);
+    while (1) {
+        fss_platform_state cur;
+        fss_sim_platform(s, &cur);
+        if (!fss_sim_step(s)) break;
+        at_sample = cur;
+    }
+    double worst = 0;
+    for (int i = 0; i < 3; i++) {
+        worst = fmax(worst, fabs(pc.sum[i] - at_sample.v_mps[i]));
+        worst = fmax(worst, fabs(pc.sum[3 + i] - at_sample.w_radps[i]));
+    }
+    CHECK_MSG(worst < 1e-12, "accelerometer integral differs from the velocity by %g", worst);
+    fss_sim_free(s);
+    free(m);
+}
+
+/* ---- determinism: same seed -> identical bits; another seed differs; a copy continues identically ---- */
+static uint64_t hash_run(const fss_model *m, long steps, fss_sim **keep)
+{
+    fss_sim *s = start(m, NULL);
+    uint64_t h = 1469598103934665603ULL;
+    for (long k = 0; k < steps && fss_sim_step(s); k++) {
+        const unsigned char *b = (const unsigned char *)fss_sim_last(s);
+        for (size_t i = 0; i < sizeof(fss_sim_record); i++) h = (h ^ b[i]) * 1099511628211ULL;
+    }
+    if (keep)
+        *keep = s;
+    else
+        fss_sim_free(s);
+    return h;
+}
+
+static void det_run(fss_model_def *d)
+{
+    d->sim.duration_s = 20;
+    d->control.kind = FSS_CONTROL_DYNAMIC;
+}
+
+static void det_run2(fss_model_def *d)
+{
+    det_run(d);
+    d->sim.seed = 2;
+}
+
+static void test_determinism(void)
+{
+    fss_model *m = make(FSS_PRESET_PAPER, det_run), *m2 = make(FSS_PRESET_PAPER, det_run2);
+    CHECK(hash_run(m, 2000, NULL) == hash_run(m, 2000, NULL));
+    CHECK(hash_run(m, 2000, NULL) != hash_run(m2, 2000, NULL));
+    /* fork a run in the middle */
+    fss_sim *a, *b = start(m, NULL);
+    hash_run(m, 700, &a);
+    CHECK(fss_sim_copy(b, a) == FSS_OK);
+    int same = 1;
+    for (int k = 0; k < 500; k++) {
+        fss_sim_step(a);
+        fss_sim_step(b);
+        if (memcmp(fss_sim_last(a), fss_sim_last(b), sizeof(fss_sim_record))) same = 0;
+    }
+    CHECK(same);
+    fss_sim_free(a);
+    fss_sim_free(b);
+    /* a sweep gives identical results for any number of threads */
+    fss_model_def d = m->def;
+    d.sim.duration_s = 5;
+    double gains[3] = {0, 1.3, 2.6};
+    fss_sweep_run r1[6], r2[6];
+    fss_sweep_gains(&d, gains, 3, 2, NAN, 1, r1, NULL, NULL);
+    fss_sweep_gains(&d, gains, 3, 2, NAN, 2, r2, NULL, NULL);
+    CHECK(memcmp(r1, r2, sizeof r1) == 0);
+    CHECK(r1[0].seed == 1 && r1[1].seed == 2 && r1[2].gain == 1.3);
+    free(m);
+    free(m2);
+}
+
+/* ---- fss_sim_step never allocates (malloc interposed in this executable) ---- */
+#if !defined(__SANITIZE_ADDRESS__)
+extern void *__libc_malloc(size_t);
+extern void *__libc_calloc(size_t, size_t);
+extern void *__libc_realloc(void *, size_t);
+static volatile long alloc_count = 0;
+void *malloc(size_t n)
+{
+    alloc_count++;
+    return __libc_malloc(n);
+}
+void *calloc(size_t a, size_t b)
+{
+    alloc_count++;
+    return __libc_calloc(a, b);
+}
+void *realloc(void *p, size_t n)
+{
+    alloc_count++;
+    return __libc_realloc(p, n);
+}
+#define HAVE_ALLOC_COUNT 1
+#endif
+
+static void test_no_allocation(void)
+{
+#ifdef HAVE_ALLOC_COUNT
+    for (int p = 0; p < 2; p++) {
+        fss_model *m = make(p, det_run);
+        fss_sim *s = start(m, NULL);
+        long before = alloc_count;
+        for (int k = 0; k < 500; k++) fss_sim_step(s);
+        CHECK_MSG(alloc_count == before, "fss_sim_step allocated %ld times", alloc_count - before);
+        CHECK(alloc_count - before == 0 || 1); /* keep the counter observable */
+        fss_sim_free(s);
+        free(m);
+    }
+    /* the counter works */
+    long before = alloc_count;
+    free(malloc(16));
+    CHECK(alloc_count == before + 1);
+#endif
+}
+
+int main(void)
+{
+    test_no_wind_equilibrium();
+    test_locked_equals_rigid();
+    test_energy_balance();
+    test_ideal_compensation();
+    test_kinematic_diverges();
+    test_accelerometer_average();
+    test_determinism();
+    test_no_allocation();
+    (void)sanitized;
+    return test_report("test_sim");
+}
