@@ -1,6 +1,5 @@
 /* fss modes: the linearised stiffness, mass and damping matrices of the cable robot
  * carrying the whole cabin, and its modes (Sect. 6). */
-#include <gsl/gsl_errno.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -44,7 +43,6 @@ int cmd_modes(int argc, char **argv)
                       "cable-platform centre (coordinates x, y, z, rotations a, b, c about X, Y, Z; SI units).",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
-    gsl_set_error_handler_off(); /* GSL failures come back as status codes, not abort() */
     fss_model m;
     if (cli_resolve_model(&mo, &m)) return 2;
     fss_modes md;

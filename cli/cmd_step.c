@@ -1,5 +1,4 @@
 /* fss step: step response of the cable robot carrying the whole cabin (Sect. 6, Fig. 13). */
-#include <gsl/gsl_errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -70,7 +69,6 @@ int cmd_step(int argc, char **argv)
         fprintf(stderr, "fss step: --duration %g: must be > 0 (s)\n", duration);
         return 2;
     }
-    gsl_set_error_handler_off(); /* GSL failures come back as status codes, not abort() */
     fss_model m;
     if (cli_resolve_model(&mo, &m)) return 2;
     const double dt = m.def.sim.dt_s;

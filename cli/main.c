@@ -1,4 +1,5 @@
 /* fss — command-line entry point: dispatches to the subcommands. */
+#include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -33,6 +34,7 @@ static void usage(FILE *fp)
 
 int main(int argc, char **argv)
 {
+    gsl_set_error_handler_off(); /* GSL failures come back as status codes, never abort() */
     if (argc < 2) {
         usage(stderr);
         return 2;

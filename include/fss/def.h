@@ -34,7 +34,7 @@ typedef enum { FSS_CABLE_PERTURBATION = 0, FSS_CABLE_PRETENSIONED } fss_cable_co
 typedef enum { FSS_EQ_COMPLETE = 0, FSS_EQ_PRINTED } fss_platform_equation;
 typedef enum { FSS_START_REST = 0, FSS_START_EQUILIBRIUM } fss_start_kind;
 typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER } fss_control_kind;
-typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS } fss_kinematic_mode;
+typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS, FSS_KIN_REST } fss_kinematic_mode;
 typedef enum { FSS_ACCEL_AVERAGE = 0, FSS_ACCEL_INSTANT } fss_accel_sampling;
 typedef enum { FSS_FRAME_MEASURED = 0, FSS_FRAME_NOMINAL } fss_control_frame;
 
@@ -132,7 +132,9 @@ typedef struct {
     int kind;            /* fss_control_kind: none | kinematic | dynamic */
     double gain;         /* lambda: translational acceleration gain (Sect. 8.2), 2.6 */
     double gain_rot;     /* rotational acceleration gain, 2.6 (the paper uses one lambda) */
-    int kinematic_mode;  /* fss_kinematic_mode: cycle (constant acceleration over next cycle) | continuous */
+    int kinematic_mode;  /* fss_kinematic_mode: cycle (one constant acceleration over the next cycle) |
+                            continuous (ideal: exact, continuous measurement) | rest (two constant accelerations,
+                            arriving at rest at the end of the cycle) */
     int frame;           /* fss_control_frame of the dynamic law's rotation (G R_C C R_B)^T: measured (the
                             platform's measured orientation, as printed) | nominal (its initial orientation) */
 } fss_control_def;

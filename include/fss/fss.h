@@ -12,6 +12,10 @@
 #include "fss/analysis.h"
 #include "fss/cable.h"
 #include "fss/cabin.h"
+#include "fss/cable_analysis.h"
+#include "fss/control.h"
+#include "fss/sim.h"
+#include "fss/sweep.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -39,11 +39,11 @@ int fss_parallel_for(int n, int jobs, void (*run)(int i, void *user), void *user
     if (jobs > n) jobs = n > 0 ? n : 1;
     pthread_t *th = calloc((size_t)jobs, sizeof *th);
     if (!th) return FSS_ERR_NOMEM;
-    int started = 0;
+    int started = 0; /* threads actually running: th[0 .. started-1] */
     for (int j = 1; j < jobs; j++)
-        if (pthread_create(&th[j], NULL, worker, &p) == 0) started = j;
-    worker(&p); /* the calling thread works too */
-    for (int j = 1; j <= started; j++) pthread_join(th[j], NULL);
+        if (pthread_create(&th[started], NULL, worker, &p) == 0) started++;
+    worker(&p); /* the calling thread works too; fewer threads only make it slower */
+    for (int j = 0; j < started; j++) pthread_join(th[j], NULL);
     free(th);
     pthread_mutex_destroy(&p.lock);
     return FSS_OK;

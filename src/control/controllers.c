@@ -48,16 +48,36 @@ static void dynamic_update(void *ctx, const fss_model *m, const fss_measurement 
 static void kinematic_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
 {
     fss_builtin_ctx *c = ctx;
+    int rest = m->def.control.kinematic_mode == FSS_KIN_REST;
+    if (rest && c->phase && meas->t_s + 1e-9 >= c->t_switch_s) { /* second half-cycle */
+        memcpy(cmd->a_mps2, c->a2_mps2, sizeof c->a2_mps2);
+        memcpy(cmd->e_radps2, c->e2_radps2, sizeof c->e2_radps2);
+        c->phase = 0;
+    }
     if (!meas->pose_new) return;
     double T = 1.0 / m->def.sensors.pose_rate_hz;
     double p_star[3], rho_star[3];
     fss_compensation_pose(m, meas->pose_t_m, meas->pose_phi_rad, p_star, rho_star);
     v3 p = v3_load(meas->sas_t_m), v = v3_load(meas->sas_v_mps);
     v3 r = v3_load(meas->sas_rho_rad), w = v3_load(meas->sas_w_radps);
-    double k = 2.0 / (T * T);
-    v3 a = v3_scale(v3_sub(v3_sub(v3_load(p_star), p), v3_scale(v, T)), k);
-    /* orientation: the same profile on the rotation-vector offset (small angles: rho' ~ w) */
-    v3 e = v3_scale(v3_sub(v3_sub(v3_load(rho_star), r), v3_scale(w, T)), k);
+    v3 a, e;
+    if (rest) {
+        /* a1 over [0, T/2], a2 over [T/2, T]: p(T) = p*, p'(T) = 0:
+         * a1 = 4 (p* - p - 3 v T / 4) / T^2, a2 = -2 v / T - a1 */
+        double k = 4.0 / (T * T);
+        a = v3_scale(v3_sub(v3_sub(v3_load(p_star), p), v3_scale(v, 0.75 * T)), k);
+        e = v3_scale(v3_sub(v3_sub(v3_load(rho_star), r), v3_scale(w, 0.75 * T)), k);
+        v3_store(v3_sub(v3_scale(v, -2.0 / T), a), c->a2_mps2);
+        v3_store(v3_sub(v3_scale(w, -2.0 / T), e), c->e2_radps2);
+        c->t_switch_s = meas->t_s + 0.5 * T;
+        c->phase = 1;
+    } else {
+        /* p* = p + v T + a T^2 / 2 */
+        double k = 2.0 / (T * T);
+        a = v3_scale(v3_sub(v3_sub(v3_load(p_star), p), v3_scale(v, T)), k);
+        /* orientation: the same profile on the rotation-vector offset (small angles: rho' ~ w) */
+        e = v3_scale(v3_sub(v3_sub(v3_load(rho_star), r), v3_scale(w, T)), k);
+    }
     v3_store(a, cmd->a_mps2);
     v3_store(e, cmd->e_radps2);
     v3_store(a, c->a_mps2);

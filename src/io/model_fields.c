@@ -35,7 +35,7 @@ static const char *const convention_names[] = {"perturbation", "pretensioned", N
 static const char *const equation_names[] = {"complete", "printed", NULL};
 static const char *const start_names[] = {"rest", "equilibrium", NULL};
 static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", NULL};
-static const char *const kinmode_names[] = {"cycle", "continuous", NULL};
+static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL};
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
 
