@@ -8,94 +8,86 @@
 #include "cli.h"
 #include "cli_sim_opts.h"
 #include "cli_wind_opts.h"
+#include "csv_table.h"
 #include "fss/sim.h"
 
-/* Read a wind CSV (header row; columns t_s and force_N or v_mps; '#' lines skipped). */
+/* Read a wind CSV: columns t_s and force_N (or v_mps), times strictly increasing. */
 int cli_read_wind_csv(const char *path, double **t_out, double **v_out, int *n_out, int *is_speed)
 {
-    FILE *fp = fopen(path, "r");
-    if (!fp) {
-        fprintf(stderr, "fss: --wind %s: cannot open: %s\n", path, strerror(errno));
+    cli_csv t;
+    if (cli_csv_read(path, "--wind", &t)) return 2;
+    int ct = cli_csv_col(&t, "t_s"), cf = cli_csv_col(&t, "force_N"), cv = cli_csv_col(&t, "v_mps");
+    if (ct < 0 || (cf < 0 && cv < 0)) {
+        fprintf(stderr, "fss: --wind %s: the header must name the columns t_s and force_N (or v_mps)\n", path);
+        cli_csv_free(&t);
         return 2;
     }
-    char line[4096];
-    int tcol = -1, vcol = -1, ncol = 0, row = 0, n = 0, cap = 0;
-    double *t = NULL, *v = NULL;
-    *is_speed = 0;
-    while (fgets(line, sizeof line, fp)) {
-        row++;
-        if (line[0] == '#' || line[0] == '\n' || line[0] == '\r') continue;
-        line[strcspn(line, "\r\n")] = 0;
-        if (tcol < 0) { /* header */
-            char *save = NULL;
-            int c = 0;
-            for (char *tok = strtok_r(line, ",", &save); tok; tok = strtok_r(NULL, ",", &save), c++) {
-                while (*tok == ' ') tok++;
-                if (!strcmp(tok, "t_s")) tcol = c;
-                if (!strcmp(tok, "force_N")) vcol = c, *is_speed = 0;
-                if (!strcmp(tok, "v_mps") && vcol < 0) vcol = c, *is_speed = 1;
-            }
-            ncol = c;
-            if (tcol < 0 || vcol < 0) {
-                fprintf(stderr, "fss: --wind %s: line %d: the header must name the columns t_s and force_N (or v_mps)\n", path, row);
-                goto fail;
-            }
-            continue;
-        }
-        double vals[64];
-        int c = 0;
-        char *save = NULL;
-        for (char *tok = strtok_r(line, ",", &save); tok && c < 64; tok = strtok_r(NULL, ",", &save), c++) {
-            char *end;
-            errno = 0;
-            vals[c] = strtod(tok, &end);
-            while (*end == ' ') end++;
-            if (end == tok || *end || errno || !isfinite(vals[c])) {
-                fprintf(stderr, "fss: --wind %s: line %d, column %d: '%s' is not a finite number\n", path, row, c + 1, tok);
-                goto fail;
-            }
-        }
-        if (c != ncol) {
-            fprintf(stderr, "fss: --wind %s: line %d: %d columns, the header has %d\n", path, row, c, ncol);
-            goto fail;
-        }
-        if (n && !(vals[tcol] > t[n - 1])) {
-            fprintf(stderr, "fss: --wind %s: line %d: t_s=%g must be greater than the previous %g\n", path, row, vals[tcol], t[n - 1]);
-            goto fail;
-        }
-        if (n == cap) {
-            cap = cap ? 2 * cap : 1024;
-            double *nt = realloc(t, (size_t)cap * sizeof *t), *nv = realloc(v, (size_t)cap * sizeof *v);
-            if (!nt || !nv) {
-                free(nt ? nt : t);
-                free(nv ? nv : v);
-                fclose(fp);
-                fprintf(stderr, "fss: out of memory\n");
-                return 2;
-            }
-            t = nt;
-            v = nv;
-        }
-        t[n] = vals[tcol];
-        v[n] = vals[vcol];
-        n++;
-    }
-    fclose(fp);
-    if (n < 1) {
-        fprintf(stderr, "fss: --wind %s: no data rows\n", path);
-        free(t);
-        free(v);
+    *is_speed = cf < 0;
+    int c = cf >= 0 ? cf : cv;
+    double *tv = malloc((size_t)t.nrows * sizeof *tv), *vv = malloc((size_t)t.nrows * sizeof *vv);
+    if (!tv || !vv) {
+        fprintf(stderr, "fss: out of memory\n");
+        free(tv);
+        free(vv);
+        cli_csv_free(&t);
         return 2;
     }
-    *t_out = t;
-    *v_out = v;
-    *n_out = n;
+    for (int i = 0; i < t.nrows; i++) {
+        tv[i] = cli_csv_at(&t, i, ct);
+        vv[i] = cli_csv_at(&t, i, c);
+        if (i && !(tv[i] > tv[i - 1])) {
+            fprintf(stderr, "fss: --wind %s: line %d: t_s=%g must be greater than the previous %g\n", path, t.line[i], tv[i], tv[i - 1]);
+            free(tv);
+            free(vv);
+            cli_csv_free(&t);
+            return 2;
+        }
+    }
+    *t_out = tv;
+    *v_out = vv;
+    *n_out = t.nrows;
+    cli_csv_free(&t);
     return 0;
-fail:
-    fclose(fp);
-    free(t);
-    free(v);
-    return 2;
+}
+
+/* Read an A-B rotator trajectory: t_s, thetaA_rad, thetaB_rad and optionally the rate columns
+ * thetaA_radps, thetaA_radps2, thetaB_radps, thetaB_radps2 (absent ones by finite differences). */
+static int read_rotator_csv(const char *path, fss_sim *s)
+{
+    cli_csv t;
+    if (cli_csv_read(path, "--ab", &t)) return 2;
+    static const char *const names[6] = {"thetaA_rad", "thetaA_radps", "thetaA_radps2", "thetaB_rad", "thetaB_radps", "thetaB_radps2"};
+    int ct = cli_csv_col(&t, "t_s"), col[6];
+    for (int k = 0; k < 6; k++) col[k] = cli_csv_col(&t, names[k]);
+    if (ct < 0 || col[0] < 0 || col[3] < 0) {
+        fprintf(stderr, "fss: --ab %s: the header must name the columns t_s, thetaA_rad, thetaB_rad\n", path);
+        cli_csv_free(&t);
+        return 2;
+    }
+    int n = t.nrows, rc = 0;
+    double *tv = malloc((size_t)n * sizeof *tv), (*ab)[6] = malloc((size_t)n * sizeof *ab);
+    if (!tv || !ab) rc = 2;
+    for (int i = 0; !rc && i < n; i++) {
+        tv[i] = cli_csv_at(&t, i, ct);
+        for (int k = 0; k < 6; k++) ab[i][k] = col[k] >= 0 ? cli_csv_at(&t, i, col[k]) : 0.0;
+    }
+    /* rates not given: central differences (one-sided at the ends; zero for a single sample) */
+    for (int k = 1; !rc && k < 6; k++) {
+        if (k == 3 || col[k] >= 0) continue;
+        for (int i = 0; i < n; i++) {
+            int a = i > 0 ? i - 1 : i, b = i < n - 1 ? i + 1 : i;
+            ab[i][k] = b > a ? (ab[b][k - 1] - ab[a][k - 1]) / (tv[b] - tv[a]) : 0.0;
+        }
+    }
+    char err[256];
+    if (!rc && fss_sim_set_rotator_trajectory(s, n, tv, (const double(*)[6])ab, err, sizeof err)) {
+        fprintf(stderr, "fss: --ab %s: %s\n", path, err);
+        rc = 2;
+    }
+    free(tv);
+    free(ab);
+    cli_csv_free(&t);
+    return rc;
 }
 
 static void write_header(FILE *fp)
@@ -155,7 +147,7 @@ json_t *cli_sim_summary_json(const fss_sim_summary *s)
 
 int cmd_simulate(int argc, char **argv)
 {
-    const char *csv = NULL, *wind_file = NULL, *gain = NULL, *gain_rot = NULL;
+    const char *csv = NULL, *wind_file = NULL, *gain = NULL, *gain_rot = NULL, *ab_file = NULL;
     int as_json = 0, every = 1;
     const cli_opt opts[] = {
         CLI_WIND_OPTIONS,
@@ -164,6 +156,8 @@ int cmd_simulate(int argc, char **argv)
         {"--gain-rot", OPT_STRING, &gain_rot, NULL, "LAMBDA", "rotational gain, overriding --gain [2.6]"},
         {"--wind", OPT_STRING, &wind_file, NULL, "FILE.csv",
          "measured wind instead of the generator: columns t_s,force_N (or t_s,v_mps), interpolated linearly"},
+        {"--ab", OPT_STRING, &ab_file, NULL, "FILE.csv",
+         "A-B rotator trajectory: t_s,thetaA_rad,thetaB_rad [,thetaA_radps,...]; default: constant angles"},
         {"--csv", OPT_STRING, &csv, NULL, "FILE", "write the time series (columns with units; see docs/cli.md)"},
         {"--every", OPT_INT, &every, NULL, "N", "write every N-th step to the CSV [1]"},
         {"--json", OPT_FLAG, &as_json, NULL, NULL, "print the summary as JSON"},
@@ -196,6 +190,11 @@ int cmd_simulate(int argc, char **argv)
     if (!st && wn) st = fss_sim_set_wind_series(s, wn, wt, wv, is_speed, err, sizeof err);
     free(wt);
     free(wv);
+    if (!st && ab_file && read_rotator_csv(ab_file, s)) {
+        fss_sim_free(s);
+        free(m);
+        return 2;
+    }
     if (st) {
         fprintf(stderr, "fss simulate: %s\n", err);
         fss_sim_free(s);

@@ -52,5 +52,14 @@ if [ -n "${FSS_SOURCE_DIR:-}" ]; then
   missing=$("$FSS_BIN" params | awk '!/^#/ {print $1}' | while read -r f; do grep -qF "\`$f\`" "$FSS_SOURCE_DIR/docs/model-file.md" || echo "$f"; done)
   [ -z "$missing" ] && ok || bad "docs/model-file.md lacks: $missing"
 fi
+# docs/cli.md documents every option of every command
+if [ -n "${FSS_SOURCE_DIR:-}" ]; then
+  for c in report params wind spectrum modes step id simulate sweep; do
+    for o in $("$FSS_BIN" "$c" --help | grep -oE '^  --[a-z0-9-]+' | sort -u); do
+      grep -qF -- "$o" "$FSS_SOURCE_DIR/docs/cli.md" || bad "docs/cli.md lacks fss $c $o (run scripts/gen-cli-doc)"
+    done
+  done
+  ok
+fi
 echo "test_cli: $pass passed, $fail failed"
 [ "$fail" -eq 0 ]

@@ -94,6 +94,8 @@ static void test_locked_equals_rigid(void)
 }
 
 /* ---- energy: wind work + SAS actuator work - cable damping = change of total energy ---- */
+static double rotator_now[6]; /* the rotator state total_energy() uses */
+
 static double total_energy(const fss_model *m, const fss_sim *s, const fss_model *mc)
 {
     fss_platform_state p;
@@ -111,6 +113,10 @@ static double total_energy(const fss_model *m, const fss_sim *s, const fss_model
     /* cabin bodies from the kinematics */
     fss_cabin_motion mo;
     fss_cabin_motion_initial(m, &mo);
+    mo.thA_rad = rotator_now[0];
+    mo.thA_radps = rotator_now[1];
+    mo.thB_rad = rotator_now[3];
+    mo.thB_radps = rotator_now[4];
     memcpy(mo.tC_m, p.t_m, sizeof mo.tC_m);
     memcpy(mo.vC_mps, p.v_mps, sizeof mo.vC_mps);
     memcpy(mo.RC, R, sizeof R);
@@ -153,6 +159,7 @@ static void test_energy_balance(void)
         fss_model mc = *m; /* the coupling's gravity: none in the perturbation convention */
         if (m->def.cable.convention == FSS_CABLE_PERTURBATION) memset(mc.def.gravity_mps2, 0, sizeof mc.def.gravity_mps2);
         fss_sim *s = start(m, NULL);
+        memset(rotator_now, 0, sizeof rotator_now);
         double E0 = total_energy(m, s, &mc), gross = 0;
         while (fss_sim_step(s)) {
             const fss_sim_record *r = fss_sim_last(s);
@@ -160,7 +167,7 @@ static void test_energy_balance(void)
             for (int i = 0; i < 6; i++) Psas += r->leg_force_coupling_N[i] * r->leg_rate_mps[i];
             gross += fabs(Psas) * m->def.sim.dt_s;
         }
-        double E1 = total_energy(m, s, &mc), W[3];
+        double E1 = total_energy(m, s, &mc), W[4];
         fss_sim_work(s, W);
         double Wwind = W[0], Wsas = W[1], Wdamp = W[2];
         gross += fabs(Wwind) + Wdamp + fabs(E1 - E0);
@@ -169,6 +176,62 @@ static void test_energy_balance(void)
                p, E1 - E0, Wwind, Wsas, Wdamp, residual, gross);
         CHECK(fabs(Wsas) > 1.0 && fabs(Wwind) > 1.0);
         CHECK_MSG(fabs(residual) < 1e-6 * gross, "energy residual %g J of %g J", residual, gross);
+        fss_sim_free(s);
+        free(m);
+    }
+}
+
+/* ---- a turning A-B rotator: the drives' work enters the energy balance; the terminal follows ---- */
+static void rotator_run(fss_model_def *d)
+{
+    d->sim.duration_s = 30;
+    d->wind.area_m2 = 0;
+}
+
+static void test_rotator_trajectory(void)
+{
+    for (int p = 0; p < 2; p++) {
+        fss_model *m = make(p, rotator_run);
+        fss_model mc = *m;
+        if (m->def.cable.convention == FSS_CABLE_PERTURBATION) memset(mc.def.gravity_mps2, 0, sizeof mc.def.gravity_mps2);
+        fss_sim *s = start(m, NULL);
+        /* theta_B = 0.2 (1 - cos(pi t / 20)) / 2 and theta_A = 0.1 sin(pi t / 20), sampled every 0.01 s */
+        enum { N = 3001 };
+        static double t[N], ab[N][6];
+        for (int i = 0; i < N; i++) {
+            double w = M_PI / 20, x = i * 0.01;
+            t[i] = x;
+            ab[i][0] = 0.1 * sin(w * x);
+            ab[i][1] = 0.1 * w * cos(w * x);
+            ab[i][2] = -0.1 * w * w * sin(w * x);
+            ab[i][3] = 0.1 * (1 - cos(w * x));
+            ab[i][4] = 0.1 * w * sin(w * x);
+            ab[i][5] = 0.1 * w * w * cos(w * x);
+        }
+        char err[256];
+        CHECK(fss_sim_set_rotator_trajectory(s, N, t, (const double(*)[6])ab, err, sizeof err) == FSS_OK);
+        memcpy(rotator_now, ab[0], sizeof rotator_now);
+        double E0 = total_energy(m, s, &mc), gross = 0, moved = 0, err_max = 0;
+        long k = 0;
+        while (fss_sim_step(s)) {
+            const fss_sim_record *r = fss_sim_last(s);
+            gross += fabs(r->TB_Nm * ab[k][4] + r->TA_Nm * ab[k][1]) * m->def.sim.dt_s;
+            moved = fmax(moved, v3_norm(v3_load(r->platform_offset_m)));
+            err_max = fmax(err_max, r->terminal_error_norm_m);
+            k++;
+        }
+        memcpy(rotator_now, ab[k < N ? k : N - 1], sizeof rotator_now);
+        double E1 = total_energy(m, s, &mc), W[4];
+        fss_sim_work(s, W);
+        double residual = (E1 - E0) - (W[0] + W[1] - W[2] + W[3]);
+        printf("rotator (preset %d): dE = %.6g J, drives %.6g J, damping %.6g J, residual %.3g J; platform moved %.3g mm, "
+               "terminal error max %.3g mm\n", p, E1 - E0, W[3], W[2], residual, moved * 1e3, err_max * 1e3);
+        CHECK(fabs(W[3]) > 1.0);
+        CHECK_MSG(fabs(residual) < 1e-6 * (gross + fabs(W[3])), "rotator energy residual %g J", residual);
+        /* the rotator's reaction moves the platform; without gravity only a little, and the terminal
+         * follows the rotator (with gravity the shifted mass centre tilts the platform: ~0.1 m) */
+        CHECK(moved > 1e-6);
+        if (p == FSS_PRESET_PAPER) CHECK(err_max < 0.05);
         fss_sim_free(s);
         free(m);
     }
@@ -394,6 +457,7 @@ int main(void)
     test_no_wind_equilibrium();
     test_locked_equals_rigid();
     test_energy_balance();
+    test_rotator_trajectory();
     test_ideal_compensation();
     test_kinematic_diverges();
     test_accelerometer_average();

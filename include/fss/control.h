@@ -26,6 +26,7 @@ typedef struct {
     double accel_mps2[3];       /* last sampled linear acceleration of the platform centre (gravity excluded) */
     double accel_radps2[3];     /* last sampled angular acceleration of the platform */
     double R_GB[3][3];          /* G R_C * C R_B from the last pose measurement (rotates {B} to global) */
+    double thA_rad, thB_rad;    /* A-B rotator angles now (from its encoders; exact) */
     /* the SAS's own state (from its encoders; exact): relative to its base, in {B} */
     double sas_t_m[3], sas_v_mps[3];     /* B t_P and its rate */
     double sas_rho_rad[3], sas_w_radps[3]; /* orientation offset from nominal (rotation vector, {B}) and B w_P */

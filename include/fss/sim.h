@@ -52,8 +52,9 @@ typedef struct {
     double TA_Nm, TB_Nm;           /* A- and B-axis drive torques */
     double wind_force_N;           /* magnitude of the wind force along wind.direction */
     double wind_point_velocity_mps[3]; /* velocity of the wind's point of application */
-    double work_J[3];              /* since t = 0: work of the wind, work of the SAS actuators (sum of
-                                      F_i Ldot_i, coupling forces), energy lost in the cable dampers */
+    double work_J[4];              /* since t = 0: work of the wind, work of the SAS actuators (sum of
+                                      F_i Ldot_i, coupling forces), energy lost in the cable dampers,
+                                      work of the A-B drives (T_A thA' + T_B thB') */
     int slack_count;               /* cables slack at this time (pretensioned) */
     int limits;                    /* bit flags: 1 workspace sphere, 2 leg stroke, 4 leg force */
 } fss_sim_record;
@@ -93,6 +94,14 @@ void fss_sim_free(fss_sim *s);
 int fss_sim_set_wind_series(fss_sim *s, int n, const double *t_s, const double *value, int is_speed, char *err,
                             size_t errlen);
 
+/* Prescribe the A-B rotator (default: constant at cabin.theta_a_rad, cabin.theta_b_rad): n samples
+ * at t_s (ascending) of {theta_A, its rate, its acceleration, theta_B, rate, acceleration} (rad,
+ * rad/s, rad/s^2), each interpolated linearly (held at the ends); the caller keeps them consistent.
+ * The terminal target follows the rotator: the terminal's position with the platform at its
+ * nominal pose, the rotator at its present angles and the SAS at nominal. Copies the data. */
+int fss_sim_set_rotator_trajectory(fss_sim *s, int n, const double *t_s, const double (*ab)[6], char *err,
+                                   size_t errlen);
+
 /* Advance one step of sim.dt_s. Returns 1 when a step was taken (the record of its start time
  * is then in fss_sim_last), 0 when the run has stopped: duration reached, or diverged (see
  * fss_sim_summary; the record then shows the state that exceeded the bound). Never allocates. */
@@ -103,8 +112,9 @@ const fss_sim_record *fss_sim_last(const fss_sim *s);
 /* Statistics so far. */
 void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *out);
 /* Energy flows since t = 0 at the current time (J), integrated by the same RK4 as the state:
- * work of the wind, work of the SAS actuators, energy dissipated in the cable dampers. */
-void fss_sim_work(const fss_sim *s, double work_J[3]);
+ * work of the wind, work of the SAS actuators, energy dissipated in the cable dampers, work of
+ * the A-B drives. */
+void fss_sim_work(const fss_sim *s, double work_J[4]);
 /* Current time and platform state. */
 double fss_sim_time(const fss_sim *s);
 void fss_sim_platform(const fss_sim *s, fss_platform_state *out);

@@ -57,7 +57,7 @@ static void kinematic_update(void *ctx, const fss_model *m, const fss_measuremen
     if (!meas->pose_new) return;
     double T = 1.0 / m->def.sensors.pose_rate_hz;
     double p_star[3], rho_star[3];
-    fss_compensation_pose(m, meas->pose_t_m, meas->pose_phi_rad, p_star, rho_star);
+    fss_compensation_pose(m, meas->thA_rad, meas->thB_rad, meas->pose_t_m, meas->pose_phi_rad, p_star, rho_star);
     v3 p = v3_load(meas->sas_t_m), v = v3_load(meas->sas_v_mps);
     v3 r = v3_load(meas->sas_rho_rad), w = v3_load(meas->sas_w_radps);
     v3 a, e;

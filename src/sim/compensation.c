@@ -5,9 +5,14 @@
 
 void fss_comp_frame_init(const fss_model *m, fss_comp_frame *f)
 {
+    fss_comp_frame_at(m, m->def.cabin.theta_a_rad, m->def.cabin.theta_b_rad, f);
+}
+
+void fss_comp_frame_at(const fss_model *m, double thA, double thB, fss_comp_frame *f)
+{
     const fss_cabin_def *c = &m->def.cabin;
     const fss_sas_def *s = &m->def.sas;
-    f->RCB = m3_mul(m3_rot_y(c->theta_b_rad), m3_rot_x(c->theta_a_rad));
+    f->RCB = m3_mul(m3_rot_y(thB), m3_rot_x(thA));
     f->rB_C = v3_add(v3_load(c->rotator_offset_m), m3_mulv(f->RCB, v3_load(c->sas_base_offset_m)));
     f->RP0 = rot_zyx(s->nominal_angles_rad[0], s->nominal_angles_rad[1], s->nominal_angles_rad[2]);
     f->tP0 = v3_load(s->nominal_position_m);
@@ -17,11 +22,11 @@ void fss_comp_frame_init(const fss_model *m, fss_comp_frame *f)
     f->RP_target = m3_mul(Rnom, m3_mul(f->RCB, f->RP0));
 }
 
-void fss_compensation_pose(const fss_model *m, const double offset_m[3], const double phi_rad[3], double p[3],
-                           double rho[3])
+void fss_compensation_pose(const fss_model *m, double thA, double thB, const double offset_m[3], const double phi_rad[3],
+                           double p[3], double rho[3])
 {
     fss_comp_frame f;
-    fss_comp_frame_init(m, &f);
+    fss_comp_frame_at(m, thA, thB, &f);
     double Rd[3][3];
     fss_platform_rotation(m, phi_rad, Rd);
     m3 RC = m3_load(CM33(Rd));

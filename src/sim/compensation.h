@@ -18,14 +18,17 @@ typedef struct {
 } fss_comp_frame;
 
 void fss_comp_frame_init(const fss_model *m, fss_comp_frame *f);
+/* The same at rotator angles thA, thB (rad): the target then is where the terminal would be with
+ * the platform at its nominal pose, the rotator at these angles and the SAS at nominal. */
+void fss_comp_frame_at(const fss_model *m, double thA, double thB, fss_comp_frame *f);
 
 /* Compensating pose for a platform at nominal + offset_m with rotation offset phi_rad:
  * B t_P (p) and the orientation offset rho ({B}, B R_P = exp([rho]x) RP0). */
-void fss_compensation_pose(const fss_model *m, const double offset_m[3], const double phi_rad[3], double p[3],
-                           double rho[3]);
+void fss_compensation_pose(const fss_model *m, double thA, double thB, const double offset_m[3], const double phi_rad[3],
+                           double p[3], double rho[3]);
 
 /* The compensating motion and its rates for platform state ps and platform acceleration
- * acc = {a; eps} (global): p, p', p'' in {B}, rho, B w_P, B eps_P. */
+ * acc = {a; eps} (global): p, p', p'' in {B}, rho, B w_P, B eps_P. The rotator is taken at rest. */
 void fss_compensation_motion(const fss_comp_frame *f, const fss_model *m, const fss_platform_state *ps,
                              const double acc[6], double p[3], double vp[3], double ap[3], double rho[3],
                              double wp[3], double ep[3]);

@@ -14,7 +14,9 @@
 #include "math/rotation.h"
 #include "sim/compensation.h"
 
-enum { NY = 27 }; /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping */
+#define CM_AB(a) ((const double(*)[6])(a))
+
+enum { NY = 28 }; /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping, A-B drives */
 
 /* Everything one evaluation of the equations of motion produces. */
 typedef struct {
@@ -24,7 +26,7 @@ typedef struct {
     fss_cabin_kin kin;
     fss_cabin_forces cab;   /* with the platform acceleration set to zero */
     fss_cabin_forces cabf;  /* at the solved platform acceleration (leg forces, joint forces, torques) */
-    double power[3];        /* wind, SAS actuators (sum F_i Ldot_i), cable damping loss (W) */
+    double power[4];        /* wind, SAS actuators (sum F_i Ldot_i), cable damping loss, A-B drives (W) */
     double wind_wrench[6];
     double acc[6];          /* platform {a; eps} */
     double sas_acc[6];      /* SAS relative {B t_P''; B eps_P} actually used */
@@ -42,6 +44,9 @@ struct fss_sim {
     fss_wind_gen *wind;
     int wind_n, wind_is_speed;
     double *wind_t, *wind_v;
+    int ab_n;                /* A-B rotator trajectory: ab_t[k], ab[k] = {thA, thA', thA'', thB, thB', thB''} */
+    double *ab_t, (*ab)[6];
+    double ab_now[6];        /* rotator angles and rates at the time of the last evaluation */
     gsl_rng *rng;            /* sensor noise */
     int hist_n;              /* pose history for the measurement latency */
     double (*hist)[6];
@@ -82,8 +87,13 @@ static void fill_motion(const fss_sim *s, const fss_platform_state *p, const dou
     memcpy(mo->vC_mps, p->v_mps, sizeof mo->vC_mps);
     memcpy(mo->RC, R, sizeof mo->RC);
     memcpy(mo->wC_radps, p->w_radps, sizeof mo->wC_radps);
-    mo->thA_rad = m->def.cabin.theta_a_rad;
-    mo->thB_rad = m->def.cabin.theta_b_rad;
+    (void)m;
+    mo->thA_rad = s->ab_now[0];
+    mo->thA_radps = s->ab_now[1];
+    mo->thA_radps2 = s->ab_now[2];
+    mo->thB_rad = s->ab_now[3];
+    mo->thB_radps = s->ab_now[4];
+    mo->thB_radps2 = s->ab_now[5];
     memcpy(mo->tP_m, sy, 3 * sizeof(double));
     m3 Rrel = m3_mul(rot_exp(v3_make(sy[3], sy[4], sy[5])), s->comp.RP0);
     rot_zyx_angles(Rrel, mo->angP_rad);
@@ -108,11 +118,34 @@ static void platform_terms(const fss_sim *s, const double R[3][3], const double 
     v3_store(mb, bias + 3);
 }
 
+/* The A-B rotator at time t: from the trajectory (linear interpolation of each column, held at
+ * the ends) or the model's constant angles; the compensation frame follows it. */
+static void rotator_at(fss_sim *s, double t)
+{
+    if (!s->ab_n) return;
+    int lo = 0, hi = s->ab_n - 1;
+    double u = 0;
+    if (t <= s->ab_t[0]) {
+        hi = 0;
+    } else if (t >= s->ab_t[s->ab_n - 1]) {
+        lo = hi;
+    } else {
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+            if (s->ab_t[mid] <= t) lo = mid; else hi = mid;
+        }
+        u = (t - s->ab_t[lo]) / (s->ab_t[hi] - s->ab_t[lo]);
+    }
+    for (int i = 0; i < 6; i++) s->ab_now[i] = s->ab[lo][i] + u * (s->ab[hi][i] - s->ab[lo][i]);
+    fss_comp_frame_at(s->m, s->ab_now[0], s->ab_now[3], &s->comp);
+}
+
 /* One evaluation of the coupled equations of motion at y with SAS command cmd and wind force F.
  * Returns FSS_OK or an error status (singular pose). */
-static int evaluate(fss_sim *s, const double y[NY], const fss_sas_command *cmd, double F, eval_out *o)
+static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_command *cmd, double F, eval_out *o)
 {
     const fss_model *m = s->m;
+    rotator_at(s, t);
     fss_platform_state p;
     platform_of(y, &p);
     fss_platform_rotation(m, p.phi_rad, o->R);
@@ -192,6 +225,7 @@ static int evaluate(fss_sim *s, const double y[NY], const fss_sas_command *cmd, 
     o->power[0] = v3_dot(v3_load(Fv), vpt);
     o->power[1] = 0;
     o->power[2] = 0;
+    o->power[3] = o->cabf.TA_Nm * s->ab_now[1] + o->cabf.TB_Nm * s->ab_now[4];
     for (int i = 0; i < 6; i++) {
         o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
         double zeta = m->def.cable.damping_nspm;
@@ -212,7 +246,7 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
         dy[9 + i] = o->acc[3 + i];
     }
     v3_store(dphi, dy + 3);
-    for (int i = 0; i < 3; i++) dy[24 + i] = o->power[i];
+    for (int i = 0; i < 4; i++) dy[24 + i] = o->power[i];
     if (s->continuous) { /* the SAS pose follows the platform: not integrated */
         memset(dy + 12, 0, 12 * sizeof(double));
         return;
@@ -270,6 +304,8 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     if (s->perturbation) memset(s->mc.def.gravity_mps2, 0, sizeof s->mc.def.gravity_mps2);
     s->continuous = m->def.control.kind == FSS_CONTROL_KINEMATIC && m->def.control.kinematic_mode == FSS_KIN_CONTINUOUS;
     fss_comp_frame_init(m, &s->comp);
+    s->ab_now[0] = m->def.cabin.theta_a_rad;
+    s->ab_now[3] = m->def.cabin.theta_b_rad;
     /* the cable platform alone: inertia about O_C (parallel axes) in {C} */
     const fss_body_def *pb = &m->def.cabin.platform;
     s->platform.mass_kg = pb->mass_kg;
@@ -332,7 +368,45 @@ void fss_sim_free(fss_sim *s)
     free(s->hist);
     free(s->wind_t);
     free(s->wind_v);
+    free(s->ab_t);
+    free(s->ab);
     free(s);
+}
+
+int fss_sim_set_rotator_trajectory(fss_sim *s, int n, const double *t_s, const double (*ab)[6], char *err, size_t errlen)
+{
+    if (n < 1) {
+        if (err) snprintf(err, errlen, "rotator trajectory: no samples");
+        return FSS_ERR_INVALID;
+    }
+    if (s->continuous) {
+        if (err) snprintf(err, errlen, "rotator trajectory: not available with the ideal (continuous) kinematic compensation");
+        return FSS_ERR_INVALID;
+    }
+    for (int i = 0; i < n; i++) {
+        int ok = isfinite(t_s[i]) && (i == 0 || t_s[i] > t_s[i - 1]);
+        for (int k = 0; k < 6; k++) ok = ok && isfinite(ab[i][k]);
+        if (!ok) {
+            if (err) snprintf(err, errlen, "rotator trajectory: sample %d: times must be finite and strictly increasing, values finite", i + 1);
+            return FSS_ERR_INVALID;
+        }
+    }
+    double *t = malloc((size_t)n * sizeof *t);
+    double(*a)[6] = malloc((size_t)n * sizeof *a);
+    if (!t || !a) {
+        free(t);
+        free(a);
+        return FSS_ERR_NOMEM;
+    }
+    memcpy(t, t_s, (size_t)n * sizeof *t);
+    memcpy(a, ab, (size_t)n * sizeof *a);
+    free(s->ab_t);
+    free(s->ab);
+    s->ab_t = t;
+    s->ab = a;
+    s->ab_n = n;
+    rotator_at(s, fss_sim_time(s));
+    return FSS_OK;
 }
 
 int fss_sim_set_wind_series(fss_sim *s, int n, const double *t_s, const double *value, int is_speed, char *err,
@@ -400,7 +474,7 @@ static int sense(fss_sim *s, double t)
         double acc[6];
         if (sd->accel_sampling == FSS_ACCEL_INSTANT) {
             /* the acceleration at t_n under the command held until then */
-            int st = evaluate(s, s->y, &s->cmd, s->wind_force, &s->ev2);
+            int st = evaluate(s, t, s->y, &s->cmd, s->wind_force, &s->ev2);
             if (st) return st;
             memcpy(acc, s->ev2.acc, sizeof acc);
         } else {
@@ -420,6 +494,8 @@ static int sense(fss_sim *s, double t)
         }
         s->meas.accel_new = 1;
     }
+    s->meas.thA_rad = s->ab_now[0];
+    s->meas.thB_rad = s->ab_now[3];
     memcpy(s->meas.sas_t_m, s->y + 12, 3 * sizeof(double));
     memcpy(s->meas.sas_rho_rad, s->y + 15, 3 * sizeof(double));
     memcpy(s->meas.sas_v_mps, s->y + 18, 3 * sizeof(double));
@@ -459,7 +535,7 @@ static int record(fss_sim *s, double t, const eval_out *o)
     }
     r->TA_Nm = o->cabf.TA_Nm;
     r->TB_Nm = o->cabf.TB_Nm;
-    for (int i = 0; i < 3; i++) r->work_J[i] = s->y[24 + i];
+    for (int i = 0; i < 4; i++) r->work_J[i] = s->y[24 + i];
     if (s->perturbation) {
         /* leg forces and drive torques with gravity: add the static gravity part at this configuration */
         s->mo2 = o->mo;
@@ -559,6 +635,7 @@ int fss_sim_step(fss_sim *s)
     const fss_model *m = s->m;
     double h = m->def.sim.dt_s, t = (double)s->n * h;
     s->wind_force = wind_at(s, t); /* held over the step */
+    rotator_at(s, t);
     if (sense(s, t)) {
         stop_diverged(s, t);
         return 0;
@@ -567,7 +644,7 @@ int fss_sim_step(fss_sim *s)
 
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
-    if (evaluate(s, s->y, &s->cmd, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
+    if (evaluate(s, t, s->y, &s->cmd, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
         stop_diverged(s, t);
         return 0;
     }
@@ -578,13 +655,13 @@ int fss_sim_step(fss_sim *s)
     accumulate(s);
     derivative(s, s->y, &s->ev, k1);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k1[i];
-    int st = evaluate(s, yt, &s->cmd, s->wind_force, &s->ev2);
+    int st = evaluate(s, t + 0.5 * h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k2);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k2[i];
-    st = st ? st : evaluate(s, yt, &s->cmd, s->wind_force, &s->ev2);
+    st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k3);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + h * k3[i];
-    st = st ? st : evaluate(s, yt, &s->cmd, s->wind_force, &s->ev2);
+    st = st ? st : evaluate(s, t + h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k4);
     for (int i = 0; i < NY; i++) s->y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     s->n++;
@@ -628,7 +705,7 @@ void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *o)
     o->diverged_at_s = s->diverged ? s->diverged_at : NAN;
 }
 
-void fss_sim_work(const fss_sim *s, double work_J[3]) { memcpy(work_J, s->y + 24, 3 * sizeof(double)); }
+void fss_sim_work(const fss_sim *s, double work_J[4]) { memcpy(work_J, s->y + 24, 4 * sizeof(double)); }
 
 double fss_sim_time(const fss_sim *s) { return (double)s->n * s->m->def.sim.dt_s; }
 
@@ -653,6 +730,10 @@ int fss_sim_copy(fss_sim *dst, const fss_sim *src)
         int st = fss_sim_set_wind_series(dst, src->wind_n, src->wind_t, src->wind_v, src->wind_is_speed, NULL, 0);
         if (st) return st;
     }
+    if (src->ab_n) {
+        int st = fss_sim_set_rotator_trajectory(dst, src->ab_n, src->ab_t, CM_AB(src->ab), NULL, 0);
+        if (st) return st;
+    }
     int st = fss_wind_gen_copy(dst->wind, src->wind);
     if (st) return st;
     gsl_rng_memcpy(dst->rng, src->rng);
@@ -661,8 +742,8 @@ int fss_sim_copy(fss_sim *dst, const fss_sim *src)
     fss_wind_gen *wind = dst->wind;
     gsl_rng *rng = dst->rng;
     double(*hist)[6] = dst->hist;
-    double *wt = dst->wind_t, *wv = dst->wind_v;
-    int wn = dst->wind_n, ws = dst->wind_is_speed;
+    double *wt = dst->wind_t, *wv = dst->wind_v, *abt = dst->ab_t, (*ab)[6] = dst->ab;
+    int wn = dst->wind_n, ws = dst->wind_is_speed, abn = dst->ab_n;
     int own_ctx = src->ctrl.ctx == &src->bctx;
     *dst = *src;
     dst->wind = wind;
@@ -672,6 +753,9 @@ int fss_sim_copy(fss_sim *dst, const fss_sim *src)
     dst->wind_v = wv;
     dst->wind_n = wn;
     dst->wind_is_speed = ws;
+    dst->ab_t = abt;
+    dst->ab = ab;
+    dst->ab_n = abn;
     if (own_ctx) dst->ctrl.ctx = &dst->bctx;
     return FSS_OK;
 }
