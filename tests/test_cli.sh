@@ -1,17 +1,7 @@
 #!/usr/bin/env bash
 # The fss command line: help, version, params round trip, precedence, bad input.
 set -uo pipefail
-: "${FSS_BIN:?}"
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-pass=0 fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*" >&2; }
-expect_fail() { # expect_fail NEEDLE CMD...: non-zero exit and NEEDLE in stderr
-  local needle=$1; shift
-  if "$@" >"$tmp/out" 2>"$tmp/err"; then bad "$* succeeded"; return; fi
-  grep -qF -- "$needle" "$tmp/err" && ok || bad "$*: stderr lacks '$needle': $(cat "$tmp/err")"
-}
+source "$(dirname "$0")/cli_test_lib.sh"
 
 "$FSS_BIN" --version | grep -qE '^fss [0-9]+\.[0-9]+\.[0-9]+ \(git ' && ok || bad "--version"
 "$FSS_BIN" --help | grep -q params && ok || bad "--help lists commands"
@@ -61,5 +51,4 @@ if [ -n "${FSS_SOURCE_DIR:-}" ]; then
   done
   ok
 fi
-echo "test_cli: $pass passed, $fail failed"
-[ "$fail" -eq 0 ]
+cli_test_done test_cli

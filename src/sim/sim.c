@@ -13,8 +13,7 @@
 #include "math/lin6.h"
 #include "math/rotation.h"
 #include "sim/compensation.h"
-
-#define CM_AB(a) ((const double(*)[6])(a))
+#include "sim/series.h"
 
 enum { NY = 28 }; /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping, A-B drives */
 
@@ -42,10 +41,9 @@ struct fss_sim {
     fss_comp_frame comp;
     fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
     fss_wind_gen *wind;
-    int wind_n, wind_is_speed;
-    double *wind_t, *wind_v;
-    int ab_n;                /* A-B rotator trajectory: ab_t[k], ab[k] = {thA, thA', thA'', thB, thB', thB''} */
-    double *ab_t, (*ab)[6];
+    fss_series wind_series;  /* a measured wind replacing the generator (n = 0: none) */
+    int wind_is_speed;
+    fss_series ab;           /* A-B rotator trajectory {thA, thA', thA'', thB, thB', thB''} (n = 0: constant) */
     double ab_now[6];        /* rotator angles and rates at the time of the last evaluation */
     gsl_rng *rng;            /* sensor noise */
     int hist_n;              /* pose history for the measurement latency */
@@ -122,21 +120,8 @@ static void platform_terms(const fss_sim *s, const double R[3][3], const double 
  * the ends) or the model's constant angles; the compensation frame follows it. */
 static void rotator_at(fss_sim *s, double t)
 {
-    if (!s->ab_n) return;
-    int lo = 0, hi = s->ab_n - 1;
-    double u = 0;
-    if (t <= s->ab_t[0]) {
-        hi = 0;
-    } else if (t >= s->ab_t[s->ab_n - 1]) {
-        lo = hi;
-    } else {
-        while (hi - lo > 1) {
-            int mid = (lo + hi) / 2;
-            if (s->ab_t[mid] <= t) lo = mid; else hi = mid;
-        }
-        u = (t - s->ab_t[lo]) / (s->ab_t[hi] - s->ab_t[lo]);
-    }
-    for (int i = 0; i < 6; i++) s->ab_now[i] = s->ab[lo][i] + u * (s->ab[hi][i] - s->ab[lo][i]);
+    if (!s->ab.n) return;
+    fss_series_at(&s->ab, t, s->ab_now);
     fss_comp_frame_at(s->m, s->ab_now[0], s->ab_now[3], &s->comp);
 }
 
@@ -264,21 +249,9 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
 static double wind_at(fss_sim *s, double t)
 {
     const fss_model *m = s->m;
-    if (!s->wind_n) return fss_wind_force(m, t, fss_wind_gen_next(s->wind));
+    if (!s->wind_series.n) return fss_wind_force(m, t, fss_wind_gen_next(s->wind));
     double v;
-    if (t <= s->wind_t[0]) {
-        v = s->wind_v[0];
-    } else if (t >= s->wind_t[s->wind_n - 1]) {
-        v = s->wind_v[s->wind_n - 1];
-    } else {
-        int lo = 0, hi = s->wind_n - 1;
-        while (hi - lo > 1) {
-            int mid = (lo + hi) / 2;
-            if (s->wind_t[mid] <= t) lo = mid; else hi = mid;
-        }
-        double u = (t - s->wind_t[lo]) / (s->wind_t[hi] - s->wind_t[lo]);
-        v = s->wind_v[lo] + u * (s->wind_v[hi] - s->wind_v[lo]);
-    }
+    fss_series_at(&s->wind_series, t, &v);
     if (!s->wind_is_speed) return v;
     const fss_wind_def *w = &m->def.wind;
     return 0.5 * w->air_density_kgpm3 * fabs(v) * v * w->area_m2; /* Eq. (5) */
@@ -366,77 +339,28 @@ void fss_sim_free(fss_sim *s)
     fss_wind_gen_free(s->wind);
     if (s->rng) gsl_rng_free(s->rng);
     free(s->hist);
-    free(s->wind_t);
-    free(s->wind_v);
-    free(s->ab_t);
-    free(s->ab);
+    fss_series_free(&s->wind_series);
+    fss_series_free(&s->ab);
     free(s);
 }
 
 int fss_sim_set_rotator_trajectory(fss_sim *s, int n, const double *t_s, const double (*ab)[6], char *err, size_t errlen)
 {
-    if (n < 1) {
-        if (err) snprintf(err, errlen, "rotator trajectory: no samples");
-        return FSS_ERR_INVALID;
-    }
     if (s->continuous) {
         if (err) snprintf(err, errlen, "rotator trajectory: not available with the ideal (continuous) kinematic compensation");
         return FSS_ERR_INVALID;
     }
-    for (int i = 0; i < n; i++) {
-        int ok = isfinite(t_s[i]) && (i == 0 || t_s[i] > t_s[i - 1]);
-        for (int k = 0; k < 6; k++) ok = ok && isfinite(ab[i][k]);
-        if (!ok) {
-            if (err) snprintf(err, errlen, "rotator trajectory: sample %d: times must be finite and strictly increasing, values finite", i + 1);
-            return FSS_ERR_INVALID;
-        }
-    }
-    double *t = malloc((size_t)n * sizeof *t);
-    double(*a)[6] = malloc((size_t)n * sizeof *a);
-    if (!t || !a) {
-        free(t);
-        free(a);
-        return FSS_ERR_NOMEM;
-    }
-    memcpy(t, t_s, (size_t)n * sizeof *t);
-    memcpy(a, ab, (size_t)n * sizeof *a);
-    free(s->ab_t);
-    free(s->ab);
-    s->ab_t = t;
-    s->ab = a;
-    s->ab_n = n;
-    rotator_at(s, fss_sim_time(s));
-    return FSS_OK;
+    int st = fss_series_set(&s->ab, n, 6, t_s, &ab[0][0], "rotator trajectory", err, errlen);
+    if (!st) rotator_at(s, fss_sim_time(s));
+    return st;
 }
 
 int fss_sim_set_wind_series(fss_sim *s, int n, const double *t_s, const double *value, int is_speed, char *err,
                             size_t errlen)
 {
-    if (n < 1) {
-        if (err) snprintf(err, errlen, "wind series: no samples");
-        return FSS_ERR_INVALID;
-    }
-    for (int i = 0; i < n; i++) {
-        if (!isfinite(t_s[i]) || !isfinite(value[i]) || (i && !(t_s[i] > t_s[i - 1]))) {
-            if (err) snprintf(err, errlen, "wind series: sample %d: times must be finite and strictly increasing, values finite", i + 1);
-            return FSS_ERR_INVALID;
-        }
-    }
-    double *t = malloc((size_t)n * sizeof *t), *v = malloc((size_t)n * sizeof *v);
-    if (!t || !v) {
-        free(t);
-        free(v);
-        return FSS_ERR_NOMEM;
-    }
-    memcpy(t, t_s, (size_t)n * sizeof *t);
-    memcpy(v, value, (size_t)n * sizeof *v);
-    free(s->wind_t);
-    free(s->wind_v);
-    s->wind_t = t;
-    s->wind_v = v;
-    s->wind_n = n;
-    s->wind_is_speed = is_speed;
-    return FSS_OK;
+    int st = fss_series_set(&s->wind_series, n, 1, t_s, value, "wind series", err, errlen);
+    if (!st) s->wind_is_speed = is_speed;
+    return st;
 }
 
 /* Sensors at step n (Sect. 8): pose at pose_rate_hz with latency and noise; accelerometer at
@@ -726,36 +650,32 @@ void fss_sim_set_detail(fss_sim *s, int detail) { s->detail = detail; }
 int fss_sim_copy(fss_sim *dst, const fss_sim *src)
 {
     if (dst->m != src->m || dst->hist_n != src->hist_n) return FSS_ERR_INVALID;
-    if (src->wind_n) {
-        int st = fss_sim_set_wind_series(dst, src->wind_n, src->wind_t, src->wind_v, src->wind_is_speed, NULL, 0);
-        if (st) return st;
+    /* owned memory first: input series, wind generator, RNG, pose history */
+    fss_series ws = {0}, ab = {0};
+    int st = src->wind_series.n ? fss_series_set(&ws, src->wind_series.n, 1, src->wind_series.t, src->wind_series.v,
+                                                 "wind series", NULL, 0) : FSS_OK;
+    if (!st && src->ab.n) st = fss_series_set(&ab, src->ab.n, 6, src->ab.t, src->ab.v, "rotator trajectory", NULL, 0);
+    if (!st) st = fss_wind_gen_copy(dst->wind, src->wind);
+    if (st) {
+        fss_series_free(&ws);
+        fss_series_free(&ab);
+        return st;
     }
-    if (src->ab_n) {
-        int st = fss_sim_set_rotator_trajectory(dst, src->ab_n, src->ab_t, CM_AB(src->ab), NULL, 0);
-        if (st) return st;
-    }
-    int st = fss_wind_gen_copy(dst->wind, src->wind);
-    if (st) return st;
     gsl_rng_memcpy(dst->rng, src->rng);
     memcpy(dst->hist, src->hist, (size_t)src->hist_n * sizeof *src->hist);
-    /* plain members */
+    fss_series_free(&dst->wind_series);
+    fss_series_free(&dst->ab);
+    /* then every plain member */
     fss_wind_gen *wind = dst->wind;
     gsl_rng *rng = dst->rng;
     double(*hist)[6] = dst->hist;
-    double *wt = dst->wind_t, *wv = dst->wind_v, *abt = dst->ab_t, (*ab)[6] = dst->ab;
-    int wn = dst->wind_n, ws = dst->wind_is_speed, abn = dst->ab_n;
     int own_ctx = src->ctrl.ctx == &src->bctx;
     *dst = *src;
     dst->wind = wind;
     dst->rng = rng;
     dst->hist = hist;
-    dst->wind_t = wt;
-    dst->wind_v = wv;
-    dst->wind_n = wn;
-    dst->wind_is_speed = ws;
-    dst->ab_t = abt;
+    dst->wind_series = ws;
     dst->ab = ab;
-    dst->ab_n = abn;
     if (own_ctx) dst->ctrl.ctx = &dst->bctx;
     return FSS_OK;
 }
