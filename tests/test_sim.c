@@ -40,10 +40,16 @@ static void no_wind(fss_model_def *d)
     d->sim.duration_s = 60;
 }
 
+static void no_wind_minus_static(fss_model_def *d)
+{
+    no_wind(d);
+    d->cable.perturbation_reaction = FSS_REACTION_MINUS_STATIC;
+}
+
 static void test_no_wind_equilibrium(void)
 {
-    for (int p = 0; p < 2; p++) {
-        fss_model *m = make(p, no_wind);
+    for (int p = 0; p < 3; p++) { /* paper, physical, paper with the reaction minus its static value */
+        fss_model *m = p < 2 ? make(p, no_wind) : make(FSS_PRESET_PAPER, no_wind_minus_static);
         fss_sim *s = start(m, NULL);
         double worst = 0, worst_rot = 0;
         while (fss_sim_step(s)) {

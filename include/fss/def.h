@@ -37,6 +37,7 @@ typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC,
 typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS, FSS_KIN_REST } fss_kinematic_mode;
 typedef enum { FSS_ACCEL_AVERAGE = 0, FSS_ACCEL_INSTANT } fss_accel_sampling;
 typedef enum { FSS_FRAME_MEASURED = 0, FSS_FRAME_NOMINAL } fss_control_frame;
+typedef enum { FSS_REACTION_INERTIAL = 0, FSS_REACTION_MINUS_STATIC } fss_perturbation_reaction;
 
 /* A rigid body's mass properties. The frame of com_m and inertia_kgm2 is
  * stated where the body is used. inertia_kgm2 is about the body's own mass centre. */
@@ -84,6 +85,9 @@ typedef struct {
     double damping_nspm;            /* cable damping zeta_j, 200 N s/m (Sect. 4) */
     int convention;                 /* fss_cable_convention: perturbation (Eq. 11) | pretensioned */
     int platform_equation;          /* fss_platform_equation: complete rigid body | printed (Sect. 4, as printed) */
+    int perturbation_reaction;      /* fss_perturbation_reaction, perturbation convention only: the cabin's reaction
+                                       on the platform is computed without gravity (inertial) | with gravity minus
+                                       its value at the static initial state (minus-static) */
     double nominal_position_m[3];   /* G t_C at the initial state, [0, 0, 150.3] m (Sect. 2) */
     double nominal_rotation_rad[3]; /* G R_C at the initial state as a rotation vector, 0 (Sect. 2) */
 } fss_cable_def;

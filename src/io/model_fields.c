@@ -38,6 +38,7 @@ static const char *const control_names[] = {"none", "kinematic", "dynamic", "use
 static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL};
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
+static const char *const reaction_names[] = {"inertial", "minus-static", NULL};
 
 const model_field model_fields[] = {
     ENUM("preset", preset, preset_names, "the preset this model started from"),
@@ -77,6 +78,8 @@ const model_field model_fields[] = {
     NUM("cable.damping_nspm", cable.damping_nspm, NONNEG, 0, 0, "N s/m", "Sect. 4"),
     ENUM("cable.convention", cable.convention, convention_names, "Eq. (11) as written | pretensioned (assumed)"),
     ENUM("cable.platform_equation", cable.platform_equation, equation_names, "Sect. 4: complete rigid body | as printed"),
+    ENUM("cable.perturbation_reaction", cable.perturbation_reaction, reaction_names,
+         "assumed: inertial (gravity wholly implicit in the perturbation model, docs/sim.md)"),
     VEC("cable.nominal_position_m", cable.nominal_position_m, RG_ANY, 0, 0, "m", "Sect. 2: G t_C at the initial state"),
     VEC("cable.nominal_rotation_rad", cable.nominal_rotation_rad, RG_ANY, 0, 0, "rad", "Sect. 2: rotation vector of G R_C"),
 

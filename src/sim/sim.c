@@ -35,6 +35,8 @@ struct fss_sim {
     const fss_model *m;
     fss_model mc;            /* model of the platform coupling: gravity 0 in the perturbation convention */
     int perturbation;
+    int coupling_gravity;    /* gravity acts in the coupling's cabin dynamics (mc) */
+    double w_static[6];      /* subtracted from the cabin's reaction (perturbation, minus-static) */
     int continuous;          /* ideal kinematic compensation (control.kinematic_mode = continuous) */
     fss_controller ctrl;
     fss_builtin_ctx bctx;
@@ -184,8 +186,9 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     /* (M_platform + A_cabin) [a; eps] = W_cables + W_wind + W_gravity + W_cabin(0) - bias */
     double rhs[6];
     for (int i = 0; i < 3; i++) {
-        rhs[i] = o->cable.force_N[i] + o->wind_wrench[i] + wg[i] + o->cab.cab_force_N[i] - bias[i];
-        rhs[i + 3] = o->cable.moment_Nm[i] + o->wind_wrench[i + 3] + wg[i + 3] + o->cab.cab_moment_Nm[i] - bias[i + 3];
+        rhs[i] = o->cable.force_N[i] + o->wind_wrench[i] + wg[i] + o->cab.cab_force_N[i] - s->w_static[i] - bias[i];
+        rhs[i + 3] = o->cable.moment_Nm[i] + o->wind_wrench[i + 3] + wg[i + 3] + o->cab.cab_moment_Nm[i] -
+                     s->w_static[i + 3] - bias[i + 3];
     }
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) A.a[i][j] += Mp[i][j];
@@ -274,7 +277,22 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     s->m = m;
     s->mc = *m;
     s->perturbation = m->def.cable.convention == FSS_CABLE_PERTURBATION;
-    if (s->perturbation) memset(s->mc.def.gravity_mps2, 0, sizeof s->mc.def.gravity_mps2);
+    s->coupling_gravity = !s->perturbation || m->def.cable.perturbation_reaction == FSS_REACTION_MINUS_STATIC;
+    if (!s->coupling_gravity) memset(s->mc.def.gravity_mps2, 0, sizeof s->mc.def.gravity_mps2);
+    if (s->perturbation && s->coupling_gravity) {
+        /* the cabin's reaction at the static initial state (its weight), subtracted at every stage */
+        fss_cabin_motion mo0;
+        fss_cabin_forces f0;
+        fss_cabin_motion_initial(m, &mo0);
+        int st0 = fss_cabin_inverse_dynamics(m, &mo0, &f0);
+        if (st0) {
+            if (err) snprintf(err, errlen, "the cabin's static reaction: %s", fss_status_string(st0));
+            free(s);
+            return st0;
+        }
+        memcpy(s->w_static, f0.cab_force_N, 3 * sizeof(double));
+        memcpy(s->w_static + 3, f0.cab_moment_Nm, 3 * sizeof(double));
+    }
     s->continuous = m->def.control.kind == FSS_CONTROL_KINEMATIC && m->def.control.kinematic_mode == FSS_KIN_CONTINUOUS;
     fss_comp_frame_init(m, &s->comp);
     s->ab_now[0] = m->def.cabin.theta_a_rad;
@@ -460,7 +478,7 @@ static int record(fss_sim *s, double t, const eval_out *o)
     r->TA_Nm = o->cabf.TA_Nm;
     r->TB_Nm = o->cabf.TB_Nm;
     for (int i = 0; i < 4; i++) r->work_J[i] = s->y[24 + i];
-    if (s->perturbation) {
+    if (!s->coupling_gravity) {
         /* leg forces and drive torques with gravity: add the static gravity part at this configuration */
         s->mo2 = o->mo;
         memset(s->mo2.vC_mps, 0, sizeof s->mo2.vC_mps);
