@@ -9,7 +9,7 @@
 #define CLI_SIM_OPTIONS                                                                                          \
     {"--control", OPT_MODEL, NULL, "control.kind", "NAME", "vibration controller: none | kinematic | dynamic"},    \
     {"--kinematic-mode", OPT_MODEL, NULL, "control.kinematic_mode", "NAME",                                        \
-     "kinematic compensation: cycle (Sect. 8.1) | continuous (ideal, exact)"},                                     \
+     "kinematic compensation: cycle (Sect. 8.1) | rest (arrive at rest) | continuous (ideal, exact)"},                                     \
     {"--start", OPT_MODEL, NULL, "sim.start", "NAME", "initial state: rest | equilibrium (mean-wind static)"},       \
     {"--stats-from", OPT_MODEL, NULL, "sim.stats_from_s", "T", "start of the statistics window (s)"}
 

@@ -158,7 +158,7 @@ int cmd_simulate(int argc, char **argv)
          "measured wind instead of the generator: columns t_s,force_N (or t_s,v_mps), interpolated linearly"},
         {"--ab", OPT_STRING, &ab_file, NULL, "FILE.csv",
          "A-B rotator trajectory: t_s,thetaA_rad,thetaB_rad [,thetaA_radps,...]; default: constant angles"},
-        {"--csv", OPT_STRING, &csv, NULL, "FILE", "write the time series (columns with units; see docs/cli.md)"},
+        {"--csv", OPT_STRING, &csv, NULL, "FILE", "write the time series (columns with units: docs/sim.md)"},
         {"--every", OPT_INT, &every, NULL, "N", "write every N-th step to the CSV [1]"},
         {"--json", OPT_FLAG, &as_json, NULL, NULL, "print the summary as JSON"},
         {NULL, 0, NULL, NULL, NULL, NULL}};
