@@ -21,15 +21,15 @@ static const report_experiment experiments[] = {
     {"fig05", "Mean wind profile", "Sect. 3.1, Eq. (2), Fig. 5", report_exp_mean_wind},
     {"fig06", "Davenport spectrum and the gust filter", "Sect. 3.2, Eqs. (3)-(4), Fig. 6", report_exp_spectrum},
     {"fig08", "Wind force sample", "Sect. 3.3, Eq. (5), Fig. 8", report_exp_wind_force},
-    {"fig13", "Step responses and natural frequencies", "Sect. 6, Fig. 13", NULL},
-    {"fig14", "Platform and terminal offsets under wind, no control", "Sect. 7, Figs. 14-15", NULL},
-    {"fig17", "Kinematic vibration compensation", "Sect. 8.1, Figs. 17-19", NULL},
-    {"fig20", "Dynamic vibration suppression: gain sweep", "Sect. 8.2, Fig. 20", NULL},
-    {"fig21", "Dynamic vibration suppression at the best gain", "Sect. 8.2, Figs. 21-24", NULL},
-    {"seeds", "Beyond the paper: spread over wind seeds", "every wind-driven number", NULL},
-    {"sensitivity", "Beyond the paper: sensitivity to the modelling choices", "docs/assumptions.md", NULL},
-    {"presets", "Beyond the paper: the physical preset beside the paper preset", "both presets", NULL},
-    {"require", "Requirements check: 10 mm RMS position, 8 arcmin pointing, v10 = 4 m/s", "Sects. 1, 8.2", NULL},
+    {"fig13", "Step responses and natural frequencies", "Sect. 6, Fig. 13", report_exp_step},
+    {"fig14", "Platform and terminal offsets under wind, no control", "Sect. 7, Figs. 14-15", report_exp_offsets},
+    {"fig17", "Kinematic vibration compensation", "Sect. 8.1, Figs. 17-19", report_exp_kinematic},
+    {"fig20", "Dynamic vibration suppression: gain sweep", "Sect. 8.2, Fig. 20", report_exp_sweep},
+    {"fig21", "Dynamic vibration suppression at the best gain", "Sect. 8.2, Figs. 21-24", report_exp_best},
+    {"seeds", "Beyond the paper: spread over wind seeds", "every wind-driven number", report_exp_seeds},
+    {"sensitivity", "Beyond the paper: sensitivity to the modelling choices", "docs/assumptions.md", report_exp_sensitivity},
+    {"presets", "Beyond the paper: the physical preset beside the paper preset", "both presets", report_exp_presets},
+    {"require", "Requirements check: 10 mm RMS position, 8 arcmin pointing, v10 = 4 m/s", "Sects. 1, 8.2", report_exp_require},
 };
 enum { NEXP = sizeof experiments / sizeof experiments[0] };
 
@@ -116,6 +116,14 @@ void report_setting_add(report_ctx *ctx, const char *name, const char *fmt, ...)
 }
 
 double report_pick(const report_ctx *ctx, double full, double quick) { return ctx->quick ? quick : full; }
+
+void report_progress(int done, int total, void *user)
+{
+    const report_ctx *ctx = user;
+    if (!ctx->tty) return;
+    fprintf(stderr, "\r%s%d/%d runs", ctx->progress, done, total);
+    fflush(stderr);
+}
 
 /* report_parallel on the library's thread pool (fss_parallel_for). */
 typedef struct {
@@ -268,7 +276,7 @@ int cmd_report(int argc, char **argv)
     int seeds = -1, jobs = 0, quick = 0, no_svg = 0;
     const cli_opt opts[] = {
         {"--out", OPT_STRING, &out, NULL, "DIR", "output directory (created) [report]"},
-        {"--seeds", OPT_INT, &seeds, NULL, "N", "wind seeds per wind-driven number, 1..1000 [8; 2 with --quick]"},
+        {"--seeds", OPT_INT, &seeds, NULL, "N", "wind seeds per wind-driven number, 1..1000 [10; 2 with --quick]"},
         {"--jobs", OPT_INT, &jobs, NULL, "J", "worker threads, 1..256 (0: the number of online CPUs) [0]"},
         {"--quick", OPT_FLAG, &quick, NULL, NULL, "shorter durations and coarser grids (a smoke test)"},
         {"--no-svg", OPT_FLAG, &no_svg, NULL, NULL, "write PNG figures only (no SVG beside them)"},
@@ -279,7 +287,7 @@ int cmd_report(int argc, char **argv)
                       "figures (docs/report.md).",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
-    if (seeds == -1) seeds = quick ? 2 : 8;
+    if (seeds == -1) seeds = quick ? 2 : 10;
     if (seeds < 1 || seeds > 1000) {
         fprintf(stderr, "fss report: --seeds %d: must be 1..1000\n", seeds);
         return 2;
@@ -320,6 +328,7 @@ int cmd_report(int argc, char **argv)
     ctx->jobs = jobs;
     ctx->quick = quick;
     ctx->svg = !no_svg && rp_device_available("svgcairo");
+    ctx->tty = isatty(2);
     snprintf(ctx->footer, sizeof ctx->footer, "fss %s (git %s), preset %s, model %016llx%s", FSS_VERSION,
              FSS_GIT_REV, fss_preset_name(ctx->model->def.preset), (unsigned long long)ctx->model->hash,
              quick ? ", quick" : "");
@@ -341,10 +350,12 @@ int cmd_report(int argc, char **argv)
     sigaction(SIGHUP, &sa, NULL);
 
     double t_all = now_s();
+    clock_t cpu0 = clock();
     int failed = 0;
     for (int e = 0; e < NEXP; e++) {
         const report_experiment *x = &experiments[e];
-        fprintf(stderr, "[%d/%d] %s (%s) ... ", e + 1, (int)NEXP, x->title, x->ref);
+        snprintf(ctx->progress, sizeof ctx->progress, "[%d/%d] %s (%s) ... ", e + 1, (int)NEXP, x->title, x->ref);
+        fputs(ctx->progress, stderr);
         fflush(stderr);
         double t0 = now_s();
         ctx->exp = x;
@@ -353,6 +364,7 @@ int cmd_report(int argc, char **argv)
         ctx->exp = NULL;
         ctx->exp_seconds[e] = now_s() - t0;
         ctx->exp_status[e] = st == REPORT_NOT_IMPLEMENTED ? st : (st ? 1 : 0);
+        if (ctx->tty) fprintf(stderr, "\r%s%20s\r%s", ctx->progress, "", ctx->progress);
         if (st == REPORT_NOT_IMPLEMENTED) {
             fprintf(stderr, "not yet implemented\n");
         } else if (st) {
@@ -363,7 +375,16 @@ int cmd_report(int argc, char **argv)
             fprintf(stderr, "%.1f s\n", ctx->exp_seconds[e]);
         }
     }
-    report_setting_add(ctx, "run time", "%.1f s for the experiments", now_s() - t_all);
+    /* rows no experiment filled: say why */
+    for (int i = 0; i < ctx->nrows; i++) {
+        report_row *row = &ctx->rows[i];
+        for (int e = 0; e < NEXP && row->kind == RV_NONE; e++)
+            if (!strcmp(experiments[e].key, row->section) && ctx->exp_status[e] > 0)
+                snprintf(row->note, sizeof row->note, "not computed: the experiment failed: %.500s",
+                         ctx->exp_message[e]);
+    }
+    report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads)",
+                       now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, jobs);
 
     char tmp[1200];
     if (register_file(ctx, "summary.json", tmp, sizeof tmp) || report_write_summary(ctx, tmp) ||
@@ -379,6 +400,7 @@ int cmd_report(int argc, char **argv)
 
 done:
     abort_all();
+    if (ctx) report_blocks_free(ctx);
     free(models);
     free(ctx);
     return rc;

@@ -18,7 +18,8 @@
 #include "cli.h"
 #include "report_plot.h"
 
-enum { REPORT_MAX_ROWS = 128, REPORT_MAX_FIGS = 64, REPORT_MAX_SETTINGS = 96, REPORT_MAX_FILES = 160 };
+enum { REPORT_MAX_ROWS = 160, REPORT_MAX_FIGS = 64, REPORT_MAX_SETTINGS = 128, REPORT_MAX_FILES = 160 };
+enum { REPORT_MAX_BLOCKS = 64, REPORT_MAX_SEEDSETS = 48 };
 
 /* Return value of an experiment whose computation is not available yet. */
 enum { REPORT_NOT_IMPLEMENTED = -1 };
@@ -29,7 +30,8 @@ typedef enum {
     CMP_ABS,      /* match when |fss - paper| <= tol (unit of the row) */
     CMP_BOOL,     /* match when fss == paper (yes/no rows) */
     CMP_AT_MOST,  /* match when fss <= tol (a bound the paper or its requirement states) */
-    CMP_NONE      /* the paper gives no number: match when fss is available */
+    CMP_NONE,     /* the paper gives no number: match when fss is available */
+    CMP_AT_LEAST  /* match when fss >= tol (a lower bound the paper states; paper = tol) */
 } report_cmp;
 
 typedef enum { RV_NONE = 0, RV_NUMBER, RV_BOOL } report_value_kind;
@@ -63,6 +65,57 @@ typedef struct {
     char value[240];
 } report_setting;
 
+/* A paragraph or a table of a section (report_text, report_table_*), in the order added. */
+typedef struct {
+    char section[24];
+    char id[48];       /* tables: id in summary.json ("sensitivity"); paragraphs: "" */
+    int is_table;
+    char caption[400]; /* tables */
+    char *text;        /* paragraph text, or the table: rows of tab-separated cells, one per line, header first */
+    size_t len, cap;
+} report_block;
+
+/* Per-seed values of one wind-driven number (report_seed_values), for the "seeds" section. */
+typedef struct {
+    char section[24];
+    char label[120];
+    char unit[24];
+    int n;
+    double *v;         /* n values, seed order; NaN: the run had no value (e.g. did not diverge) */
+} report_seedset;
+
+/* Mean, standard deviation (n - 1), extremes of the finite values among n. */
+typedef struct {
+    int n;             /* finite values */
+    double mean, sd, min, max;
+} report_stat;
+report_stat report_stats(const double *v, int n);
+
+/* Headline results of one preset, shared by the later experiments (presets, require). */
+typedef struct {
+    int filled;        /* 1 once the preset's headline runs are done */
+    double freq_hz[6]; /* step-response frequencies x, y, z, a, b, c */
+    double v10_mps;
+    report_stat none_rms_mm, none_max_mm, platform_max_mm, none_point_arcmin, ratio;
+    report_stat kin_rms_mm, kin_point_arcmin, kin_diverge_s;
+    int kin_diverged, kin_runs;
+    double best_gain;
+    report_stat best_rms_mm; /* the sweep's mean at the best gain */
+    report_stat dyn_rms_mm, dyn_point_arcmin, dyn_sas_mm, dyn_leg_N, dyn_corr;
+    int dyn_diverged;
+    report_stat rot_rms_mm, rot_point_arcmin, rot_sas_mm; /* gain_rot = -1 at the best gain */
+    int rot_diverged;
+    int sweep_ngains, sweep_seeds;
+    double sweep_gain[64], sweep_mean_mm[64], sweep_sd_mm[64];
+    double ratio_mode, ratio_static; /* -(terminal X)/(platform X): lowest x-b mode, static X load */
+    double stack_m;                  /* platform centre above the terminal */
+    /* per seed (the first REPORT_SEED_PLOT): terminal RMS (mm) and pointing RMS (arcmin) of the
+     * controllers none, kinematic, dynamic at the best gain, dynamic with gain_rot = -1 */
+    int seed_n[4];
+    double seed_rms_mm[4][32], seed_point_arcmin[4][32];
+} report_headline;
+enum { REPORT_SEED_PLOT = 32 };
+
 typedef struct report_ctx report_ctx;
 typedef int (*report_fn)(report_ctx *ctx);
 
@@ -90,7 +143,13 @@ struct report_ctx {
     double exp_seconds[64];
     char exp_message[64][600];
     char footer[256];                 /* provenance line drawn on every figure */
+    int nblocks, nseedsets;
+    report_block blocks[REPORT_MAX_BLOCKS];
+    report_seedset seedsets[REPORT_MAX_SEEDSETS];
+    report_headline head[2];          /* by preset (FSS_PRESET_PAPER, FSS_PRESET_PHYSICAL) */
     char err[600];                    /* message of the last failure */
+    char progress[320];               /* the progress line of the running experiment ("[4/12] ... ") */
+    int tty;                          /* stderr is a terminal: runs counted on the progress line */
 };
 
 /* --- rows (report_rows.c) --- */
@@ -123,8 +182,22 @@ const char *report_footer(const report_ctx *ctx);
 /* Run fn(i, user) for i = 0..n-1 on ctx->jobs threads; each i must write only
  * its own results. Returns the first non-zero return value (by i), else 0. */
 int report_parallel(const report_ctx *ctx, int n, int (*fn)(int i, void *user), void *user);
+/* On a terminal: "k/n runs" after the progress line (called serialised from the workers). */
+void report_progress(int done, int total, void *ctx);
 /* Full or quick value of a duration / grid size. */
 double report_pick(const report_ctx *ctx, double full, double quick);
+
+/* --- text, tables, per-seed values (report_blocks.c) --- */
+/* A paragraph of the current section (plain text, escaped in the HTML). */
+void report_text(report_ctx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* A table of the current section: header = tab-separated column names. Returns NULL when full. */
+report_block *report_table_begin(report_ctx *ctx, const char *id, const char *caption, const char *header);
+/* One row: fmt gives tab-separated cells. */
+void report_table_row(report_block *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Record the per-seed values of a wind-driven number (copied) for the "seeds" section. */
+void report_seed_values(report_ctx *ctx, const char *label, const char *unit, const double *v, int n);
+/* Free what the blocks and seed sets hold. */
+void report_blocks_free(report_ctx *ctx);
 
 /* --- output (report_html.c, report_summary.c) --- */
 /* Write DIR/report.html (temporary name) from ctx. */
@@ -136,5 +209,14 @@ int report_write_summary(report_ctx *ctx, const char *tmp_path);
 int report_exp_mean_wind(report_ctx *ctx);   /* Fig. 5 */
 int report_exp_spectrum(report_ctx *ctx);    /* Fig. 6 */
 int report_exp_wind_force(report_ctx *ctx);  /* Fig. 8 */
+int report_exp_step(report_ctx *ctx);        /* Fig. 13 (report_cable.c) */
+int report_exp_offsets(report_ctx *ctx);     /* Figs. 14, 15 (report_sim.c) */
+int report_exp_kinematic(report_ctx *ctx);   /* Figs. 17-19 (report_control.c) */
+int report_exp_sweep(report_ctx *ctx);       /* Fig. 20 */
+int report_exp_best(report_ctx *ctx);        /* Figs. 21-24 */
+int report_exp_seeds(report_ctx *ctx);       /* beyond the paper (report_beyond.c) */
+int report_exp_sensitivity(report_ctx *ctx);
+int report_exp_presets(report_ctx *ctx);
+int report_exp_require(report_ctx *ctx);
 
 #endif

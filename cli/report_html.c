@@ -33,6 +33,9 @@ static void cell_paper(FILE *fp, const report_row *r)
     if (r->cmp == CMP_AT_MOST) {
         fmt_num(b, sizeof b, r->tol);
         fprintf(fp, "<td>&le; %s</td>", b);
+    } else if (r->cmp == CMP_AT_LEAST) {
+        fmt_num(b, sizeof b, r->tol);
+        fprintf(fp, "<td>&ge; %s</td>", b);
     } else if (!r->has_paper) {
         fputs("<td class=na>none</td>", fp);
     } else if (r->cmp == CMP_BOOL) {
@@ -74,14 +77,15 @@ static void cell_diff(FILE *fp, const report_row *r)
         fprintf(fp, "<td>%s</td>", !r->has_paper ? "&mdash;" : ((r->fss != 0) == (r->paper != 0) ? "same" : "opposite"));
         return;
     }
-    double ref = r->cmp == CMP_AT_MOST ? r->tol : r->paper;
-    if (r->cmp == CMP_NONE || (!r->has_paper && r->cmp != CMP_AT_MOST)) {
+    int bound = r->cmp == CMP_AT_MOST || r->cmp == CMP_AT_LEAST;
+    double ref = bound ? r->tol : r->paper;
+    if (r->cmp == CMP_NONE || (!r->has_paper && !bound)) {
         fputs("<td class=na>&mdash;</td>", fp);
         return;
     }
     double d = r->fss - ref;
     if (ref != 0)
-        fprintf(fp, "<td>%+.3g (%+.2g %%)</td>", d, 100.0 * d / fabs(ref));
+        fprintf(fp, "<td>%+.3g (%+.3g %%)</td>", d, 100.0 * d / fabs(ref));
     else
         fprintf(fp, "<td>%+.3g</td>", d);
 }
@@ -134,11 +138,61 @@ static void settings_table(FILE *fp, const report_ctx *ctx, const char *section)
     if (any) fputs("</table>\n", fp);
 }
 
+/* The paragraphs and tables of a section, in the order the experiment added them. */
+static void blocks(FILE *fp, const report_ctx *ctx, const char *section)
+{
+    for (int i = 0; i < ctx->nblocks; i++) {
+        const report_block *b = &ctx->blocks[i];
+        if (strcmp(b->section, section) || !b->text) continue;
+        if (!b->is_table) {
+            fputs("<p>", fp);
+            esc(fp, b->text);
+            fputs("</p>\n", fp);
+            continue;
+        }
+        fputs("<table class=data", fp);
+        if (b->id[0]) {
+            fputs(" id=\"", fp);
+            esc(fp, b->id);
+            fputs("\"", fp);
+        }
+        fputs(">", fp);
+        if (b->caption[0]) {
+            fputs("<caption>", fp);
+            esc(fp, b->caption);
+            fputs("</caption>", fp);
+        }
+        fputs("\n", fp);
+        int row = 0;
+        for (const char *p = b->text; *p; row++) {
+            const char *eol = strchr(p, '\n');
+            size_t n = eol ? (size_t)(eol - p) : strlen(p);
+            fputs("<tr>", fp);
+            const char *c = p;
+            while (c <= p + n) {
+                const char *tab = memchr(c, '\t', (size_t)(p + n - c));
+                size_t m = tab ? (size_t)(tab - c) : (size_t)(p + n - c);
+                char cell[600];
+                snprintf(cell, sizeof cell, "%.*s", (int)(m < sizeof cell ? m : sizeof cell - 1), c);
+                fputs(row ? "<td>" : "<th>", fp);
+                esc(fp, cell);
+                fputs(row ? "</td>" : "</th>", fp);
+                if (!tab) break;
+                c = tab + 1;
+            }
+            fputs("</tr>\n", fp);
+            p += n + (eol ? 1 : 0);
+        }
+        fputs("</table>\n", fp);
+    }
+}
+
 static const char *style =
     "body{font-family:sans-serif;max-width:1100px;margin:1em auto;padding:0 1em;color:#111;background:#fff}"
     "table{border-collapse:collapse;margin:0.5em 0 1em}th,td{border:1px solid #bbb;padding:3px 6px;"
     "vertical-align:top;font-size:90%}th{background:#eee;text-align:left}td.match{color:#060;font-weight:bold}"
     "td.differs{color:#a00;font-weight:bold}td.na{color:#888}p.status{color:#555;font-style:italic}"
+    "table.data caption{text-align:left;font-weight:bold;padding:2px 0}"
     "figure{margin:0.5em 0 1em}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:90%;color:#333}";
 
 int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, const char *tmp_path)
@@ -163,6 +217,13 @@ int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, 
           "the wind seeds.</p>\n",
           fp);
 
+    fputs("<nav><b>Contents:</b> <a href=\"#summary\">Summary</a>", fp);
+    for (int e = 0; e < nexp; e++) {
+        fprintf(fp, " &middot; <a href=\"#%s\">", exps[e].key);
+        esc(fp, exps[e].title);
+        fputs("</a>", fp);
+    }
+    fputs(" &middot; <a href=\"#settings\">Run settings</a> &middot; <a href=\"#provenance\">Provenance</a></nav>\n", fp);
     fputs("<h2 id=summary>Summary</h2>\n", fp);
     row_table(fp, ctx, NULL);
 
@@ -200,6 +261,7 @@ int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, 
             fputs("</figcaption></figure>\n", fp);
         }
         row_table(fp, ctx, x->key);
+        blocks(fp, ctx, x->key);
         settings_table(fp, ctx, x->key);
     }
 

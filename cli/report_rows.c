@@ -130,6 +130,7 @@ int report_row_matches(const report_row *r)
     case CMP_ABS: return r->has_paper && fabs(r->fss - r->paper) <= r->tol;
     case CMP_BOOL: return r->has_paper && (r->fss != 0) == (r->paper != 0);
     case CMP_AT_MOST: return r->fss <= r->tol;
+    case CMP_AT_LEAST: return r->fss >= r->tol;
     case CMP_NONE: return 1;
     }
     return 0;

@@ -5,13 +5,29 @@
  * deviation over the wind seeds, null for a single value. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "report.h"
 
 static json_t *number_or_null(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
+/* How status is decided, as text: "within 10 %", "at most 8", ... */
+static const char *rule(const report_row *r, char *buf, size_t n)
+{
+    switch (r->cmp) {
+    case CMP_REL: snprintf(buf, n, "within %g %% of the paper", 100 * r->tol); break;
+    case CMP_ABS: snprintf(buf, n, "within %g %s of the paper", r->tol, r->unit); break;
+    case CMP_BOOL: snprintf(buf, n, "the same answer as the paper"); break;
+    case CMP_AT_MOST: snprintf(buf, n, "at most %g", r->tol); break;
+    case CMP_AT_LEAST: snprintf(buf, n, "at least %g", r->tol); break;
+    default: snprintf(buf, n, "a value (the paper gives none)"); break;
+    }
+    return buf;
+}
+
 static json_t *row_json(const report_row *r)
 {
+    char buf[96];
     json_t *o = json_object();
     json_object_set_new(o, "id", json_string(r->id));
     json_object_set_new(o, "quantity", json_string(r->quantity));
@@ -30,8 +46,50 @@ static json_t *row_json(const report_row *r)
         json_object_set_new(o, "fss", json_null());
     json_object_set_new(o, "fss_spread", r->kind == RV_NUMBER ? number_or_null(r->spread) : json_null());
     json_object_set_new(o, "status", json_string(report_row_matches(r) ? "match" : "differs"));
+    json_object_set_new(o, "rule", json_string(rule(r, buf, sizeof buf)));
     json_object_set_new(o, "note", json_string(r->note));
     return o;
+}
+
+/* The tables of the sections: {"id", "section", "caption", "columns": [...], "rows": [[...], ...]}, cells as text. */
+static json_t *split_tabs(const char *p, size_t n)
+{
+    json_t *a = json_array();
+    const char *c = p, *end = p + n;
+    for (;;) {
+        const char *tab = memchr(c, '\t', (size_t)(end - c));
+        size_t m = tab ? (size_t)(tab - c) : (size_t)(end - c);
+        json_array_append_new(a, json_stringn(c, m));
+        if (!tab) break;
+        c = tab + 1;
+    }
+    return a;
+}
+
+static json_t *tables_json(const report_ctx *ctx)
+{
+    json_t *arr = json_array();
+    for (int i = 0; i < ctx->nblocks; i++) {
+        const report_block *b = &ctx->blocks[i];
+        if (!b->is_table || !b->text) continue;
+        json_t *t = json_object(), *rows = json_array();
+        json_object_set_new(t, "id", json_string(b->id));
+        json_object_set_new(t, "section", json_string(b->section));
+        json_object_set_new(t, "caption", json_string(b->caption));
+        int row = 0;
+        for (const char *p = b->text; *p; row++) {
+            const char *eol = strchr(p, '\n');
+            size_t n = eol ? (size_t)(eol - p) : strlen(p);
+            if (row == 0)
+                json_object_set_new(t, "columns", split_tabs(p, n));
+            else
+                json_array_append_new(rows, split_tabs(p, n));
+            p += n + (eol ? 1 : 0);
+        }
+        json_object_set_new(t, "rows", rows);
+        json_array_append_new(arr, t);
+    }
+    return arr;
 }
 
 int report_write_summary(report_ctx *ctx, const char *tmp_path)
@@ -42,6 +100,7 @@ int report_write_summary(report_ctx *ctx, const char *tmp_path)
     json_t *rows = json_array();
     for (int i = 0; i < ctx->nrows; i++) json_array_append_new(rows, row_json(&ctx->rows[i]));
     json_object_set_new(root, "rows", rows);
+    json_object_set_new(root, "tables", tables_json(ctx));
     json_t *prov = cli_provenance(ctx->model);
     json_object_set_new(prov, "quick", json_boolean(ctx->quick));
     json_object_set_new(root, "provenance", prov);

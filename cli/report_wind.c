@@ -184,6 +184,8 @@ int report_exp_wind_force(report_ctx *ctx)
     double mm, ms, sm, ss;
     mean_std(j.mean, ns, &mm, &ms);
     mean_std(j.std, ns, &sm, &ss);
+    report_seed_values(ctx, "mean wind force over the run", "N", j.mean, ns);
+    report_seed_values(ctx, "standard deviation of the wind force", "N", j.std, ns);
     report_row_add(ctx, "wind_force_mean", "mean wind force on the cabin over the run (Eq. 5)", "N", NAN,
                    CMP_NONE, 0);
     report_set_number(ctx, "wind_force_mean", mm, ms,

@@ -5,8 +5,8 @@
 # half-finished files after an interrupted run.
 set -uo pipefail
 source "$(dirname "$0")/cli_test_lib.sh"
-# 1 once every experiment has landed: then every required row must have a finite fss.
-REQUIRE_ALL_FINITE=${REQUIRE_ALL_FINITE:-0}
+# Every experiment has landed: every required row must have a finite fss (0 relaxes it).
+REQUIRE_ALL_FINITE=${REQUIRE_ALL_FINITE:-1}
 
 # Under LeakSanitizer: fontconfig (loaded by PLplot's cairo driver for text)
 # keeps its font cache until exit by design; suppress that library only.
@@ -39,7 +39,15 @@ for f in sorted(refs):
         assert data.lstrip()[:1] == b"<", f"{f}: not an SVG"
 missing = pngs - refs
 assert not missing, f"PNGs not referenced by report.html: {sorted(missing)}"
-assert "fig05_mean_wind.png" in refs, "Fig. 5 missing"
+for name in ("fig05_mean_wind fig06_spectrum fig08_wind_force fig13_step_responses fig14_platform_offsets "
+             "fig15_terminal_offsets fig17_kinematic_error fig18_kinematic_feedback fig19_kinematic_leg1 "
+             "fig20_gain_sweep fig21_feedback_force fig22_terminal_errors fig23_leg_forces fig24_sas_motion "
+             "seeds_spread presets_gain_sweep require_check").split():
+    assert name + ".png" in refs, f"{name}.png missing"
+    assert name + ".svg" in refs, f"{name}.svg missing"
+assert "Not yet implemented" not in html and "Failed:" not in html, "an experiment did not run"
+for anchor in ("summary", "fig13", "fig14", "fig17", "fig20", "fig21", "seeds", "sensitivity", "presets", "require"):
+    assert f'href="#{anchor}"' in html and (f'id="{anchor}"' in html or f"id={anchor}>" in html), anchor
 PY
 
 # summary.json: schema, required ids, finite numbers where there is data
@@ -71,6 +79,20 @@ for r in s["rows"]:
     assert isinstance(v, (int, float)) and math.isfinite(v), f"{r['id']}: fss {v!r}"
     for k in ("paper", "fss_spread"):
         assert r[k] is None or isinstance(r[k], bool) or math.isfinite(r[k]), f"{r['id']}: {k} {r[k]!r}"
+tables = {t["id"]: t for t in s["tables"]}
+for i in ("modes", "best_gain_why", "seeds", "sensitivity", "presets", "require"):
+    assert i in tables and tables[i]["rows"], f"table {i} missing or empty"
+    assert all(len(r) == len(tables[i]["columns"]) for r in tables[i]["rows"]), f"table {i}: ragged rows"
+assert all(r["rule"] for r in s["rows"]), "a row without its comparison rule"
+# physics that holds for any run length: Newton's third law makes the feedback force of the dynamic
+# law -lambda m a (correlation -1); the ideal kinematic compensation keeps the terminal on target;
+# the delayed one diverges; the stiffness rows are the load over the static offset (> 0)
+assert rows["feedback_accel_corr"]["fss"] < -0.95, rows["feedback_accel_corr"]
+assert rows["kinematic_ideal_rms"]["fss"] < 1e-6, rows["kinematic_ideal_rms"]
+assert rows["kinematic_diverges"]["fss"] is True, rows["kinematic_diverges"]
+assert rows["stiffness_translation_min"]["fss"] > 0 and rows["stiffness_rotation_min"]["fss"] > 0
+# the step frequencies are those of the modes (within the 60 s record's resolution)
+assert abs(rows["freq_b"]["fss"] - rows["freq_lowest"]["fss"]) < 0.01, (rows["freq_b"], rows["freq_lowest"])
 # Eq. (2) checked independently: v10 (145/10)^0.16
 for i, v10 in (("mean_wind_operational", 4), ("mean_wind_survival", 8)):
     want = v10 * 14.5 ** 0.16
@@ -83,15 +105,16 @@ left=$(find "$out" -name '*.tmp.*' -o -name '*.part' | head -3)
 [ -z "$left" ] && ok || bad "temporary files left: $left"
 
 # deterministic: the same rows with one thread and several, also re-using the directory
-"$FSS_BIN" report --quick --jobs 1 --no-svg --out "$tmp/j1" 2>/dev/null && ok || bad "report --jobs 1"
-"$FSS_BIN" report --quick --jobs 3 --no-svg --out "$out" 2>/dev/null && ok || bad "report --jobs 3 (rerun)"
+# (one seed keeps these runs short)
+"$FSS_BIN" report --quick --seeds 1 --jobs 1 --no-svg --out "$tmp/j1" 2>/dev/null && ok || bad "report --jobs 1"
+"$FSS_BIN" report --quick --seeds 1 --jobs 3 --no-svg --out "$out" 2>/dev/null && ok || bad "report --jobs 3 (rerun)"
 python3 - "$tmp/j1/summary.json" "$out/summary.json" <<'PY' && ok || bad "rows differ between --jobs 1 and --jobs 3"
 import json, sys
 a, b = (json.load(open(p))["rows"] for p in sys.argv[1:3])
 assert a == b
 PY
 # the other preset
-"$FSS_BIN" report --quick --preset physical --no-svg --out "$tmp/phys" 2>/dev/null && ok || bad "report --preset physical"
+"$FSS_BIN" report --quick --seeds 1 --preset physical --no-svg --out "$tmp/phys" 2>/dev/null && ok || bad "report --preset physical"
 python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["preset"] == "physical"' "$tmp/phys/summary.json" \
   && ok || bad "summary.json of --preset physical"
 # the rerun without SVG removed the previous run's SVGs

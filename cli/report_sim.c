@@ -1,0 +1,350 @@
+/* Coupled runs for the report (report_sim.h) and the wind-vibration experiment of
+ * Sect. 7 (Figs. 14, 15). */
+#include "report_sim.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "report_figs.h"
+
+/* ---------------------------------------------------------------- runs */
+
+void rs_seed_runs(rs_run *runs, int n, const fss_model_def *def)
+{
+    memset(runs, 0, (size_t)n * sizeof *runs);
+    for (int k = 0; k < n; k++) {
+        runs[k].def = *def;
+        runs[k].def.sim.seed = def->sim.seed + (uint64_t)k;
+    }
+}
+
+static int trace_alloc(rs_trace *t, long cap)
+{
+    for (int c = 0; c < TR_N; c++) {
+        t->v[c] = malloc((size_t)cap * sizeof(double));
+        if (!t->v[c]) return FSS_ERR_NOMEM;
+    }
+    return FSS_OK;
+}
+
+static void trace_add(rs_trace *t, const fss_sim_record *r)
+{
+    int i = t->n++;
+    t->v[TR_T][i] = r->t_s;
+    for (int k = 0; k < 3; k++) {
+        t->v[TR_XC + k][i] = r->platform_offset_m[k];
+        t->v[TR_EX + k][i] = r->terminal_error_m[k];
+        t->v[TR_UX + k][i] = r->sas_disp_m[k];
+    }
+    t->v[TR_BC][i] = r->platform_phi_rad[1];
+    t->v[TR_AX][i] = r->platform_a_mps2[0];
+    t->v[TR_FX][i] = r->feedback_force_N[0];
+    for (int k = 0; k < 6; k++) t->v[TR_F1 + k][i] = r->leg_force_N[k];
+    t->v[TR_PT][i] = r->pointing_error_rad * (10800.0 / M_PI);
+}
+
+/* One run: build the model, step to the end, collect the statistics and the trace. */
+static void run_one(int i, void *user)
+{
+    rs_run *r = &((rs_run *)user)[i];
+    fss_model *m = malloc(sizeof *m);
+    fss_sim *s = NULL;
+    if (!m) {
+        r->status = FSS_ERR_NOMEM;
+        snprintf(r->err, sizeof r->err, "out of memory");
+        return;
+    }
+    r->status = fss_model_init(m, &r->def, r->err, sizeof r->err);
+    if (!r->status) r->status = fss_sim_create(m, NULL, &s, r->err, sizeof r->err);
+    long total = s ? fss_sim_total_steps(s) : 0;
+    if (!r->status && r->trace_every > 0) {
+        r->status = trace_alloc(&r->tr, total / r->trace_every + 3);
+        if (r->status) snprintf(r->err, sizeof r->err, "out of memory (trace of %ld steps)", total);
+    }
+    if (!r->status) {
+        fss_sim_set_detail(s, r->detail);
+        double sxx = 0, sex = 0, sf = 0, sa = 0, sff = 0, saa = 0, sfa = 0, last_t = -1;
+        long k = 0;
+        while (fss_sim_step(s)) {
+            const fss_sim_record *rec = fss_sim_last(s);
+            double x = rec->platform_offset_m[0], ex = rec->terminal_error_m[0];
+            double f = rec->feedback_force_N[0], a = rec->platform_a_mps2[0];
+            if (k == 0)
+                r->stack_m = m->def.cable.nominal_position_m[2] + rec->platform_offset_m[2] - rec->terminal_m[2];
+            sxx += x * x;
+            sex += ex * x;
+            sf += f;
+            sa += a;
+            sff += f * f;
+            saa += a * a;
+            sfa += f * a;
+            if (r->trace_every > 0 && k % r->trace_every == 0) trace_add(&r->tr, rec);
+            last_t = rec->t_s;
+            k++;
+        }
+        fss_sim_get_summary(s, &r->sum);
+        if (r->sum.diverged && r->trace_every > 0 && fss_sim_last(s)->t_s > last_t) trace_add(&r->tr, fss_sim_last(s));
+        r->slope_ex_x = sxx > 0 ? sex / sxx : NAN;
+        double n = (double)k, vf = sff - sf * sf / n, va = saa - sa * sa / n;
+        r->corr_fx_ax = r->detail && k > 1 && vf > 0 && va > 0 ? (sfa - sf * sa / n) / sqrt(vf * va) : NAN;
+    }
+    fss_sim_free(s);
+    free(m);
+}
+
+int rs_run_all(report_ctx *ctx, rs_run *runs, int n)
+{
+    fss_parallel_for(n, ctx->jobs, run_one, runs, report_progress, ctx);
+    for (int i = 0; i < n; i++)
+        if (runs[i].status) {
+            snprintf(ctx->err, sizeof ctx->err, "run %d (seed %llu): %s", i, (unsigned long long)runs[i].def.sim.seed,
+                     runs[i].err[0] ? runs[i].err : fss_status_string(runs[i].status));
+            return 2;
+        }
+    return 0;
+}
+
+void rs_free(rs_run *runs, int n)
+{
+    if (!runs) return;
+    for (int i = 0; i < n; i++)
+        for (int c = 0; c < TR_N; c++) {
+            free(runs[i].tr.v[c]);
+            runs[i].tr.v[c] = NULL;
+        }
+}
+
+/* ---------------------------------------------------------------- per-run numbers */
+
+double rs_rms_mm(const rs_run *r) { return r->sum.diverged ? NAN : 1e3 * r->sum.terminal_error_rms_m; }
+double rs_rms_x_mm(const rs_run *r) { return r->sum.diverged ? NAN : 1e3 * r->sum.terminal_error_rms_xyz_m[0]; }
+double rs_max_mm(const rs_run *r) { return 1e3 * r->sum.terminal_error_max_m; }
+double rs_platform_mm(const rs_run *r) { return 1e3 * r->sum.platform_offset_max_m; }
+double rs_point_arcmin(const rs_run *r) { return r->sum.diverged ? NAN : r->sum.pointing_error_rms_arcmin; }
+double rs_sas_mm(const rs_run *r) { return r->sum.diverged ? NAN : 1e3 * r->sum.sas_displacement_max_m; }
+double rs_leg_N(const rs_run *r) { return r->sum.diverged ? NAN : r->sum.leg_force_max_N; }
+double rs_leg_dev_N(const rs_run *r) { return r->sum.diverged ? NAN : r->sum.leg_force_deviation_max_N; }
+double rs_diverge_s(const rs_run *r) { return r->sum.diverged ? r->sum.diverged_at_s : NAN; }
+double rs_ratio(const rs_run *r) { return -r->slope_ex_x; }
+double rs_corr(const rs_run *r) { return r->corr_fx_ax; }
+
+report_stat rs_stat(const rs_run *runs, int n, rs_get get, double *values)
+{
+    for (int i = 0; i < n; i++) values[i] = get(&runs[i]);
+    return report_stats(values, n);
+}
+
+report_stat rs_collect(report_ctx *ctx, const rs_run *runs, int n, rs_get get, double *values, const char *label,
+                       const char *unit)
+{
+    report_stat s = rs_stat(runs, n, get, values);
+    if (label) report_seed_values(ctx, label, unit, values, n);
+    return s;
+}
+
+int rs_diverged(const rs_run *runs, int n)
+{
+    int d = 0;
+    for (int i = 0; i < n; i++) d += runs[i].sum.diverged != 0;
+    return d;
+}
+
+double rs_duration(const report_ctx *ctx, const fss_model *m)
+{
+    return report_pick(ctx, m->def.sim.duration_s, fmin(30.0, m->def.sim.duration_s));
+}
+
+int rs_seeds(const report_ctx *ctx) { return ctx->seeds; }
+
+const char *rs_fmt(char *buf, size_t n, report_stat s, int prec)
+{
+    if (s.n == 0)
+        snprintf(buf, n, "-");
+    else if (s.n == 1 || !isfinite(s.sd))
+        snprintf(buf, n, "%.*f", prec, s.mean);
+    else
+        snprintf(buf, n, "%.*f \xc2\xb1 %.*f", prec, s.mean, prec, s.sd);
+    return buf;
+}
+
+void rs_set_stat(report_ctx *ctx, const char *id, report_stat s, const char *note)
+{
+    report_set_number(ctx, id, s.n ? s.mean : NAN, s.n > 1 ? s.sd : NAN, "%s", note);
+}
+
+report_headline *rs_head(report_ctx *ctx, const fss_model *m)
+{
+    int p = m->def.preset == FSS_PRESET_PHYSICAL ? 1 : 0;
+    return &ctx->head[p];
+}
+
+/* Keep the per-seed values of controller c for the requirements figure. */
+void rs_keep_seeds(report_headline *H, int c, const rs_run *runs, int n)
+{
+    int m = n < REPORT_SEED_PLOT ? n : REPORT_SEED_PLOT;
+    H->seed_n[c] = m;
+    for (int k = 0; k < m; k++) {
+        /* a diverged run keeps its RMS up to the divergence (shown as such) */
+        H->seed_rms_mm[c][k] = 1e3 * runs[k].sum.terminal_error_rms_m;
+        H->seed_point_arcmin[c][k] = runs[k].sum.pointing_error_rms_arcmin;
+    }
+}
+
+/* ---------------------------------------------------------------- Sect. 7, Figs. 14, 15 */
+
+static const double paper_platform_mm = 31.16, paper_terminal_mm = 82.14;
+
+static const char *noise_name(int noise) { return noise == FSS_NOISE_PSD ? "psd" : "unit-variance"; }
+
+/* The offsets of one run as three panels' worth of series (x, y, z in mm). */
+static void offsets_panel(rp_panel *p, rf_mem *mem, const rs_trace *t, int ch0, double paper_mm, int both_signs)
+{
+    static const char *const lab[3] = {"x", "y", "z"};
+    double *tt = rf_col(mem, t, TR_T, 1, 1.0, 0, t->n);
+    for (int k = 0; k < 3; k++) rp_add_series(p, tt, rf_col(mem, t, ch0 + k, 1, 1e3, 0, t->n), t->n, lab[k]);
+    char *l = rf_printf(mem, "paper: max %.2f mm", paper_mm);
+    rp_add_marker(p, RP_MARK_HLINE, 0, paper_mm, l);
+    if (both_signs) rp_add_marker(p, RP_MARK_HLINE, 0, -paper_mm, NULL);
+    p->xmin = 0;
+    p->xmax = t->n ? t->v[TR_T][t->n - 1] : 1;
+}
+
+/* Figs. 14 / 15: channels ch.. of seed 1 with the preset's noise (runs[0]) over the other (runs[N]). */
+static int offsets_figure(report_ctx *ctx, rf_mem *mem, const char *name, const char *what, int fig, const rs_run *runs,
+                          int N, int ch, double paper_mm, const char *nn, const char *on, const char *caption)
+{
+    rp_figure f;
+    rp_figure_init(&f, 1, 2);
+    rp_panel *p = rp_add_panel(&f, rf_printf(mem, "%s, noise %s (Fig. %d)", what, nn, fig), "time t (s)", "offset (mm)");
+    offsets_panel(p, mem, &runs[0].tr, ch, paper_mm, ch == TR_EX);
+    p = rp_add_panel(&f, rf_printf(mem, "the same wind seed, noise %s", on), "time t (s)", "offset (mm)");
+    offsets_panel(p, mem, &runs[N].tr, ch, paper_mm, ch == TR_EX);
+    return report_figure(ctx, name, caption, &f);
+}
+
+int rs_do_offsets(report_ctx *ctx, const fss_model *m, int main)
+{
+    report_headline *H = rs_head(ctx, m);
+    int N = rs_seeds(ctx), every = (int)report_pick(ctx, 5, 1);
+    fss_model_def d = m->def;
+    d.control.kind = FSS_CONTROL_NONE;
+    d.sim.duration_s = rs_duration(ctx, m);
+    fss_model_def o = d;
+    o.wind.noise = d.wind.noise == FSS_NOISE_PSD ? FSS_NOISE_UNIT_VARIANCE : FSS_NOISE_PSD;
+    rs_run *runs = calloc((size_t)(2 * N), sizeof *runs);
+    if (!runs) {
+        snprintf(ctx->err, sizeof ctx->err, "out of memory");
+        return 2;
+    }
+    rs_seed_runs(runs, N, &d);
+    rs_seed_runs(runs + N, N, &o);
+    if (main) runs[0].trace_every = runs[N].trace_every = every;
+    int st = rs_run_all(ctx, runs, 2 * N);
+    if (st) goto done;
+
+    double *v = malloc((size_t)N * sizeof *v);
+    if (!v) {
+        st = 2;
+        goto done;
+    }
+    H->v10_mps = d.wind.v10_mps;
+#define L(text) (main ? text : NULL)
+    H->none_rms_mm = rs_collect(ctx, runs, N, rs_rms_mm, v, L("terminal RMS error, no control"), "mm");
+    H->none_max_mm = rs_collect(ctx, runs, N, rs_max_mm, v, L("terminal max offset, no control"), "mm");
+    H->platform_max_mm = rs_collect(ctx, runs, N, rs_platform_mm, v, L("platform-centre max offset, no control"), "mm");
+    H->none_point_arcmin = rs_collect(ctx, runs, N, rs_point_arcmin, v, L("pointing RMS error, no control"), "arcmin");
+    H->ratio = rs_collect(ctx, runs, N, rs_ratio, v, L("-(terminal X)/(platform X) regression, no control"), "1");
+#undef L
+    H->stack_m = runs[0].stack_m;
+    rs_keep_seeds(H, 0, runs, N);
+    report_stat oplat = rs_stat(runs + N, N, rs_platform_mm, v);
+    report_stat oterm = rs_stat(runs + N, N, rs_max_mm, v);
+    report_stat orms = rs_stat(runs + N, N, rs_rms_mm, v);
+    free(v);
+    if (!main) goto done;
+
+    /* rows */
+    const char *nn = noise_name(d.wind.noise), *on = noise_name(o.wind.noise);
+    char note[600];
+    snprintf(note, sizeof note,
+             "max over the run of |platform-centre offset|, mean over %d seed(s) of %g s, noise %s, no control, "
+             "start %s; per axis (seed 1): x %.2f, y %.2f, z %.3f mm",
+             N, d.sim.duration_s, nn, d.sim.start == FSS_START_REST ? "at rest" : "at the mean-wind equilibrium",
+             1e3 * runs[0].sum.platform_offset_max_xyz_m[0], 1e3 * runs[0].sum.platform_offset_max_xyz_m[1],
+             1e3 * runs[0].sum.platform_offset_max_xyz_m[2]);
+    rs_set_stat(ctx, "platform_offset_max", H->platform_max_mm, note);
+    snprintf(note, sizeof note,
+             "max over the run of |terminal - target| (SAS end-effector origin, %.2f m below the platform centre), "
+             "mean over %d seed(s), noise %s",
+             H->stack_m, N, nn);
+    rs_set_stat(ctx, "terminal_offset_max", H->none_max_mm, note);
+    report_row_add(ctx, "offset_ratio", "max terminal offset / max platform offset, no control", "1",
+                   paper_terminal_mm / paper_platform_mm, CMP_REL, 0.10);
+    double ratios[1000];
+    int nr = N < 1000 ? N : 1000;
+    for (int k = 0; k < nr; k++) ratios[k] = rs_max_mm(&runs[k]) / rs_platform_mm(&runs[k]);
+    rs_set_stat(ctx, "offset_ratio", report_stats(ratios, nr),
+                "per seed, then mean; the paper's 82.14 / 31.16: the terminal sways opposite to the platform "
+                "centre, amplified by the rocking about Y");
+    report_row_add(ctx, "terminal_rms_none", "terminal RMS error, no control", "mm", NAN, CMP_NONE, 0);
+    snprintf(note, sizeof note, "RMS over time of the 3-D error norm, %d seed(s)", N);
+    rs_set_stat(ctx, "terminal_rms_none", H->none_rms_mm, note);
+    char id[64], q[160];
+    snprintf(id, sizeof id, "platform_offset_max_%s", on);
+    snprintf(q, sizeof q, "maximum platform-centre offset, no control, gust noise %s instead of %s", on, nn);
+    report_row_add(ctx, id, q, "mm", paper_platform_mm, CMP_REL, 0.10);
+    snprintf(note, sizeof note, "wind.noise=%s, everything else as above, %d seed(s)", on, N);
+    rs_set_stat(ctx, id, oplat, note);
+    snprintf(id, sizeof id, "terminal_offset_max_%s", on);
+    snprintf(q, sizeof q, "maximum terminal offset, no control, gust noise %s instead of %s", on, nn);
+    report_row_add(ctx, id, q, "mm", paper_terminal_mm, CMP_REL, 0.10);
+    rs_set_stat(ctx, id, oterm, note);
+
+    char a[64], b[64], c[64], e[64];
+    const report_stat *up = d.wind.noise == FSS_NOISE_PSD ? &oplat : &H->platform_max_mm;
+    const report_stat *ut = d.wind.noise == FSS_NOISE_PSD ? &oterm : &H->none_max_mm;
+    const report_stat *pp = d.wind.noise == FSS_NOISE_PSD ? &H->platform_max_mm : &oplat;
+    const report_stat *pt = d.wind.noise == FSS_NOISE_PSD ? &H->none_max_mm : &oterm;
+    report_text(ctx,
+                "Which gust-noise convention did the paper use? With white noise of unit variance per %g s sample "
+                "driving the Eq. (4) filter, the maxima are %s mm (platform) and %s mm (terminal); with noise of "
+                "one-sided PSD 1/Hz (the gust whose spectrum is Davenport's, 17 dB stronger) %s mm and %s mm. The "
+                "paper's 31.16 and 82.14 mm fit the unit-variance convention (the paper preset's default) far "
+                "better, which points to unit-variance samples behind the paper's figures, i.e. a gust %.1f times "
+                "weaker in amplitude (sqrt(1 / (2 dt))) than the Davenport spectrum the paper quotes. The terminal "
+                "RMS error with the psd convention is %s mm.",
+                d.sim.dt_s, rs_fmt(a, sizeof a, *up, 1), rs_fmt(b, sizeof b, *ut, 1), rs_fmt(c, sizeof c, *pp, 1),
+                rs_fmt(e, sizeof e, *pt, 1), sqrt(1.0 / (2.0 * d.sim.dt_s)),
+                rs_fmt(note, sizeof note, d.wind.noise == FSS_NOISE_PSD ? H->none_rms_mm : orms, 1));
+    report_text(ctx,
+                "The main motion is along X, the wind's direction. The terminal moves opposite to the platform centre "
+                "and about %.1f times as far (regression of the terminal X error on the platform X offset over the "
+                "uncontrolled runs: %s): the platform rocks about Y (B) as it translates, and the %.2f m between the "
+                "platform centre and the terminal turns the rocking into terminal motion (the paper: 7 m, "
+                "Sect. 7; 10.3 m in Sect. 2).",
+                H->ratio.mean, rs_fmt(a, sizeof a, H->ratio, 2), H->stack_m);
+    report_setting_add(ctx, "runs", "%d seed(s) x 2 noise conventions, %g s each, dt %g s, v10 %g m/s, no control",
+                       N, d.sim.duration_s, d.sim.dt_s, d.wind.v10_mps);
+    report_setting_add(ctx, "figures", "seed %llu, every %d-th step", (unsigned long long)d.sim.seed, every);
+
+    /* figures */
+    rf_mem mem = {0};
+    st = offsets_figure(ctx, &mem, "fig14_platform_offsets", "Cable-platform centre offset", 14, runs, N, TR_XC,
+                        paper_platform_mm, nn, on,
+                        "Fig. 14: position offset of the cable-platform centre under wind (global x, y, z), no control; "
+                        "top: the preset's gust-noise convention, bottom: the other one; red: the paper's maximum.");
+    if (!st)
+        st = offsets_figure(ctx, &mem, "fig15_terminal_offsets", "Terminal position offset", 15, runs, N, TR_EX,
+                            paper_terminal_mm, nn, on,
+                            "Fig. 15: terminal (SAS end-effector origin) offset from its target under wind, no "
+                            "control; top: the preset's convention, bottom: the other; red: the paper's maximum (+/-).");
+    rf_mem_free(&mem);
+done:
+    rs_free(runs, 2 * N);
+    free(runs);
+    if (!st) H->filled = 1;
+    return st;
+}
+
+int report_exp_offsets(report_ctx *ctx) { return rs_do_offsets(ctx, ctx->model, 1); }
