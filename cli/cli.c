@@ -159,7 +159,13 @@ int cli_resolve_def(const cli_model_opts *mo, fss_model_def *def)
         }
         if (fp >= 0) preset = fp;
     }
-    if (mo->preset) preset = fss_preset_from_name(mo->preset);
+    if (mo->preset) {
+        int cli_preset = fss_preset_from_name(mo->preset);
+        if (mo->model && cli_preset != preset && fss_model_file_preset(mo->model, NULL, 0) >= 0)
+            fprintf(stderr, "fss: warning: --preset %s, but %s says \"preset\": \"%s\"; the file's values override "
+                            "the %s preset wherever it sets them\n", mo->preset, mo->model, fss_preset_name(preset), mo->preset);
+        preset = cli_preset;
+    }
     *def = fss_default_model_def((fss_preset)preset);
     if (mo->model) {
         int st = fss_model_def_load_file(def, mo->model, err, sizeof err);

@@ -152,8 +152,10 @@ int cmd_simulate(int argc, char **argv)
     const cli_opt opts[] = {
         CLI_WIND_OPTIONS,
         CLI_SIM_OPTIONS,
-        {"--gain", OPT_STRING, &gain, NULL, "LAMBDA", "dynamic-control gain lambda; sets --gain-rot too [2.6]"},
-        {"--gain-rot", OPT_STRING, &gain_rot, NULL, "LAMBDA", "rotational gain, overriding --gain [2.6]"},
+        {"--gain", OPT_STRING, &gain, NULL, "LAMBDA",
+         "dynamic-control gain lambda; sets --gain-rot too [model control.gain; paper default 2.6]"},
+        {"--gain-rot", OPT_STRING, &gain_rot, NULL, "LAMBDA",
+         "rotational gain, overriding --gain [model control.gain_rot; paper default 2.6]"},
         {"--wind", OPT_STRING, &wind_file, NULL, "FILE.csv",
          "measured wind instead of the generator: columns t_s,force_N (or t_s,v_mps), interpolated linearly"},
         {"--ab", OPT_STRING, &ab_file, NULL, "FILE.csv",
@@ -175,6 +177,12 @@ int cmd_simulate(int argc, char **argv)
     if (cli_add_gain_overrides(&mo, gain, gain_rot)) return 2;
     fss_model *m = malloc(sizeof *m);
     if (!m || cli_resolve_model(&mo, m)) {
+        free(m);
+        return 2;
+    }
+    if (m->def.control.kind == FSS_CONTROL_USER) {
+        fprintf(stderr, "fss simulate: control.kind=user: a user controller is given through the C API "
+                        "(fss_sim_create; examples/user_controller.c); the command line takes none|kinematic|dynamic\n");
         free(m);
         return 2;
     }

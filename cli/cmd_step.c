@@ -113,6 +113,13 @@ int cmd_step(int argc, char **argv)
     }
     free(rec);
     double fmode = nearest_mode(&m, axis, magnitude, res.frequency_hz);
+    /* a record of too few periods cannot resolve the level the response oscillates about */
+    if (fabs(res.static_offset - res.static_offset_linear) > 0.05 * fabs(res.static_offset_linear))
+        fprintf(stderr,
+                "fss step: warning: the static offset %.4g differs by %.0f %% from K^-1 w = %.4g: the run is too short "
+                "to resolve the response (it covers %.1f periods of %.4g Hz); use a longer --duration\n",
+                res.static_offset, 100.0 * fabs(res.static_offset / res.static_offset_linear - 1.0),
+                res.static_offset_linear, duration * res.frequency_hz, res.frequency_hz);
     if (as_json) {
         json_t *root = json_object();
         json_object_set_new(root, "axis", json_string(axis_name));

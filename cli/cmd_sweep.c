@@ -23,11 +23,12 @@ int cmd_sweep(int argc, char **argv)
     int seeds = 1, jobs = 0, as_json = 0;
     const cli_opt opts[] = {
         CLI_WIND_OPTIONS,
-        CLI_SIM_OPTIONS,
+        CLI_RUN_OPTIONS,
+        {"--control", OPT_MODEL, NULL, "control.kind", "dynamic", "accepted for clarity; the sweep is of the dynamic controller"},
         {"--gain-from", OPT_DOUBLE, &from, NULL, "LAMBDA", "first gain of the grid [0]"},
         {"--gain-to", OPT_DOUBLE, &to, NULL, "LAMBDA", "last gain of the grid, inclusive [4]"},
         {"--gain-step", OPT_DOUBLE, &step, NULL, "LAMBDA", "grid spacing, > 0 [0.1]"},
-        {"--gain-rot", OPT_STRING, &gain_rot, NULL, "LAMBDA", "fix the rotational gain (default: equal to each gain)"},
+        {"--gain-rot", OPT_STRING, &gain_rot, NULL, "LAMBDA", "fix the rotational gain [equal to each gain]"},
         {"--seeds", OPT_INT, &seeds, NULL, "N", "wind seeds per gain: --seed, --seed+1, ... [1]"},
         {"--jobs", OPT_INT, &jobs, NULL, "J", "threads (results are identical for any J) [number of CPUs]"},
         {"--csv", OPT_STRING, &csv, NULL, "FILE", "write one row per run: gain, gain_rot, seed, summary columns"},

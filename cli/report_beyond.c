@@ -410,9 +410,10 @@ int report_exp_require(report_ctx *ctx)
                 M->none_rms_mm.mean, M->none_rms_mm.mean / req_rms_mm, dyn_pos ? "meets" : "misses",
                 M->dyn_rms_mm.mean, M->none_point_arcmin.mean, M->dyn_point_arcmin.mean, M->rot_point_arcmin.mean,
                 M->rot_rms_mm.mean,
-                rot_pos && rot_pt ? "With counter-rotation both requirements are met."
-                                  : "No controller here meets both requirements; a gain_rot between the two trades one "
-                                    "error for the other.");
+                rot_pos && rot_pt ? "With the paper preset and counter-rotation both requirements are met."
+                                  : "With the paper preset no controller meets both requirements (the table below "
+                                    "has the physical preset too); a gain_rot between the two trades one error for "
+                                    "the other.");
 
     /* per seed: position error against pointing error, per controller and preset */
     rf_mem mem = {0};

@@ -552,14 +552,15 @@ int rs_do_best(report_ctx *ctx, const fss_model *m, int main)
     /* what the remaining error is: its dominant frequency, and how it builds up over the run */
     double fres = NAN;
     fss_dominant_frequency(t0->v[TR_EX], (size_t)t0->n, 1, d.sim.dt_s, 2.0, &fres, NULL);
-    int q1 = rf_index(t0, 100.0), q2 = rf_index(t0, t0->n ? t0->v[TR_T][t0->n - 1] - 100.0 : 0);
+    double t_end = t0->n ? t0->v[TR_T][t0->n - 1] : 0, win = fmin(100.0, t_end / 3.0);
+    int q1 = rf_index(t0, win), q2 = rf_index(t0, t_end - win);
     double e_first = 1e3 * trace_rms(t0, TR_EX, 0, q1), e_last = 1e3 * trace_rms(t0, TR_EX, q2, t0->n);
     report_row_add(ctx, "residual_error_frequency", "dominant frequency of the terminal X error at the best gain", "Hz",
                    NAN, CMP_NONE, 0);
     report_set_number(ctx, "residual_error_frequency", fres, NAN,
                       "seed %llu (peak of the Hann-windowed spectrum); the lowest mode without control is %.4f Hz; "
-                      "RMS of e_x over the first 100 s %.2f mm, over the last 100 s %.2f mm",
-                      (unsigned long long)d.sim.seed, H->freq_hz[4], e_first, e_last);
+                      "RMS of e_x over the first %.0f s %.2f mm, over the last %.0f s %.2f mm",
+                      (unsigned long long)d.sim.seed, H->freq_hz[4], win, e_first, win, e_last);
     snprintf(note, sizeof note,
              "dynamic suppression at the best gain lambda = %g (gain_rot = lambda), %d seed(s): the rotational gain "
              "turns the end effector by about (1 + lambda) times the platform's rotation (no control: %s arcmin)",

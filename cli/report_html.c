@@ -151,8 +151,8 @@ static void blocks(FILE *fp, const report_ctx *ctx, const char *section)
             continue;
         }
         fputs("<table class=data", fp);
-        if (b->id[0]) {
-            fputs(" id=\"", fp);
+        if (b->id[0]) { /* "tab-" keeps table ids apart from the section ids */
+            fputs(" id=\"tab-", fp);
             esc(fp, b->id);
             fputs("\"", fp);
         }

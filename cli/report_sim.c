@@ -306,16 +306,23 @@ int rs_do_offsets(report_ctx *ctx, const fss_model *m, int main)
     const report_stat *ut = d.wind.noise == FSS_NOISE_PSD ? &oterm : &H->none_max_mm;
     const report_stat *pp = d.wind.noise == FSS_NOISE_PSD ? &H->platform_max_mm : &oplat;
     const report_stat *pt = d.wind.noise == FSS_NOISE_PSD ? &H->none_max_mm : &oterm;
+    /* which convention fits the paper's two maxima better, in this run */
+    double err_uv = fabs(up->mean / paper_platform_mm - 1.0) + fabs(ut->mean / paper_terminal_mm - 1.0);
+    double err_psd = fabs(pp->mean / paper_platform_mm - 1.0) + fabs(pt->mean / paper_terminal_mm - 1.0);
     report_text(ctx,
                 "Which gust-noise convention did the paper use? With white noise of unit variance per %g s sample "
                 "driving the Eq. (4) filter, the maxima are %s mm (platform) and %s mm (terminal); with noise of "
-                "one-sided PSD 1/Hz (the gust whose spectrum is Davenport's, 17 dB stronger) %s mm and %s mm. The "
-                "paper's 31.16 and 82.14 mm fit the unit-variance convention (the paper preset's default) far "
-                "better, which points to unit-variance samples behind the paper's figures, i.e. a gust %.1f times "
-                "weaker in amplitude (sqrt(1 / (2 dt))) than the Davenport spectrum the paper quotes. The terminal "
-                "RMS error with the psd convention is %s mm.",
+                "one-sided PSD 1/Hz (the gust whose spectrum is Davenport's, 17 dB stronger) %s mm and %s mm. %s "
+                "The unit-variance gust is %.1f times weaker in amplitude (sqrt(1 / (2 dt))) than the Davenport "
+                "spectrum the paper quotes. The terminal RMS error with the psd convention is %s mm.",
                 d.sim.dt_s, rs_fmt(a, sizeof a, *up, 1), rs_fmt(b, sizeof b, *ut, 1), rs_fmt(c, sizeof c, *pp, 1),
-                rs_fmt(e, sizeof e, *pt, 1), sqrt(1.0 / (2.0 * d.sim.dt_s)),
+                rs_fmt(e, sizeof e, *pt, 1),
+                err_uv < err_psd
+                    ? "In this run the paper's 31.16 and 82.14 mm fit the unit-variance convention (the paper "
+                      "preset's default) better, which points to unit-variance samples behind the paper's figures."
+                    : "In this run the paper's 31.16 and 82.14 mm fit the psd convention better (short runs reach "
+                      "smaller maxima: the full 600 s report decides the question).",
+                sqrt(1.0 / (2.0 * d.sim.dt_s)),
                 rs_fmt(note, sizeof note, d.wind.noise == FSS_NOISE_PSD ? H->none_rms_mm : orms, 1));
     report_text(ctx,
                 "The main motion is along X, the wind's direction. The terminal moves opposite to the platform centre "
