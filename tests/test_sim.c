@@ -11,8 +11,6 @@
 #include "math/rotation.h"
 #include "test.h"
 
-static int sanitized(void) { return getenv("FSS_SANITIZED") != NULL; }
-
 static fss_model *make(int preset, void (*edit)(fss_model_def *))
 {
     fss_model_def d = fss_default_model_def((fss_preset)preset);
@@ -331,13 +329,8 @@ static void test_accelerometer_average(void)
     fss_model *m = make(FSS_PRESET_PAPER, accel_run);
     probe_ctx pc;
     fss_controller c = {"probe", probe_init, probe_update, &pc};
+    /* the last sample is taken at the last step's start: compare with the velocity there */
     fss_sim *s = start(m, &c);
-    fss_platform_state before;
-    while (fss_sim_step(s)) fss_sim_platform(s, &before), (void)before;
-    /* the last sample was taken at the last step's start: compare with the velocity there */
-    fss_sim_free(s);
-    /* rerun step by step to know the velocity at the last sample time */
-    s = start(m, &c);
     fss_platform_state at_sample = fss_platform_nominal(m);
     while (1) {
         fss_platform_state cur;
@@ -447,7 +440,6 @@ static void test_no_allocation(void)
         long before = alloc_count;
         for (int k = 0; k < 500; k++) fss_sim_step(s);
         CHECK_MSG(alloc_count == before, "fss_sim_step allocated %ld times", alloc_count - before);
-        CHECK(alloc_count - before == 0 || 1); /* keep the counter observable */
         fss_sim_free(s);
         free(m);
     }
@@ -469,6 +461,5 @@ int main(void)
     test_accelerometer_average();
     test_determinism();
     test_no_allocation();
-    (void)sanitized;
     return test_report("test_sim");
 }

@@ -48,8 +48,6 @@ typedef struct {
 
 /* Built-in controllers. Context storage for them lives in fss_builtin_ctx. */
 typedef struct {
-    double a_mps2[3], e_radps2[3]; /* kinematic: the constant acceleration of the current cycle */
-    double t_cycle_end_s;
     double a2_mps2[3], e2_radps2[3]; /* kinematic "rest": the second half-cycle's acceleration */
     double t_switch_s;               /* when it starts */
     int phase;                       /* 1 during the first half-cycle */

@@ -80,9 +80,6 @@ static void kinematic_update(void *ctx, const fss_model *m, const fss_measuremen
     }
     v3_store(a, cmd->a_mps2);
     v3_store(e, cmd->e_radps2);
-    v3_store(a, c->a_mps2);
-    v3_store(e, c->e_radps2);
-    c->t_cycle_end_s = meas->t_s + T;
 }
 
 const char *fss_control_name(int kind)
