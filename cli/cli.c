@@ -2,9 +2,13 @@
 #include "cli.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli_sim_opts.h"
@@ -56,6 +60,10 @@ int cli_parse(const char *cmd, const char *summary, const cli_opt *opts, int arg
         char name[128];
         const char *arg = argv[i], *val = NULL;
         const char *eq = strchr(arg, '=');
+        if (strcmp(arg, "-h") == 0) {
+            print_help(cmd, summary, opts);
+            return 1;
+        }
         if (strncmp(arg, "--", 2) != 0) {
             fprintf(stderr, "fss %s: unexpected argument '%s' (options start with --; see fss %s --help)\n", cmd, arg, cmd);
             return 2;
@@ -176,6 +184,9 @@ int cli_resolve_def(const cli_model_opts *mo, fss_model_def *def)
         def->preset = preset;
     }
     for (int i = 0; i < mo->n; i++) {
+        const char *renamed = fss_model_field_renamed(mo->path[i]);
+        if (renamed)
+            fprintf(stderr, "fss: note: the model field %s is now called %s (the old name is deprecated)\n", mo->path[i], renamed);
         int st = fss_model_def_set(def, mo->path[i], mo->value[i], err, sizeof err);
         if (st) {
             if (strcmp(mo->option[i], "--set") == 0)
@@ -232,36 +243,170 @@ void cli_print_json(json_t *v)
     }
 }
 
+int cli_exit_status(int st)
+{
+    switch (st) {
+    case FSS_OK: return CLI_EXIT_OK;
+    case FSS_ERR_INVALID:
+    case FSS_ERR_PARSE:
+    case FSS_ERR_WORKSPACE: return CLI_EXIT_INPUT;
+    case FSS_ERR_SINGULAR:
+    case FSS_ERR_NOCONV: return CLI_EXIT_NUMERIC;
+    case FSS_ERR_IO: return CLI_EXIT_IO;
+    default: return CLI_EXIT_INTERNAL;
+    }
+}
+
+/* ---- temporary files removed on a fatal signal ---- */
+enum { MAX_PENDING = 64 };
+static char pending_path[MAX_PENDING][CLI_PATH_MAX + 32];
+static volatile sig_atomic_t pending_used[MAX_PENDING];
+
+void cli_pending_add(const char *path)
+{
+    for (int i = 0; i < MAX_PENDING; i++)
+        if (!pending_used[i]) {
+            snprintf(pending_path[i], sizeof pending_path[i], "%s", path);
+            pending_used[i] = 1;
+            return;
+        }
+}
+
+void cli_pending_remove(const char *path)
+{
+    for (int i = 0; i < MAX_PENDING; i++)
+        if (pending_used[i] && strcmp(pending_path[i], path) == 0) pending_used[i] = 0;
+}
+
+static void on_fatal_signal(int sig)
+{
+    for (int i = 0; i < MAX_PENDING; i++)
+        if (pending_used[i]) unlink(pending_path[i]); /* async-signal-safe */
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+void cli_install_signal_handlers(void)
+{
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE};
+    for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
+        struct sigaction sa, old;
+        memset(&sa, 0, sizeof sa);
+        sa.sa_handler = on_fatal_signal;
+        sigemptyset(&sa.sa_mask);
+        if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN) continue; /* keep an inherited ignore */
+        sigaction(sigs[i], &sa, NULL);
+    }
+}
+
+/* ---- output files ---- */
 int cli_output_open(cli_output *o, const char *path)
 {
-    snprintf(o->path, sizeof o->path, "%s", path);
+    memset(o, 0, sizeof *o);
+    size_t len = strlen(path);
+    if (len == 0 || len >= sizeof o->path) {
+        fprintf(stderr, "fss: output path of %zu bytes: must have 1 to %zu\n", len, sizeof o->path - 1);
+        return CLI_EXIT_INPUT;
+    }
+    memcpy(o->path, path, len + 1);
+    struct stat st;
+    if (lstat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+        if (S_ISDIR(st.st_mode)) {
+            fprintf(stderr, "fss: cannot write %s: is a directory\n", path);
+            return CLI_EXIT_INPUT;
+        }
+        /* a device, FIFO, socket or symbolic link: write through it, never replace it */
+        o->direct = 1;
+        o->fp = fopen(path, "w");
+        if (!o->fp) {
+            fprintf(stderr, "fss: cannot write %s: %s\n", path, strerror(errno));
+            return CLI_EXIT_IO;
+        }
+        return CLI_EXIT_OK;
+    }
     snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld", path, (long)getpid());
-    o->fp = fopen(o->tmp, "w");
+    cli_pending_add(o->tmp);
+    int fd = open(o->tmp, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    o->fp = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!o->fp) {
         fprintf(stderr, "fss: cannot write %s: %s\n", path, strerror(errno));
-        return 2;
+        if (fd >= 0) close(fd);
+        unlink(o->tmp);
+        cli_pending_remove(o->tmp);
+        return CLI_EXIT_IO;
     }
-    return 0;
+    return CLI_EXIT_OK;
 }
 
 int cli_output_commit(cli_output *o)
 {
-    int bad = ferror(o->fp);
-    if (fclose(o->fp)) bad = 1;
-    o->fp = NULL;
-    if (bad || rename(o->tmp, o->path)) {
-        fprintf(stderr, "fss: cannot write %s: %s\n", o->path, strerror(errno));
-        remove(o->tmp);
-        return 2;
+    int bad = o->fp == NULL, err = 0;
+    if (o->fp) {
+        if (fflush(o->fp) || ferror(o->fp)) bad = 1, err = errno;
+        if (fclose(o->fp) && !bad) bad = 1, err = errno;
     }
-    return 0;
+    o->fp = NULL;
+    if (!bad && !o->direct && rename(o->tmp, o->path)) bad = 1, err = errno;
+    if (bad) {
+        fprintf(stderr, "fss: cannot write %s: %s\n", o->path, err ? strerror(err) : "write error");
+        if (!o->direct) unlink(o->tmp);
+    }
+    if (!o->direct) cli_pending_remove(o->tmp);
+    return bad ? CLI_EXIT_IO : CLI_EXIT_OK;
 }
 
 void cli_output_abort(cli_output *o)
 {
     if (o->fp) fclose(o->fp);
     o->fp = NULL;
-    remove(o->tmp);
+    if (!o->direct && o->tmp[0]) {
+        unlink(o->tmp);
+        cli_pending_remove(o->tmp);
+    }
+}
+
+int cli_close_stdout(void)
+{
+    int bad = 0, err = 0;
+    if (fflush(stdout) || ferror(stdout)) bad = 1, err = errno;
+    if (fclose(stdout) && !bad) bad = 1, err = errno;
+    if (bad) {
+        fprintf(stderr, "fss: cannot write the standard output: %s\n", err ? strerror(err) : "write error");
+        return CLI_EXIT_IO;
+    }
+    return CLI_EXIT_OK;
+}
+
+/* ---- progress ---- */
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void cli_progress_begin(cli_progress *p, const char *name)
+{
+    p->name = name;
+    p->tty = isatty(STDERR_FILENO);
+    p->start = p->last = now_s();
+}
+
+void cli_progress_update(cli_progress *p, double done, double total, const char *unit)
+{
+    double t = now_s();
+    if (t - p->last < (p->tty ? 0.2 : 10.0)) return;
+    p->last = t;
+    double frac = total > 0 ? done / total : 0, el = t - p->start;
+    char eta[48] = "";
+    if (frac > 0.01) snprintf(eta, sizeof eta, ", about %.0f s left", el * (1 - frac) / frac);
+    fprintf(stderr, "%s%s: %.0f / %.0f %s (%.0f %%), %.0f s elapsed%s%s", p->tty ? "\r" : "", p->name, done, total, unit,
+            100 * frac, el, eta, p->tty ? "   " : "\n");
+}
+
+void cli_progress_end(cli_progress *p)
+{
+    if (p->tty && p->last > p->start) fprintf(stderr, "\r%78s\r", "");
 }
 
 int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gain_rot)

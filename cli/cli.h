@@ -54,15 +54,54 @@ void cli_provenance_comment(FILE *fp, const fss_model *m);
 /* Print a JSON value to stdout (indented, full precision) and a newline. */
 void cli_print_json(json_t *v);
 
-/* Atomic output: write to "<path>.tmp.<pid>", rename on cli_output_commit(). */
+/* Exit status of every command (docs/cli.md, "Exit status"). A diverged simulation is a
+ * flagged result, exit 0. */
+enum {
+    CLI_EXIT_OK = 0,
+    CLI_EXIT_INTERNAL = 1, /* out of memory or an internal error */
+    CLI_EXIT_INPUT = 2,    /* bad input: an option, a model field, an input file */
+    CLI_EXIT_NUMERIC = 3,  /* numerical failure: no convergence, a singular system, a non-finite result */
+    CLI_EXIT_IO = 4        /* an output could not be written (disk full, permissions, closed stdout) */
+};
+/* The exit status for a library status code. */
+int cli_exit_status(int fss_status);
+
+enum { CLI_PATH_MAX = 4096 };
+
+/* Output files. A new path or a regular file is written to "<path>.tmp.<pid>" and renamed on
+ * cli_output_commit() (a reader never sees half a file; an interrupted run leaves no temporary
+ * file: cli_install_signal_handlers). Anything else (a device such as /dev/null, a FIFO, a
+ * symbolic link) is written through, never replaced. Open and commit print the error and
+ * return CLI_EXIT_INPUT (an unusable path) or CLI_EXIT_IO; abort removes the temporary file. */
 typedef struct {
     FILE *fp;
-    char path[1024];
-    char tmp[1100];
+    int direct; /* written through (not a regular file): no temporary, no rename */
+    char path[CLI_PATH_MAX];
+    char tmp[CLI_PATH_MAX + 32];
 } cli_output;
 int cli_output_open(cli_output *o, const char *path);
-int cli_output_commit(cli_output *o); /* closes and renames; returns non-zero on failure */
-void cli_output_abort(cli_output *o); /* closes and removes the temporary file */
+int cli_output_commit(cli_output *o);
+void cli_output_abort(cli_output *o);
+
+/* Temporary files removed if the process is stopped by SIGINT, SIGTERM, SIGHUP, SIGQUIT or
+ * SIGPIPE (cli_output registers its own; other writers may add theirs). */
+void cli_install_signal_handlers(void);
+void cli_pending_add(const char *path);
+void cli_pending_remove(const char *path);
+
+/* Flush and close stdout; on failure print the error and return CLI_EXIT_IO. */
+int cli_close_stdout(void);
+
+/* Progress of long work: call with the fraction done; prints "NAME: 42 % ..." in place on a
+ * terminal, else a line at most every 10 s (for logs). Call cli_progress_end when done. */
+typedef struct {
+    const char *name;
+    int tty;
+    double start, last;
+} cli_progress;
+void cli_progress_begin(cli_progress *p, const char *name);
+void cli_progress_update(cli_progress *p, double done, double total, const char *unit);
+void cli_progress_end(cli_progress *p);
 
 /* Subcommands */
 int cmd_params(int argc, char **argv);

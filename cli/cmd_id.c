@@ -1,12 +1,12 @@
 /* fss id: Newton-Euler inverse dynamics of the feed cabin along a given trajectory
  * (Sect. 5.2): leg forces, A/B drive torques and the cabin's wrench on the cable platform. */
-#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
+#include "csv_inputs.h"
 
 /* Input columns: the first 19 are required; the rest default to the initial state. */
 enum { COL_REQUIRED = 19, COL_ROTATOR = 19, COL_PLATFORM = 25, NCOL = 43 };
@@ -41,31 +41,6 @@ static const char *const summary =
     "  axes), FBx_N..FBz_N, MBx_Nm..MBz_Nm (the paper's F_B, M_B: platform on framework, moment about the rotator\n"
     "  centre). Rows that are non-finite, outside the SAS workspace or singular are reported by row number and no\n"
     "  output is written.";
-
-/* Split line in place at commas; trims blanks; returns the number of fields (at most max). */
-static int split_fields(char *line, char **f, int max)
-{
-    int n = 0;
-    char *p = line;
-    for (;;) {
-        char *q = strchr(p, ',');
-        if (q) *q = 0;
-        while (isspace((unsigned char)*p)) p++;
-        char *e = p + strlen(p);
-        while (e > p && isspace((unsigned char)e[-1])) *--e = 0;
-        if (n < max) f[n] = p;
-        n++;
-        if (!q) break;
-        p = q + 1;
-    }
-    return n;
-}
-
-static int is_blank_or_comment(const char *s)
-{
-    while (isspace((unsigned char)*s)) s++;
-    return *s == 0 || *s == '#';
-}
 
 /* The motion of one row: values v[] of every column (defaults filled in). */
 static void row_motion(const fss_model *m, const double v[NCOL], fss_cabin_motion *in)
@@ -113,160 +88,199 @@ static void write_row(FILE *fp, double t, const fss_cabin_forces *f)
     fputc('\n', fp);
 }
 
-/* Header: map each input field to a column id; report unknown, duplicate and missing columns. */
-static int parse_header(const char *path, long lineno, char **fld, int nf, int *map)
+/* Ranges of the input columns: generous physical limits of the SAS and cable platform. */
+static double col_limit(int c)
 {
-    int seen[NCOL] = {0}, bad = 0;
-    for (int k = 0; k < nf; k++) {
-        map[k] = -1;
-        for (int c = 0; c < NCOL; c++)
-            if (strcmp(fld[k], col_names[c]) == 0) map[k] = c;
-        if (map[k] < 0) {
-            fprintf(stderr, "fss id: %s line %ld: unknown column '%s' (accepted: see fss id --help)\n", path, lineno,
-                    fld[k]);
-            bad = 1;
-        } else if (seen[map[k]]++) {
-            fprintf(stderr, "fss id: %s line %ld: duplicate column '%s'\n", path, lineno, fld[k]);
-            bad = 1;
-        }
+    if (c == 0) return 1e7;                                  /* t_s */
+    if (c >= 1 && c <= 3) return 100;                        /* SAS position, m */
+    if (c >= 4 && c <= 6) return 1e3;                        /* m/s */
+    if (c >= 7 && c <= 9) return 1e5;                        /* m/s^2 */
+    if (c >= 10 && c <= 12) return 2 * M_PI;                 /* rad */
+    if (c >= 13 && c <= 15) return 1e3;                      /* rad/s */
+    if (c >= 16 && c <= 18) return 1e5;                      /* rad/s^2 */
+    if (c >= COL_ROTATOR && c < COL_PLATFORM) {              /* A-B: rad, rad/s, rad/s^2 */
+        static const double lim[3] = {M_PI, 100, 1e4};
+        return lim[(c - COL_ROTATOR) % 3];
     }
-    for (int c = 0; c < COL_REQUIRED; c++)
-        if (!seen[c]) {
-            fprintf(stderr, "fss id: %s line %ld: missing required column '%s'\n", path, lineno, col_names[c]);
-            bad = 1;
-        }
-    return bad;
+    static const double plat[6] = {1e3, 1e3, 1e5, 2 * M_PI, 1e3, 1e5}; /* offset m, m/s, m/s^2, rad, rad/s, rad/s^2 */
+    return plat[(c - COL_PLATFORM) / 3];
 }
 
-enum { MAX_FIELDS = 64, MAX_REPORTED = 20 };
-
-int cmd_id(int argc, char **argv)
+static const char *col_unit(const char *name)
 {
-    const char *traj = NULL, *csv = NULL;
-    const cli_opt opts[] = {
-        {"--trajectory", OPT_STRING, &traj, NULL, "FILE", "input trajectory CSV (columns above)"},
-        {"--csv", OPT_STRING, &csv, NULL, "FILE", "write the results to FILE (default: standard output)"},
-        {NULL, 0, NULL, NULL, NULL, NULL}};
-    cli_model_opts mo;
-    int r = cli_parse("id", summary, opts, argc, argv, &mo);
-    if (r) return r == 1 ? 0 : 2;
-    if (!traj) {
-        fprintf(stderr, "fss id: --trajectory FILE is required (see fss id --help)\n");
-        return 2;
-    }
-    fss_model m;
-    if (cli_resolve_model(&mo, &m)) return 2;
-    FILE *in = fopen(traj, "r");
-    if (!in) {
-        fprintf(stderr, "fss id: cannot open %s: %s\n", traj, strerror(errno));
-        return 2;
-    }
-    cli_output out = {0};
-    FILE *fp;
-    if (csv) {
-        if (cli_output_open(&out, csv)) {
-            fclose(in);
-            return 2;
-        }
-        fp = out.fp;
-    } else if (!(fp = tmpfile())) {
-        fprintf(stderr, "fss id: cannot create a temporary file: %s\n", strerror(errno));
-        fclose(in);
-        return 2;
-    }
-    cli_provenance_comment(fp, &m);
-    write_header(fp);
+    const char *u = strrchr(name, '_');
+    return u ? u + 1 : "";
+}
 
-    char *line = NULL, *fld[MAX_FIELDS];
+enum { MAX_REPORTED = 20 };
+
+static int all_finite(const double *v, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (!isfinite(v[i])) return 0;
+    return 1;
+}
+
+static int forces_finite(const fss_cabin_forces *f)
+{
+    return all_finite(f->L_m, 6) && all_finite(f->F_N, 6) && all_finite(f->cab_force_N, 3) &&
+           all_finite(f->cab_moment_Nm, 3) && isfinite(f->TA_Nm) && isfinite(f->TB_Nm) && all_finite(f->FB_N, 3) &&
+           all_finite(f->MB_Nm, 3);
+}
+
+int cli_id_run(const fss_model *m, FILE *in, const char *path, FILE *out)
+{
+    char *line = NULL, *fld[CSV_MAX_COLS], *p;
     size_t cap = 0;
-    long lineno = 0, row = 0, nbad = 0;
-    int map[MAX_FIELDS], ncols = -1, fatal = 0;
-    while (!fatal && getline(&line, &cap, in) > 0) {
-        lineno++;
-        if (is_blank_or_comment(line)) continue;
-        int nf = split_fields(line, fld, MAX_FIELDS);
-        if (nf > MAX_FIELDS) {
-            fprintf(stderr, "fss id: %s line %ld: %d fields, at most %d accepted\n", traj, lineno, nf, MAX_FIELDS);
-            fatal = 1;
+    int lineno = 0, ncols = -1, got, map[CSV_MAX_COLS], rc = 0;
+    long row = 0, nbad = 0;
+    while (!rc && (got = cli_csv_next_line(in, &line, &cap, &lineno, path, "--trajectory", &p)) > 0) {
+        int nf = cli_csv_split(p, fld, CSV_MAX_COLS);
+        if (nf < 0) {
+            fprintf(stderr, "fss id: %s line %d: more than %d fields\n", path, lineno, CSV_MAX_COLS);
+            rc = CLI_EXIT_INPUT;
             break;
         }
-        if (ncols < 0) {
+        if (ncols < 0) { /* header: map each field to a column id; unknown, duplicate and missing columns */
+            int seen[NCOL] = {0};
             ncols = nf;
-            fatal = parse_header(traj, lineno, fld, nf, map);
+            if (cli_csv_header(fld, nf, path, "--trajectory", lineno)) rc = CLI_EXIT_INPUT;
+            for (int k = 0; k < nf; k++) {
+                map[k] = -1;
+                for (int c = 0; c < NCOL; c++)
+                    if (strcmp(fld[k], col_names[c]) == 0) map[k] = c;
+                if (map[k] < 0) {
+                    fprintf(stderr, "fss id: %s line %d: unknown column '%s' (accepted: see fss id --help)\n", path, lineno, fld[k]);
+                    rc = CLI_EXIT_INPUT;
+                } else {
+                    seen[map[k]] = 1;
+                }
+            }
+            for (int c = 0; c < COL_REQUIRED; c++)
+                if (!seen[c]) {
+                    fprintf(stderr, "fss id: %s line %d: missing required column '%s'\n", path, lineno, col_names[c]);
+                    rc = CLI_EXIT_INPUT;
+                }
+            if (!rc) {
+                cli_provenance_comment(out, m);
+                write_header(out);
+            }
             continue;
         }
         row++;
         char why[320] = "";
         double v[NCOL];
         for (int c = 0; c < NCOL; c++) v[c] = 0;
-        v[COL_ROTATOR] = m.def.cabin.theta_a_rad;
-        v[COL_ROTATOR + 3] = m.def.cabin.theta_b_rad;
+        v[COL_ROTATOR] = m->def.cabin.theta_a_rad;
+        v[COL_ROTATOR + 3] = m->def.cabin.theta_b_rad;
         if (nf != ncols) snprintf(why, sizeof why, "%d fields, the header has %d", nf, ncols);
         for (int k = 0; k < nf && !why[0]; k++) {
-            char *end;
-            errno = 0;
-            double x = strtod(fld[k], &end);
-            if (end == fld[k] || *end || errno == ERANGE || !isfinite(x))
+            double x, lim = col_limit(map[k]);
+            if (!cli_csv_number(fld[k], &x))
                 snprintf(why, sizeof why, "column '%s' = '%.40s': expected a finite number", col_names[map[k]], fld[k]);
+            else if (!(fabs(x) <= lim))
+                snprintf(why, sizeof why, "%s=%g: must be in [%g, %g] (%s)", col_names[map[k]], x, -lim, lim,
+                         col_unit(col_names[map[k]]));
             else
                 v[map[k]] = x;
         }
         fss_cabin_motion mot;
         fss_cabin_forces f;
         if (!why[0]) {
-            row_motion(&m, v, &mot);
+            row_motion(m, v, &mot);
             char ws[256];
-            if (fss_sas_workspace_check(&m, mot.tP_m, mot.angP_rad, ws, sizeof ws))
+            if (fss_sas_workspace_check(m, mot.tP_m, mot.angP_rad, ws, sizeof ws))
                 snprintf(why, sizeof why, "outside the SAS workspace: %s", ws);
         }
         if (!why[0]) {
-            int st = fss_cabin_inverse_dynamics(&m, &mot, &f);
+            int st = fss_cabin_inverse_dynamics(m, &mot, &f);
             if (st == FSS_ERR_SINGULAR)
                 snprintf(why, sizeof why, "singular SAS pose (the leg-force system H F = N of Eq. (29) is not invertible)");
             else if (st)
                 snprintf(why, sizeof why, "%s", fss_status_string(st));
+            else if (!forces_finite(&f))
+                snprintf(why, sizeof why, "the leg forces or the cabin wrench are not finite (rates or accelerations too large)");
         }
         if (why[0]) {
-            if (nbad < MAX_REPORTED) fprintf(stderr, "fss id: %s row %ld (line %ld): %s\n", traj, row, lineno, why);
+            if (nbad < MAX_REPORTED) fprintf(stderr, "fss id: %s row %ld (line %d): %s\n", path, row, lineno, why);
             nbad++;
             continue;
         }
-        write_row(fp, v[0], &f);
+        write_row(out, v[0], &f);
     }
     free(line);
-    int rerr = ferror(in);
-    fclose(in);
-    if (!fatal && rerr) {
-        fprintf(stderr, "fss id: error reading %s\n", traj);
-        fatal = 1;
+    if (!rc && got < 0) rc = CLI_EXIT_INPUT;
+    if (!rc && ncols < 0) {
+        fprintf(stderr, "fss id: %s: no header row (expected the columns of fss id --help)\n", path);
+        rc = CLI_EXIT_INPUT;
     }
-    if (!fatal && ncols < 0) {
-        fprintf(stderr, "fss id: %s: no header row (expected the columns of fss id --help)\n", traj);
-        fatal = 1;
+    if (!rc && !nbad && row == 0) {
+        fprintf(stderr, "fss id: %s: no data rows\n", path);
+        rc = CLI_EXIT_INPUT;
     }
-    if (!fatal && !nbad && row == 0) {
-        fprintf(stderr, "fss id: %s: no data rows\n", traj);
-        fatal = 1;
-    }
-    if (!fatal && nbad) {
+    if (!rc && nbad) {
         fprintf(stderr, "fss id: %ld of %ld rows bad; no output written\n", nbad, row);
-        fatal = 1;
+        rc = CLI_EXIT_INPUT;
     }
+    return rc;
+}
+
+int cmd_id(int argc, char **argv)
+{
+    const char *traj = NULL, *csv = NULL;
+    const cli_opt opts[] = {
+        {"--trajectory", OPT_STRING, &traj, NULL, "FILE", "input trajectory CSV (columns above; example: examples/id_trajectory.csv)"},
+        {"--csv", OPT_STRING, &csv, NULL, "FILE", "write the results to FILE (default: standard output)"},
+        {NULL, 0, NULL, NULL, NULL, NULL}};
+    cli_model_opts mo;
+    int r = cli_parse("id", summary, opts, argc, argv, &mo);
+    if (r) return r == 1 ? 0 : 2;
+    if (!traj) {
+        fprintf(stderr, "fss id: --trajectory FILE is required (see fss id --help; example: examples/id_trajectory.csv)\n");
+        return CLI_EXIT_INPUT;
+    }
+    fss_model m;
+    if (cli_resolve_model(&mo, &m)) return CLI_EXIT_INPUT;
+    FILE *in = fopen(traj, "r");
+    if (!in) {
+        fprintf(stderr, "fss id: cannot open %s: %s\n", traj, strerror(errno));
+        return CLI_EXIT_INPUT;
+    }
+    cli_output out = {0};
+    FILE *fp;
+    int rc;
     if (csv) {
-        if (fatal) {
-            cli_output_abort(&out);
-            return 2;
+        if ((rc = cli_output_open(&out, csv))) {
+            fclose(in);
+            return rc;
         }
-        return cli_output_commit(&out) ? 2 : 0;
+        fp = out.fp;
+    } else if (!(fp = tmpfile())) {
+        fprintf(stderr, "fss id: cannot create a temporary file: %s\n", strerror(errno));
+        fclose(in);
+        return CLI_EXIT_IO;
+    }
+    rc = cli_id_run(&m, in, traj, fp);
+    fclose(in);
+    if (csv) {
+        if (rc) {
+            cli_output_abort(&out);
+            return rc;
+        }
+        return cli_output_commit(&out);
     }
     /* standard output: copy the complete result only */
-    if (!fatal) {
+    if (!rc) {
         char buf[8192];
         size_t n;
         rewind(fp);
         while ((n = fread(buf, 1, sizeof buf, fp)) > 0) fwrite(buf, 1, n, stdout);
-        if (ferror(fp) || fflush(stdout)) fatal = 1;
+        if (ferror(fp)) rc = CLI_EXIT_IO;
+        if (!rc && (fflush(stdout) || ferror(stdout))) {
+            fprintf(stderr, "fss id: cannot write the standard output: %s\n", strerror(errno));
+            rc = CLI_EXIT_IO;
+        }
     }
     fclose(fp);
-    return fatal ? 2 : 0;
+    return rc;
 }

@@ -39,7 +39,9 @@ int cmd_modes(int argc, char **argv)
     int r = cli_parse("modes",
                       "Modes of the cable platform carrying the whole feed cabin, about its unloaded equilibrium: "
                       "damped frequencies, damping ratios, unit-modal-mass shapes and the dominant coordinate "
-                      "(largest kinetic-energy share), with the 6x6 stiffness, mass and damping matrices about the "
+                      "(largest kinetic-energy share; two mixed modes can share one) and a label (one distinct coordinate per mode: "
+                      "the assignment with the largest total energy share, the letters used in README and the report), "
+                      "with the 6x6 stiffness, mass and damping matrices about the "
                       "cable-platform centre (coordinates x, y, z, rotations a, b, c about X, Y, Z; SI units).",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
@@ -50,8 +52,10 @@ int cmd_modes(int argc, char **argv)
     int st = fss_cable_modes(&m, NULL, &md, err, sizeof err);
     if (st) {
         fprintf(stderr, "fss modes: %s\n", err);
-        return 1;
+        return cli_exit_status(st) == CLI_EXIT_INPUT ? CLI_EXIT_NUMERIC : cli_exit_status(st);
     }
+    int label[6];
+    fss_modes_labels(&md, label);
     /* stiffness along each axis as a step response sees it: 1 / (K^-1)_ii */
     mat6 K, Ki;
     double axis_k[6] = {0};
@@ -62,10 +66,11 @@ int cmd_modes(int argc, char **argv)
         printf("# fss modes, preset %s, cable convention %s, platform equation %s\n", fss_preset_name(m.def.preset),
                m.def.cable.convention == FSS_CABLE_PRETENSIONED ? "pretensioned" : "perturbation",
                m.def.cable.platform_equation == FSS_EQ_PRINTED ? "printed" : "complete");
-        printf("%4s %14s %14s %9s  %s\n", "mode", "frequency_hz", "damping_ratio", "dominant",
+        printf("%4s %6s %14s %14s %9s  %s\n", "mode", "label", "frequency_hz", "damping_ratio", "dominant",
                "energy share x y z a b c");
         for (int k = 0; k < 6; k++) {
-            printf("%4d %14.6f %14.6g %9s ", k + 1, md.frequency_hz[k], md.damping_ratio[k], fss_axis_name(md.dominant[k]));
+            printf("%4d %6s %14.6f %14.6g %9s ", k + 1, fss_axis_name(label[k]), md.frequency_hz[k], md.damping_ratio[k],
+                   fss_axis_name(md.dominant[k]));
             for (int i = 0; i < 6; i++) printf(" %.3f", md.energy_share[k][i]);
             printf("\n");
         }
@@ -79,6 +84,7 @@ int cmd_modes(int argc, char **argv)
         json_object_set_new(o, "frequency_hz", json_real(md.frequency_hz[k]));
         json_object_set_new(o, "natural_frequency_hz", json_real(md.natural_hz[k]));
         json_object_set_new(o, "damping_ratio", json_real(md.damping_ratio[k]));
+        json_object_set_new(o, "label", json_string(fss_axis_name(label[k])));
         json_object_set_new(o, "dominant", json_string(fss_axis_name(md.dominant[k])));
         json_object_set_new(o, "shape", vector_json(md.shape[k], 6));
         json_object_set_new(o, "energy_share", vector_json(md.energy_share[k], 6));

@@ -8,87 +8,8 @@
 #include "cli.h"
 #include "cli_sim_opts.h"
 #include "cli_wind_opts.h"
-#include "csv_table.h"
+#include "csv_inputs.h"
 #include "fss/sim.h"
-
-/* Read a wind CSV: columns t_s and force_N (or v_mps), times strictly increasing. */
-int cli_read_wind_csv(const char *path, double **t_out, double **v_out, int *n_out, int *is_speed)
-{
-    cli_csv t;
-    if (cli_csv_read(path, "--wind", &t)) return 2;
-    int ct = cli_csv_col(&t, "t_s"), cf = cli_csv_col(&t, "force_N"), cv = cli_csv_col(&t, "v_mps");
-    if (ct < 0 || (cf < 0 && cv < 0)) {
-        fprintf(stderr, "fss: --wind %s: the header must name the columns t_s and force_N (or v_mps)\n", path);
-        cli_csv_free(&t);
-        return 2;
-    }
-    *is_speed = cf < 0;
-    int c = cf >= 0 ? cf : cv;
-    double *tv = malloc((size_t)t.nrows * sizeof *tv), *vv = malloc((size_t)t.nrows * sizeof *vv);
-    if (!tv || !vv) {
-        fprintf(stderr, "fss: out of memory\n");
-        free(tv);
-        free(vv);
-        cli_csv_free(&t);
-        return 2;
-    }
-    for (int i = 0; i < t.nrows; i++) {
-        tv[i] = cli_csv_at(&t, i, ct);
-        vv[i] = cli_csv_at(&t, i, c);
-        if (i && !(tv[i] > tv[i - 1])) {
-            fprintf(stderr, "fss: --wind %s: line %d: t_s=%g must be greater than the previous %g\n", path, t.line[i], tv[i], tv[i - 1]);
-            free(tv);
-            free(vv);
-            cli_csv_free(&t);
-            return 2;
-        }
-    }
-    *t_out = tv;
-    *v_out = vv;
-    *n_out = t.nrows;
-    cli_csv_free(&t);
-    return 0;
-}
-
-/* Read an A-B rotator trajectory: t_s, thetaA_rad, thetaB_rad and optionally the rate columns
- * thetaA_radps, thetaA_radps2, thetaB_radps, thetaB_radps2 (absent ones by finite differences). */
-static int read_rotator_csv(const char *path, fss_sim *s)
-{
-    cli_csv t;
-    if (cli_csv_read(path, "--ab", &t)) return 2;
-    static const char *const names[6] = {"thetaA_rad", "thetaA_radps", "thetaA_radps2", "thetaB_rad", "thetaB_radps", "thetaB_radps2"};
-    int ct = cli_csv_col(&t, "t_s"), col[6];
-    for (int k = 0; k < 6; k++) col[k] = cli_csv_col(&t, names[k]);
-    if (ct < 0 || col[0] < 0 || col[3] < 0) {
-        fprintf(stderr, "fss: --ab %s: the header must name the columns t_s, thetaA_rad, thetaB_rad\n", path);
-        cli_csv_free(&t);
-        return 2;
-    }
-    int n = t.nrows, rc = 0;
-    double *tv = malloc((size_t)n * sizeof *tv), (*ab)[6] = malloc((size_t)n * sizeof *ab);
-    if (!tv || !ab) rc = 2;
-    for (int i = 0; !rc && i < n; i++) {
-        tv[i] = cli_csv_at(&t, i, ct);
-        for (int k = 0; k < 6; k++) ab[i][k] = col[k] >= 0 ? cli_csv_at(&t, i, col[k]) : 0.0;
-    }
-    /* rates not given: central differences (one-sided at the ends; zero for a single sample) */
-    for (int k = 1; !rc && k < 6; k++) {
-        if (k == 3 || col[k] >= 0) continue;
-        for (int i = 0; i < n; i++) {
-            int a = i > 0 ? i - 1 : i, b = i < n - 1 ? i + 1 : i;
-            ab[i][k] = b > a ? (ab[b][k - 1] - ab[a][k - 1]) / (tv[b] - tv[a]) : 0.0;
-        }
-    }
-    char err[256];
-    if (!rc && fss_sim_set_rotator_trajectory(s, n, tv, (const double(*)[6])ab, err, sizeof err)) {
-        fprintf(stderr, "fss: --ab %s: %s\n", path, err);
-        rc = 2;
-    }
-    free(tv);
-    free(ab);
-    cli_csv_free(&t);
-    return rc;
-}
 
 static void write_header(FILE *fp)
 {
@@ -97,7 +18,7 @@ static void write_header(FILE *fp)
     for (int i = 1; i <= 6; i++) fprintf(fp, ",F%d_N", i);
     for (int i = 1; i <= 6; i++) fprintf(fp, ",L%d_m", i);
     for (int i = 1; i <= 6; i++) fprintf(fp, ",T%d_N", i);
-    fprintf(fp, ",sasfx_N,sasfy_N,sasfz_N,sasmx_Nm,sasmy_Nm,sasmz_Nm,TA_Nm,TB_Nm,wind_N,slack,limits\n");
+    fprintf(fp, ",sasfx_N,sasfy_N,sasfz_N,sasmx_Nm,sasmy_Nm,sasmz_Nm,TA_Nm,TB_Nm,wind_N,slack_count,limit_flags\n");
 }
 
 static void write_row(FILE *fp, const fss_sim_record *r)
@@ -167,70 +88,73 @@ int cmd_simulate(int argc, char **argv)
     cli_model_opts mo;
     int r = cli_parse("simulate",
                       "Coupled FSS simulation under wind: cable robot + A-B rotator + SAS with a vibration controller\n"
-                      "(Sects. 7, 8). Without --csv and --json a one-line summary is printed.",
+                      "(Sects. 7, 8). A one-line summary goes to stdout (JSON with --json), the time series to --csv FILE.\n"
+                      "A run that diverges (terminal error beyond sim.divergence_bound_m or a non-finite value) is a\n"
+                      "result: it stops there, is flagged (diverged) and exits 0.",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
     if (every < 1) {
         fprintf(stderr, "fss simulate: --every %d: must be >= 1\n", every);
-        return 2;
+        return CLI_EXIT_INPUT;
     }
-    if (cli_add_gain_overrides(&mo, gain, gain_rot)) return 2;
+    if (cli_add_gain_overrides(&mo, gain, gain_rot)) return CLI_EXIT_INPUT;
     fss_model *m = malloc(sizeof *m);
-    if (!m || cli_resolve_model(&mo, m)) {
+    if (!m) {
+        fprintf(stderr, "fss simulate: out of memory\n");
+        return CLI_EXIT_INTERNAL;
+    }
+    if (cli_resolve_model(&mo, m)) {
         free(m);
-        return 2;
+        return CLI_EXIT_INPUT;
     }
     if (m->def.control.kind == FSS_CONTROL_USER) {
         fprintf(stderr, "fss simulate: control.kind=user: a user controller is given through the C API "
                         "(fss_sim_create; examples/user_controller.c); the command line takes none|kinematic|dynamic\n");
         free(m);
-        return 2;
+        return CLI_EXIT_INPUT;
     }
     double *wt = NULL, *wv = NULL;
-    int wn = 0, is_speed = 0;
-    if (wind_file && cli_read_wind_csv(wind_file, &wt, &wv, &wn, &is_speed)) {
+    int wn = 0, is_speed = 0, rc = 0;
+    if (wind_file && (rc = cli_read_wind_csv(wind_file, &wt, &wv, &wn, &is_speed))) {
         free(m);
-        return 2;
+        return rc;
     }
-    char err[512];
-    fss_sim *s;
+    char err[512] = "";
+    fss_sim *s = NULL;
     int st = fss_sim_create(m, NULL, &s, err, sizeof err);
-    if (!st && wn) st = fss_sim_set_wind_series(s, wn, wt, wv, is_speed, err, sizeof err);
+    if (st) {
+        fprintf(stderr, "fss simulate: %s\n", err[0] ? err : fss_status_string(st));
+        rc = cli_exit_status(st);
+    }
+    if (!rc && wn && (st = fss_sim_set_wind_series(s, wn, wt, wv, is_speed, err, sizeof err))) {
+        fprintf(stderr, "fss simulate: --wind %s: %s\n", wind_file, err);
+        rc = CLI_EXIT_INPUT;
+    }
     free(wt);
     free(wv);
-    if (!st && ab_file && read_rotator_csv(ab_file, s)) {
-        fss_sim_free(s);
-        free(m);
-        return 2;
-    }
-    if (st) {
-        fprintf(stderr, "fss simulate: %s\n", err);
-        fss_sim_free(s);
-        free(m);
-        return 2;
-    }
+    if (!rc && ab_file) rc = cli_read_rotator_csv(ab_file, s);
     cli_output out;
-    if (csv) {
-        if (cli_output_open(&out, csv)) {
-            fss_sim_free(s);
-            free(m);
-            return 2;
-        }
+    if (!rc && csv && (rc = cli_output_open(&out, csv)) == 0) {
         cli_provenance_comment(out.fp, m);
         fprintf(out.fp, "# control=%s gain=%g gain_rot=%g wind=%s\n", fss_control_name(m->def.control.kind),
                 m->def.control.gain, m->def.control.gain_rot, wind_file ? wind_file : "generator");
         write_header(out.fp);
-    } else {
-        fss_sim_set_detail(s, 0);
     }
-    int tty = isatty(2);
+    if (rc) {
+        fss_sim_free(s);
+        free(m);
+        return rc;
+    }
+    if (!csv) fss_sim_set_detail(s, 0);
+    cli_progress prog;
+    cli_progress_begin(&prog, "fss simulate");
     long total = fss_sim_total_steps(s), k = 0;
     while (fss_sim_step(s)) {
         if (csv && k % every == 0) write_row(out.fp, fss_sim_last(s));
         k++;
-        if (tty && k % 2000 == 0) fprintf(stderr, "\rsimulate: %.0f / %.0f s", fss_sim_time(s), total * m->def.sim.dt_s);
+        if (k % 1000 == 0) cli_progress_update(&prog, fss_sim_time(s), (double)total * m->def.sim.dt_s, "s simulated");
     }
-    if (tty) fprintf(stderr, "\r%60s\r", "");
+    cli_progress_end(&prog);
     fss_sim_summary sum;
     fss_sim_get_summary(s, &sum);
     if (sum.diverged) {
@@ -238,20 +162,21 @@ int cmd_simulate(int argc, char **argv)
         fprintf(stderr, "fss simulate: warning: the run diverged at t = %.2f s (terminal error beyond %g m or non-finite); "
                         "outputs cover the run up to then\n", sum.diverged_at_s, m->def.sim.divergence_bound_m);
     }
-    if (csv && cli_output_commit(&out)) {
+    if (csv && (rc = cli_output_commit(&out))) {
         fss_sim_free(s);
         free(m);
-        return 2;
+        return rc;
     }
     if (as_json) {
         json_t *o = cli_sim_summary_json(&sum);
         json_object_set_new(o, "control", json_string(fss_control_name(m->def.control.kind)));
         json_object_set_new(o, "gain", json_real(m->def.control.gain));
         json_object_set_new(o, "gain_rot", json_real(m->def.control.gain_rot));
+        if (csv) json_object_set_new(o, "csv", json_string(csv));
         json_object_set_new(o, "provenance", cli_provenance(m));
         cli_print_json(o);
         json_decref(o);
-    } else if (!csv) {
+    } else {
         printf("terminal error %.2f mm RMS (max %.2f mm), pointing %.2f arcmin RMS, platform offset max %.2f mm, "
                "SAS displacement max %.2f mm, leg force max %.0f N%s\n",
                sum.terminal_error_rms_m * 1e3, sum.terminal_error_max_m * 1e3, sum.pointing_error_rms_arcmin,

@@ -12,8 +12,8 @@ int cmd_spectrum(int argc, char **argv)
     const cli_opt opts[] = {
         {"--v10", OPT_MODEL, NULL, "wind.v10_mps", "M/S", "mean wind speed 10 m above ground (m/s)"},
         {"--dt", OPT_MODEL, NULL, "sim.dt_s", "S", "step of the unit-variance level 2 dt |TF|^2 (s)"},
-        {"--fmin", OPT_DOUBLE, &fmin, NULL, "HZ", "lowest frequency (Hz) [1e-4]"},
-        {"--fmax", OPT_DOUBLE, &fmax, NULL, "HZ", "highest frequency (Hz) [10]"},
+        {"--fmin", OPT_DOUBLE, &fmin, NULL, "HZ", "lowest frequency (Hz), >= 1e-9 [1e-4]"},
+        {"--fmax", OPT_DOUBLE, &fmax, NULL, "HZ", "highest frequency (Hz), <= 1e4 [10]"},
         {"--points", OPT_INT, &points, NULL, "N", "number of log-spaced frequencies, 2..1000000 [200]"},
         {"--csv", OPT_STRING, &csv, NULL, "FILE",
          "write f_hz,davenport_m2ps2_per_hz,kaimal_m2ps2_per_hz,karman_m2ps2_per_hz,filter_m2ps2_per_hz,"
@@ -35,6 +35,10 @@ int cmd_spectrum(int argc, char **argv)
         fprintf(stderr, "fss spectrum: --fmax %g: must be > --fmin %g (Hz)\n", fmax, fmin);
         return 2;
     }
+    if (fmin < 1e-9 || fmax > 1e4) { /* far beyond the 1e-4..10 Hz of the paper; the spectra stay finite */
+        fprintf(stderr, "fss spectrum: --fmin %g --fmax %g: the band must lie within [1e-09, 10000] Hz\n", fmin, fmax);
+        return 2;
+    }
     if (points < 2 || points > 1000000) {
         fprintf(stderr, "fss spectrum: --points %d: must be in [2, 1000000]\n", points);
         return 2;
@@ -42,8 +46,9 @@ int cmd_spectrum(int argc, char **argv)
     fss_model m;
     if (cli_resolve_model(&mo, &m)) return 2;
     cli_output out;
+    int rc;
     if (csv) {
-        if (cli_output_open(&out, csv)) return 2;
+        if ((rc = cli_output_open(&out, csv))) return rc;
         cli_provenance_comment(out.fp, &m);
         fprintf(out.fp, "f_hz,davenport_m2ps2_per_hz,kaimal_m2ps2_per_hz,karman_m2ps2_per_hz,filter_m2ps2_per_hz,"
                         "filter_unit_variance_m2ps2_per_hz\n");
@@ -52,10 +57,16 @@ int cmd_spectrum(int argc, char **argv)
     for (int i = 0; i < points; i++) {
         double f = fmin * pow(fmax / fmin, (double)i / (double)(points - 1));
         double sd = fss_wind_psd(&m, FSS_SPECTRUM_DAVENPORT, f), sf = fss_wind_filter_psd(&m, f);
+        double row[6] = {f, sd, fss_wind_psd(&m, FSS_SPECTRUM_KAIMAL, f), fss_wind_psd(&m, FSS_SPECTRUM_KARMAN, f), sf,
+                         fss_wind_filter_output_psd(&m, FSS_NOISE_UNIT_VARIANCE, dt, f)};
+        for (int k = 0; k < 6; k++)
+            if (!isfinite(row[k])) {
+                fprintf(stderr, "fss spectrum: a non-finite spectrum value at f = %g Hz (column %d): no output written\n", f, k + 1);
+                if (csv) cli_output_abort(&out);
+                return CLI_EXIT_NUMERIC;
+            }
         if (csv)
-            fprintf(out.fp, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", f, sd, fss_wind_psd(&m, FSS_SPECTRUM_KAIMAL, f),
-                    fss_wind_psd(&m, FSS_SPECTRUM_KARMAN, f), sf,
-                    fss_wind_filter_output_psd(&m, FSS_NOISE_UNIT_VARIANCE, dt, f));
+            fprintf(out.fp, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", row[0], row[1], row[2], row[3], row[4], row[5]);
         double db = (sd > 0 && sf > 0) ? 10.0 * log10(sf / sd) : 0.0;
         if (fabs(db) > fabs(max_db)) {
             max_db = db;
@@ -63,7 +74,7 @@ int cmd_spectrum(int argc, char **argv)
         }
         sum2 += db * db;
     }
-    if (csv && cli_output_commit(&out)) return 2;
+    if (csv && (rc = cli_output_commit(&out))) return rc;
     double rms_db = sqrt(sum2 / points);
     int no_wind = !(m.wind.spectrum_speed_mps > 0);
     if (as_json) {
@@ -93,5 +104,6 @@ int cmd_spectrum(int argc, char **argv)
                m.wind.filter_variance_m2ps2);
     }
     if (!csv && !as_json) fprintf(stderr, "fss spectrum: (no file written: give --csv FILE for the spectra)\n");
+    else if (csv && !as_json) printf("  spectra written to %s\n", csv);
     return 0;
 }

@@ -46,10 +46,14 @@ int cmd_step(int argc, char **argv)
     cli_model_opts mo;
     int r = cli_parse("step",
                       "Step response of the cable platform carrying the whole feed cabin: a constant load switched on "
-                      "at t = 0 with the cabin at rest in its unloaded equilibrium (fixed-step RK4, h = sim.dt_s). "
-                      "Reports the dominant frequency of the loaded coordinate (peak of its Hann-windowed spectrum), "
-                      "the static offset it oscillates about (Hann-weighted mean; cross-checked against K^-1 w and the "
-                      "nonlinear equilibrium) and the stiffness magnitude / static offset.",
+                      "at t = 0 with the cabin at rest in its unloaded equilibrium (fixed-step RK4, h = sim.dt_s).\n"
+                      "The response oscillates about the LOADED equilibrium (the reference state of every result): "
+                      "the dominant frequency of the loaded coordinate (peak of its Hann-windowed spectrum) is "
+                      "compared with the nearest mode about that loaded equilibrium; fss modes and the report's modes "
+                      "table are about the unloaded one, so they differ slightly (e.g. y: 0.2094 Hz loaded by 500 N, "
+                      "0.2090 Hz unloaded). Also reported: the static offset it oscillates about (Hann-weighted mean; "
+                      "cross-checked against K^-1 w and the nonlinear equilibrium) and the stiffness magnitude / "
+                      "static offset. A summary line goes to stdout (JSON with --json), the response to --csv FILE.",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
     if (!axis_name) {
@@ -69,6 +73,10 @@ int cmd_step(int argc, char **argv)
         fprintf(stderr, "fss step: --duration %g: must be > 0 (s)\n", duration);
         return 2;
     }
+    if (fabs(magnitude) > 1e8) { /* far beyond the cabin's weight (3.6e5 N); the cables would break */
+        fprintf(stderr, "fss step: --magnitude %g: must be within [-1e8, 1e8] (N or N m)\n", magnitude);
+        return 2;
+    }
     fss_model m;
     if (cli_resolve_model(&mo, &m)) return 2;
     const double dt = m.def.sim.dt_s;
@@ -81,7 +89,7 @@ int cmd_step(int argc, char **argv)
     double *rec = malloc(n * 7 * sizeof *rec);
     if (!rec) {
         fprintf(stderr, "fss step: out of memory for %zu samples\n", n);
-        return 1;
+        return CLI_EXIT_INTERNAL;
     }
     fss_step_result res;
     char err[512];
@@ -89,15 +97,16 @@ int cmd_step(int argc, char **argv)
     if (st) {
         fprintf(stderr, "fss step: %s\n", err);
         free(rec);
-        return st == FSS_ERR_INVALID ? 2 : 1;
+        return st == FSS_ERR_INVALID ? CLI_EXIT_INPUT : (st == FSS_ERR_NOMEM ? CLI_EXIT_INTERNAL : CLI_EXIT_NUMERIC);
     }
     const int rot = axis >= 3;
     const char *ou = rot ? "rad" : "m", *ku = rot ? "N m/rad" : "N/m", *mu = rot ? "N m" : "N";
     if (csv) {
         cli_output o;
-        if (cli_output_open(&o, csv)) {
+        int rc = cli_output_open(&o, csv);
+        if (rc) {
             free(rec);
-            return 1;
+            return rc;
         }
         cli_provenance_comment(o.fp, &m);
         fprintf(o.fp, "# step along %s, magnitude %g %s at the cable-platform centre, h = %g s\n", axis_name, magnitude, mu, dt);
@@ -106,13 +115,18 @@ int cmd_step(int argc, char **argv)
             const double *row = rec + 7 * i;
             fprintf(o.fp, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", row[0], row[1], row[2], row[3], row[4], row[5], row[6]);
         }
-        if (cli_output_commit(&o)) {
+        if ((rc = cli_output_commit(&o))) {
             free(rec);
-            return 1;
+            return rc;
         }
     }
     free(rec);
-    double fmode = nearest_mode(&m, axis, magnitude, res.frequency_hz);
+    double fmode = nearest_mode(&m, axis, magnitude, res.frequency_hz), fmode0 = nearest_mode(&m, axis, 0.0, res.frequency_hz);
+    if (!isfinite(res.frequency_hz) || !isfinite(res.static_offset) || !isfinite(res.stiffness)) {
+        fprintf(stderr, "fss step: a non-finite result (frequency %g Hz, static offset %g, stiffness %g)\n", res.frequency_hz,
+                res.static_offset, res.stiffness);
+        return CLI_EXIT_NUMERIC;
+    }
     /* a record of too few periods cannot resolve the level the response oscillates about */
     if (fabs(res.static_offset - res.static_offset_linear) > 0.05 * fabs(res.static_offset_linear))
         fprintf(stderr,
@@ -130,6 +144,9 @@ int cmd_step(int argc, char **argv)
         json_object_set_new(root, "samples", json_integer((json_int_t)res.samples));
         json_object_set_new(root, "frequency_hz", json_real(res.frequency_hz));
         json_object_set_new(root, "modal_frequency_hz", isnan(fmode) ? json_null() : json_real(fmode));
+        json_object_set_new(root, "modal_frequency_unloaded_hz", isnan(fmode0) ? json_null() : json_real(fmode0));
+        json_object_set_new(root, "reference_state", json_string("loaded equilibrium (modal_frequency_hz); "
+                                                                 "modal_frequency_unloaded_hz: about the unloaded one, as fss modes"));
         json_object_set_new(root, "static_offset", json_real(res.static_offset));
         json_object_set_new(root, "static_offset_unit", json_string(ou));
         json_object_set_new(root, "static_offset_linear", json_real(res.static_offset_linear));
@@ -147,10 +164,11 @@ int cmd_step(int argc, char **argv)
         cli_print_json(root);
         json_decref(root);
     } else {
-        printf("step %s %g %s (%s, %g s, h = %g s): frequency %.5f Hz (nearest mode %.5f Hz), static offset %.6g %s "
+        printf("step %s %g %s (%s, %g s, h = %g s): frequency %.5f Hz (nearest mode %.5f Hz about the loaded "
+               "equilibrium, %.5f Hz unloaded), static offset %.6g %s "
                "(K^-1 w %.6g, equilibrium %.6g), stiffness %.5g %s, slack steps %ld\n",
                axis_name, magnitude, mu, m.def.cable.convention == FSS_CABLE_PRETENSIONED ? "pretensioned" : "perturbation",
-               duration, dt, res.frequency_hz, fmode, res.static_offset, ou, res.static_offset_linear,
+               duration, dt, res.frequency_hz, fmode, fmode0, res.static_offset, ou, res.static_offset_linear,
                res.static_offset_newton, res.stiffness, ku, res.slack_steps);
     }
     return 0;

@@ -11,9 +11,7 @@
 
 static void progress(int done, int total, void *user)
 {
-    (void)user;
-    fprintf(stderr, "\rsweep: %d / %d runs", done, total);
-    if (done == total) fprintf(stderr, "\n");
+    cli_progress_update(user, done, total, "runs"); /* called under the pool's lock */
 }
 
 int cmd_sweep(int argc, char **argv)
@@ -40,31 +38,45 @@ int cmd_sweep(int argc, char **argv)
                       "a diverged run counts in diverged_count and makes its gain ineligible for best_gain.",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
+    /* every option is checked before any run starts */
     if (!(step > 0) || !(to >= from)) {
         fprintf(stderr, "fss sweep: --gain-step must be > 0 and --gain-to >= --gain-from (got %g, %g..%g)\n", step, from, to);
-        return 2;
+        return CLI_EXIT_INPUT;
+    }
+    if (from < -100 || to > 100) { /* the range of control.gain */
+        fprintf(stderr, "fss sweep: --gain-from %g --gain-to %g: the gains must lie in [-100, 100] (control.gain)\n", from, to);
+        return CLI_EXIT_INPUT;
     }
     if (seeds < 1 || seeds > 10000) {
         fprintf(stderr, "fss sweep: --seeds %d: must be in [1, 10000]\n", seeds);
-        return 2;
+        return CLI_EXIT_INPUT;
     }
     if (jobs < 0 || jobs > 1024) {
-        fprintf(stderr, "fss sweep: --jobs %d: must be in [1, 1024]\n", jobs);
-        return 2;
+        fprintf(stderr, "fss sweep: --jobs %d: must be in [1, 1024] (0: the number of CPUs)\n", jobs);
+        return CLI_EXIT_INPUT;
     }
     if (jobs == 0) jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
-    int ng = (int)floor((to - from) / step + 1e-9) + 1;
-    if (ng > 100000) {
-        fprintf(stderr, "fss sweep: %d gains: too many (at most 100000)\n", ng);
-        return 2;
+    if (jobs < 1) jobs = 1;
+    /* the grid size in floating point first: a tiny --gain-step must not overflow an int */
+    double ngd = floor((to - from) / step + 1e-9) + 1;
+    enum { MAX_GAINS = 100000, MAX_RUNS = 1000000 };
+    if (!(ngd <= MAX_GAINS) || ngd * seeds > MAX_RUNS) {
+        fprintf(stderr, "fss sweep: %.4g gains x %d seeds = %.4g runs: at most %d gains and %d runs (raise --gain-step)\n", ngd,
+                seeds, ngd * seeds, MAX_GAINS, MAX_RUNS);
+        return CLI_EXIT_INPUT;
     }
+    int ng = (int)ngd;
     double fixed_rot = NAN;
     if (gain_rot) {
         char *end;
         fixed_rot = strtod(gain_rot, &end);
         if (end == gain_rot || *end || !isfinite(fixed_rot)) {
             fprintf(stderr, "fss sweep: --gain-rot '%s': expected a finite number\n", gain_rot);
-            return 2;
+            return CLI_EXIT_INPUT;
+        }
+        if (fixed_rot < -100 || fixed_rot > 100) {
+            fprintf(stderr, "fss sweep: --gain-rot %g: must be in [-100, 100] (control.gain_rot)\n", fixed_rot);
+            return CLI_EXIT_INPUT;
         }
     }
     fss_model_def def;
@@ -79,8 +91,9 @@ int cmd_sweep(int argc, char **argv)
     char err[512];
     if (!m || fss_model_init(m, &def, err, sizeof err)) {
         fprintf(stderr, "fss: invalid model: %s\n", m ? err : "out of memory");
+        int bad = m ? CLI_EXIT_INPUT : CLI_EXIT_INTERNAL;
         free(m);
-        return 2;
+        return bad;
     }
     double *gains = malloc((size_t)ng * sizeof *gains);
     fss_sweep_run *runs = malloc((size_t)ng * (size_t)seeds * sizeof *runs);
@@ -89,10 +102,13 @@ int cmd_sweep(int argc, char **argv)
         free(gains);
         free(runs);
         free(m);
-        return 2;
+        return CLI_EXIT_INTERNAL;
     }
     for (int i = 0; i < ng; i++) gains[i] = from + i * step;
-    fss_sweep_gains(&def, gains, ng, seeds, fixed_rot, jobs, runs, isatty(2) ? progress : NULL, NULL);
+    cli_progress prog;
+    cli_progress_begin(&prog, "fss sweep");
+    fss_sweep_gains(&def, gains, ng, seeds, fixed_rot, jobs, runs, progress, &prog);
+    cli_progress_end(&prog);
 
     json_t *jg = json_array(), *jmean = json_array(), *jstd = json_array(), *jdiv = json_array(), *jsas = json_array();
     double best_rms = INFINITY, best_gain = NAN;
@@ -125,9 +141,10 @@ int cmd_sweep(int argc, char **argv)
         }
     }
     if (failed) fprintf(stderr, "fss sweep: warning: %d runs failed to start (counted as diverged)\n", failed);
+    int rc = 0;
     if (csv) {
         cli_output out;
-        if (cli_output_open(&out, csv) == 0) {
+        if ((rc = cli_output_open(&out, csv)) == 0) {
             cli_provenance_comment(out.fp, m);
             fprintf(out.fp, "gain,gain_rot,seed,terminal_error_rms_m,terminal_error_max_m,pointing_error_rms_arcmin,"
                             "sas_displacement_max_m,leg_force_max_N,diverged,diverged_at_s\n");
@@ -138,7 +155,7 @@ int cmd_sweep(int argc, char **argv)
                         u->summary.pointing_error_rms_arcmin, u->summary.sas_displacement_max_m,
                         u->summary.leg_force_max_N, u->summary.diverged || u->status, u->summary.diverged_at_s);
             }
-            cli_output_commit(&out);
+            rc = cli_output_commit(&out);
         }
     }
     json_t *o = json_object();
@@ -160,8 +177,9 @@ int cmd_sweep(int argc, char **argv)
     } else {
         for (int i = 0; i < ng; i++) {
             json_t *mv = json_array_get(json_object_get(o, "terminal_error_rms_m_mean"), (size_t)i);
-            printf("gain %6.3f  terminal error %8.3f mm RMS  diverged %lld/%d\n", gains[i],
-                   json_is_real(mv) ? json_real_value(mv) * 1e3 : NAN,
+            char rms[32] = "       -"; /* every seed diverged: no RMS */
+            if (json_is_real(mv)) snprintf(rms, sizeof rms, "%8.3f", json_real_value(mv) * 1e3);
+            printf("gain %6.3f  terminal error %s mm RMS  diverged %lld/%d\n", gains[i], rms,
                    json_integer_value(json_array_get(json_object_get(o, "diverged_count"), (size_t)i)), seeds);
         }
         if (isfinite(best_gain)) printf("best gain %.3f: %.3f mm RMS\n", best_gain, best_rms * 1e3);
@@ -170,5 +188,5 @@ int cmd_sweep(int argc, char **argv)
     free(gains);
     free(runs);
     free(m);
-    return 0;
+    return rc;
 }

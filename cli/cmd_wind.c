@@ -2,7 +2,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include "cli.h"
 #include "cli_wind_opts.h"
@@ -85,13 +84,10 @@ int cmd_wind(int argc, char **argv)
     cli_model_opts mo;
     int r = cli_parse("wind",
                       "Wind speed and Eq. (5) force at the cabin: mean profile (Eq. 2) plus gusts from the Eq. (4)\n"
-                      "filter or the spectral method. Row n holds the gust over [t_n, t_n + dt). See docs/wind.md.",
+                      "filter or the spectral method. Row n holds the gust over [t_n, t_n + dt). See docs/wind.md.\n"
+                      "A one-line summary goes to stdout (JSON with --json), the series to --csv FILE.",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
-    if (!csv && !as_json) {
-        fprintf(stderr, "fss wind: nothing to write: give --csv FILE and/or --json (see fss wind --help)\n");
-        return 2;
-    }
     fss_model m;
     if (cli_resolve_model(&mo, &m)) return 2;
     const fss_wind_def *w = &m.def.wind;
@@ -112,39 +108,53 @@ int cmd_wind(int argc, char **argv)
     int st = fss_wind_gen_create(&m, m.def.sim.seed, dt, T, &g);
     if (st) {
         fprintf(stderr, "fss wind: cannot create the gust generator: %s\n", fss_status_string(st));
-        return 2;
+        return cli_exit_status(st);
     }
     cli_output out;
-    if (csv && cli_output_open(&out, csv)) {
+    int rc;
+    if (csv && (rc = cli_output_open(&out, csv))) {
         fss_wind_gen_free(g);
-        return 2;
+        return rc;
     }
     if (csv) {
         cli_provenance_comment(out.fp, &m);
         fprintf(out.fp, "t_s,v_mean_mps,v_gust_mps,v_mps,force_N\n");
     }
     run_stats svg = {0}, sv = {0}, sf = {0};
-    int progress = isatty(STDERR_FILENO) && n >= 200000;
+    cli_progress prog;
+    cli_progress_begin(&prog, "fss wind");
     for (size_t i = 0; i < n; i++) {
         double t = (double)i * dt;
         double vg = fss_wind_gen_next(g), vm = fss_wind_mean_at(&m, t), F = fss_wind_force(&m, t, vg);
+        if (!isfinite(vg) || !isfinite(vm) || !isfinite(F)) {
+            fprintf(stderr, "fss wind: a non-finite sample at t = %g s (mean %g, gust %g m/s, force %g N): no output written\n",
+                    t, vm, vg, F);
+            if (csv) cli_output_abort(&out);
+            fss_wind_gen_free(g);
+            return CLI_EXIT_NUMERIC;
+        }
         if (csv) fprintf(out.fp, "%.10g,%.10g,%.10g,%.10g,%.10g\n", t, vm, vg, vm + vg, F);
         if (t >= m.def.sim.stats_from_s) {
             stats_add(&svg, vg);
             stats_add(&sv, vm + vg);
             stats_add(&sf, F);
         }
-        if (progress && i % (n / 50) == 0) fprintf(stderr, "\rfss wind: %3.0f %%", 100.0 * (double)i / (double)n);
+        if (i % 4096 == 0) cli_progress_update(&prog, (double)i, (double)n, "samples");
     }
-    if (progress) fprintf(stderr, "\rfss wind: done  \n");
-    if (csv && cli_output_commit(&out)) {
+    cli_progress_end(&prog);
+    if (csv && (rc = cli_output_commit(&out))) {
         fss_wind_gen_free(g);
-        return 2;
+        return rc;
     }
     if (as_json) {
         json_t *o = summary_json(&m, g, n, &svg, &sv, &sf, csv);
         cli_print_json(o);
         json_decref(o);
+    } else {
+        printf("wind %zu samples of %g s: v %.3f m/s mean, gust std %.3f m/s (expected %.3f), force %.1f N mean, "
+               "%.1f N std, max %.1f N%s%s\n",
+               n, dt, sv.mean, stats_std(&svg), sqrt(fss_wind_gen_variance(g)), sf.mean, stats_std(&sf), sf.max,
+               csv ? "; written to " : "", csv ? csv : "");
     }
     fss_wind_gen_free(g);
     return 0;

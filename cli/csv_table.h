@@ -3,7 +3,10 @@
 #ifndef FSS_CLI_CSV_TABLE_H
 #define FSS_CLI_CSV_TABLE_H
 
-enum { CSV_MAX_COLS = 64 };
+#include <stdio.h>
+
+/* Bounds of an input table: columns, bytes of one physical line, data rows. */
+enum { CSV_MAX_COLS = 64, CSV_MAX_LINE = 65536, CSV_MAX_ROWS = 10000000 };
 
 typedef struct {
     int ncols, nrows;
@@ -12,9 +15,24 @@ typedef struct {
     int *line;      /* file line of each row (for messages) */
 } cli_csv;
 
-/* Read path; opt names the option for messages ("--wind"). Prints the error and returns
- * non-zero on bad input (unreadable, no header, a non-finite value, a short row). */
+/* Read path; opt names the option for messages ("--wind"). Prints the error with the line
+ * number and returns non-zero on bad input: unreadable, no header, an unnamed or duplicate
+ * column, a row with fewer or more values than the header, an empty or non-finite value, a
+ * NUL byte, a line longer than CSV_MAX_LINE, more than CSV_MAX_ROWS rows. */
 int cli_csv_read(const char *path, const char *opt, cli_csv *t);
+/* The same from an open stream (path names it in messages). */
+int cli_csv_read_fp(FILE *fp, const char *path, const char *opt, cli_csv *t);
+/* Every column is one of known (NULL-terminated); else prints the error and returns non-zero. */
+int cli_csv_check_columns(const cli_csv *t, const char *path, const char *opt, const char *const *known);
+/* Line-level pieces of the reader, for readers that report bad rows one by one (fss id):
+ * the next non-blank, non-comment line, trimmed, in *text (1; 0 at the end; -1 on an error,
+ * printed: a NUL byte, a line longer than CSV_MAX_LINE, a read error); the fields of a line split
+ * at every comma (empty fields count; -1 if more than max); a header check (no empty or
+ * duplicate names; -1, printed); a finite number (1) or not (0). */
+int cli_csv_next_line(FILE *fp, char **line, size_t *cap, int *lineno, const char *path, const char *opt, char **text);
+int cli_csv_split(char *p, char **f, int max);
+int cli_csv_header(char **fld, int nf, const char *path, const char *opt, int lineno);
+int cli_csv_number(const char *v, double *x);
 /* Index of a column, or -1. */
 int cli_csv_col(const cli_csv *t, const char *name);
 static inline double cli_csv_at(const cli_csv *t, int row, int col) { return t->data[(long)row * t->ncols + col]; }

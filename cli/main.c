@@ -29,7 +29,10 @@ static void usage(FILE *fp)
                 "Shao et al., Nonlinear Dynamics (2011).\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(fp, "  %-10s %s\n", commands[i].name, commands[i].summary);
-    fprintf(fp, "\nother:\n  --version  print the version and git revision\n  --help     show this help\n");
+    fprintf(fp, "\nother:\n  --version  print the version and git revision\n  --help     show this help\n"
+                "\nexit status (every command): 0 ok (a diverged simulation is a flagged result), 1 internal error\n"
+                "(out of memory), 2 bad input (option, model field, input file), 3 numerical failure (no\n"
+                "convergence, singular system, non-finite result), 4 output failure (cannot write a file or stdout)\n");
 }
 
 int main(int argc, char **argv)
@@ -41,14 +44,19 @@ int main(int argc, char **argv)
     }
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
         usage(stdout);
-        return 0;
+        return cli_close_stdout();
     }
     if (!strcmp(argv[1], "--version")) {
         printf("fss %s (git %s)\n", FSS_VERSION, FSS_GIT_REV);
-        return 0;
+        return cli_close_stdout();
     }
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
-        if (!strcmp(argv[1], commands[i].name)) return commands[i].fn(argc - 1, argv + 1);
+        if (!strcmp(argv[1], commands[i].name)) {
+            cli_install_signal_handlers();
+            int rc = commands[i].fn(argc - 1, argv + 1);
+            int out = cli_close_stdout(); /* a failed write to stdout (> /dev/full) is an I/O failure */
+            return rc ? rc : out;
+        }
     fprintf(stderr, "fss: unknown command '%s'\n\n", argv[1]);
     usage(stderr);
     return 2;

@@ -28,7 +28,7 @@ v=$("$FSS_BIN" params --model "$tmp/m.json" --set wind.v10_mps=6 --json | python
 # bad input: each class names the field
 echo '{"wind": {"v10": 4}}' >"$tmp/unknown.json";       expect_fail 'wind.v10' "$FSS_BIN" params --model "$tmp/unknown.json"
 echo '{"wind": {"v10_mps": "x"}}' >"$tmp/type.json";    expect_fail 'wind.v10_mps: expected a number' "$FSS_BIN" params --model "$tmp/type.json"
-echo '{"cabin": {"framework": {"mass_kg": -5}}}' >"$tmp/neg.json"; expect_fail 'cabin.framework.mass_kg=-5: must be > 0' "$FSS_BIN" params --model "$tmp/neg.json"
+echo '{"cabin": {"framework": {"mass_kg": -5}}}' >"$tmp/neg.json"; expect_fail 'cabin.framework.mass_kg=-5: must be in (0, 1e+07]' "$FSS_BIN" params --model "$tmp/neg.json"
 echo '{"wind": {"air_density_kgpm3": 0}}' >"$tmp/rho.json"; expect_fail 'air_density_kgpm3=0' "$FSS_BIN" params --model "$tmp/rho.json"
 echo '{"wind": ' >"$tmp/syntax.json";                    expect_fail 'line' "$FSS_BIN" params --model "$tmp/syntax.json"
 expect_fail 'cannot open' "$FSS_BIN" params --model "$tmp/missing.json"

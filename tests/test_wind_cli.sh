@@ -45,7 +45,7 @@ expect_fail "psd|unit-variance" "$FSS_BIN" wind --noise pink --csv "$tmp/bad6.cs
 expect_fail "--spectrum" "$FSS_BIN" wind --spectrum white --csv "$tmp/bad7.csv"; no_file "$tmp/bad7.csv"
 expect_fail "--seed" "$FSS_BIN" wind --seed -1 --csv "$tmp/bad8.csv";          no_file "$tmp/bad8.csv"
 expect_fail "--dt 2" "$FSS_BIN" wind --dt 2 --duration 1 --csv "$tmp/bad9.csv"; no_file "$tmp/bad9.csv"
-expect_fail "--csv FILE and/or --json" "$FSS_BIN" wind
+"$FSS_BIN" wind --duration 10 >"$tmp/sum.txt" && grep -q "^wind 1000 samples" "$tmp/sum.txt" && ok || bad "wind without outputs: a summary on stdout"
 expect_fail "cannot write" "$FSS_BIN" wind --duration 1 --csv "$tmp/no/such/dir/w.csv"
 expect_fail "spectral_fmin_hz" "$FSS_BIN" wind --generator spectral --set wind.spectral_fmin_hz=1e-9 --csv "$tmp/bad10.csv"; no_file "$tmp/bad10.csv"
 # an existing file is not clobbered by a failing run

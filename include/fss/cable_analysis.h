@@ -52,6 +52,11 @@ typedef struct {
     double K[6][6], M[6][6], C[6][6]; /* the matrices analysed */
 } fss_modes;
 
+/* One distinct coordinate per mode: the assignment of the six coordinates to the six modes with
+ * the largest total kinetic-energy share (all 720 tried). Unlike `dominant`, which can name the
+ * same coordinate twice when modes mix (near-degenerate modes), every coordinate labels one mode. */
+void fss_modes_labels(const fss_modes *md, int label[6]);
+
 /* Modes from given matrices: eigenvalues of the 12x12 state matrix
  * [[0, 1], [-M^-1 K, -M^-1 C]] (GSL nonsymmv). Complex mode shapes are made real by
  * turning the phase of their largest kinetic-energy component to zero. Allocates GSL

@@ -22,6 +22,11 @@ struct fss_model {
     uint64_t hash;          /* FNV-1a hash of the canonical JSON of def (provenance) */
 };
 
+/* Work and memory bounds checked by fss_model_init before any run: the steps of one run
+ * (sim.duration_s / sim.dt_s) and the pose-latency history (sensors.pose_latency_s / sim.dt_s). */
+#define FSS_MAX_STEPS 1e8
+#define FSS_MAX_HISTORY 1e6
+
 /* Validate def (every field's range, then cross-field checks) and build the
  * model into *m. On failure returns a status and writes "field=value: reason
  * (accepted range, unit)" into err (err may be NULL; errlen its size). */

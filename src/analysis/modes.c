@@ -121,6 +121,30 @@ done:
     return st;
 }
 
+static void best_assignment(const fss_modes *md, int k, int used, int *cur, double sum, double *best, int *label)
+{
+    if (k == 6) {
+        if (sum > *best) {
+            *best = sum;
+            memcpy(label, cur, 6 * sizeof *label);
+        }
+        return;
+    }
+    for (int i = 0; i < 6; i++) {
+        if (used & (1 << i)) continue;
+        cur[k] = i;
+        best_assignment(md, k + 1, used | (1 << i), cur, sum + md->energy_share[k][i], best, label);
+    }
+}
+
+void fss_modes_labels(const fss_modes *md, int label[6])
+{
+    int cur[6];
+    double best = -1;
+    for (int k = 0; k < 6; k++) label[k] = md->dominant[k];
+    best_assignment(md, 0, 0, cur, 0.0, &best, label);
+}
+
 int fss_cable_modes(const fss_model *m, const double ext[6], fss_modes *out, char *err, size_t errlen)
 {
     fss_rigid_body b = fss_cabin_rigid_body(m);

@@ -3,26 +3,31 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "fss/model.h"
 #include "fss/modelfile.h"
 
 #define OFF(member) offsetof(fss_model_def, member)
+/* Every numeric field has a closed physical range (lower and upper bound): a value outside it is
+ * rejected with the field, the value and the range, so no parameter can silently overflow a
+ * computation or size an allocation. The bounds are generous physical limits, not tuning. */
 #define NUM(p, m, rg, a, b, u, s) {p, FT_NUM, OFF(m), 1, rg, a, b, NULL, u, s}
 #define VEC(p, m, rg, a, b, u, s) {p, FT_VEC3, OFF(m), 3, rg, a, b, NULL, u, s}
-#define MAT(p, m, u, s) {p, FT_MAT3, OFF(m), 9, RG_ANY, 0, 0, NULL, u, s}
-#define PTS(p, m, u, s) {p, FT_PTS6, OFF(m), 18, RG_ANY, 0, 0, NULL, u, s}
-#define ARR(p, m, n, u, s) {p, FT_ARR, OFF(m), n, RG_ANY, 0, 0, NULL, u, s}
+#define MAT(p, m, a, b, u, s) {p, FT_MAT3, OFF(m), 9, BOUNDED, a, b, NULL, u, s}
+#define PTS(p, m, a, b, u, s) {p, FT_PTS6, OFF(m), 18, BOUNDED, a, b, NULL, u, s}
+#define ARR(p, m, n, a, b, u, s) {p, FT_ARR, OFF(m), n, BOUNDED, a, b, NULL, u, s}
 #define ENUM(p, m, names, s) {p, FT_ENUM, OFF(m), 1, RG_ANY, 0, 0, names, "1", s}
 #define INT(p, m, a, b, u, s) {p, FT_INT, OFF(m), 1, RG_LO | RG_HI, a, b, NULL, u, s}
-#define POS RG_LO_OPEN
-#define NONNEG RG_LO
-#define BOUNDED (RG_LO | RG_HI)
+#define POS_TO (RG_LO_OPEN | RG_HI) /* (lo, hi] */
+#define BOUNDED (RG_LO | RG_HI)     /* [lo, hi] */
+/* a rigid body: up to 1e7 kg (the whole cabin is 3.6e4 kg), its mass centre within 100 m of its
+ * frame, inertia entries up to 1e10 kg m^2 (positive definiteness is checked in fss_model_init) */
 #define BODY(p, m, src_mass, src_com, src_inertia)                                          \
-    NUM(p ".mass_kg", m.mass_kg, POS, 0, 0, "kg", src_mass),                               \
-    VEC(p ".com_m", m.com_m, RG_ANY, 0, 0, "m", src_com),                                   \
-    MAT(p ".inertia_kgm2", m.inertia_kgm2, "kg m^2", src_inertia)
+    NUM(p ".mass_kg", m.mass_kg, POS_TO, 0, 1e7, "kg", src_mass),                          \
+    VEC(p ".com_m", m.com_m, BOUNDED, -100, 100, "m", src_com),                             \
+    MAT(p ".inertia_kgm2", m.inertia_kgm2, -1e10, 1e10, "kg m^2", src_inertia)
 
 static const char *const preset_names[] = {"paper", "physical", NULL};
 static const char *const spectrum_names[] = {"davenport", "kaimal", "karman", NULL};
@@ -42,80 +47,82 @@ static const char *const reaction_names[] = {"inertial", "minus-static", NULL};
 
 const model_field model_fields[] = {
     ENUM("preset", preset, preset_names, "the preset this model started from"),
-    VEC("gravity_mps2", gravity_mps2, RG_ANY, 0, 0, "m/s^2", "App. B"),
+    VEC("gravity_mps2", gravity_mps2, BOUNDED, -100, 100, "m/s^2", "App. B"),
 
-    NUM("wind.v10_mps", wind.v10_mps, NONNEG | RG_HI, 0, 100, "m/s", "Sect. 3.1 (4 operational, 8 survival)"),
-    NUM("wind.ref_height_m", wind.ref_height_m, POS, 0, 0, "m", "Eq. (2)"),
-    NUM("wind.height_m", wind.height_m, POS, 0, 0, "m", "Sect. 3.1"),
+    NUM("wind.v10_mps", wind.v10_mps, BOUNDED, 0, 100, "m/s", "Sect. 3.1 (4 operational, 8 survival)"),
+    NUM("wind.ref_height_m", wind.ref_height_m, POS_TO, 0, 1e4, "m", "Eq. (2)"),
+    NUM("wind.height_m", wind.height_m, POS_TO, 0, 1e4, "m", "Sect. 3.1"),
     NUM("wind.alpha", wind.alpha, BOUNDED, 0, 1, "1", "Sect. 3.1"),
     ENUM("wind.spectrum", wind.spectrum, spectrum_names, "Eq. (3); kaimal, karman: alternatives (assumed parameters)"),
     ENUM("wind.spectrum_speed", wind.spectrum_speed, speed_names, "Eq. (3): v_m at cabin height (the speed Eq. (4) fits)"),
-    NUM("wind.kappa", wind.kappa, POS, 0, 0, "1", "Sect. 3.2 (0.005 <= kappa <= 0.015)"),
-    NUM("wind.davenport_length_m", wind.davenport_length_m, POS, 0, 0, "m", "Sect. 3.2"),
-    NUM("wind.kaimal_length_m", wind.kaimal_length_m, POS, 0, 0, "m", "assumed: IEC 61400-1 ed. 3 (8.1 x 42 m)"),
-    NUM("wind.karman_length_m", wind.karman_length_m, POS, 0, 0, "m", "assumed: IEC 61400-1 ed. 2 (3.5 x 42 m)"),
+    NUM("wind.kappa", wind.kappa, POS_TO, 0, 0.1, "1", "Sect. 3.2 (0.005 <= kappa <= 0.015)"),
+    NUM("wind.davenport_length_m", wind.davenport_length_m, POS_TO, 0, 1e5, "m", "Sect. 3.2"),
+    NUM("wind.kaimal_length_m", wind.kaimal_length_m, POS_TO, 0, 1e5, "m", "assumed: IEC 61400-1 ed. 3 (8.1 x 42 m)"),
+    NUM("wind.karman_length_m", wind.karman_length_m, POS_TO, 0, 1e5, "m", "assumed: IEC 61400-1 ed. 2 (3.5 x 42 m)"),
     ENUM("wind.generator", wind.generator, generator_names, "Sect. 3.2 (filter); spectral representation added"),
     ENUM("wind.noise", wind.noise, noise_names, "Sect. 3.2: white noise convention of the filter input"),
-    ARR("wind.filter_num", wind.filter_num, 3, "1", "Eq. (4) numerator, coefficients of s^2, s, 1"),
-    ARR("wind.filter_den", wind.filter_den, 4, "1", "Eq. (4) denominator, coefficients of s^3, s^2, s, 1"),
+    ARR("wind.filter_num", wind.filter_num, 3, -1e6, 1e6, "1", "Eq. (4) numerator, coefficients of s^2, s, 1"),
+    ARR("wind.filter_den", wind.filter_den, 4, -1e6, 1e6, "1", "Eq. (4) denominator, coefficients of s^3, s^2, s, 1"),
     ENUM("wind.filter_scaling", wind.filter_scaling, filter_scaling_names,
          "assumed: similarity = sqrt(r) TF(s/r), r = v/filter_fit_speed (exact Davenport scaling); none = Eq. (4) at every speed"),
-    NUM("wind.filter_fit_speed_mps", wind.filter_fit_speed_mps, POS, 0, 0, "m/s", "Sect. 3.2: Eq. (4) fits Davenport at v_m(145 m) = 6.136 m/s"),
+    NUM("wind.filter_fit_speed_mps", wind.filter_fit_speed_mps, POS_TO, 0, 100, "m/s", "Sect. 3.2: Eq. (4) fits Davenport at v_m(145 m) = 6.136 m/s"),
     ENUM("wind.filter_initial", wind.filter_initial, filter_start_names, "assumed: stationary = state drawn from its stationary law; zero"),
-    NUM("wind.spectral_fmin_hz", wind.spectral_fmin_hz, POS, 0, 0, "Hz", "assumed: the paper's band 1e-4..10 Hz"),
-    NUM("wind.spectral_fmax_hz", wind.spectral_fmax_hz, POS, 0, 0, "Hz", "assumed: the paper's band 1e-4..10 Hz"),
+    NUM("wind.spectral_fmin_hz", wind.spectral_fmin_hz, POS_TO, 0, 1e3, "Hz", "assumed: the paper's band 1e-4..10 Hz"),
+    NUM("wind.spectral_fmax_hz", wind.spectral_fmax_hz, POS_TO, 0, 1e3, "Hz", "assumed: the paper's band 1e-4..10 Hz"),
     INT("wind.spectral_harmonics", wind.spectral_harmonics, 16, 1000000, "1", "assumed: minimum number of FFT harmonics in the band"),
-    NUM("wind.air_density_kgpm3", wind.air_density_kgpm3, POS, 0, 0, "kg/m^3", "Sect. 3.3"),
-    NUM("wind.area_m2", wind.area_m2, NONNEG, 0, 0, "m^2", "Sect. 3.3"),
-    VEC("wind.direction", wind.direction, RG_ANY, 0, 0, "1", "Sect. 7: global X (normalised on use)"),
-    VEC("wind.application_point_m", wind.application_point_m, RG_ANY, 0, 0, "m", "Sect. 7: cable-platform centre, in {C}"),
-    NUM("wind.mean_ramp_s", wind.mean_ramp_s, NONNEG, 0, 0, "s", "assumed: 0 = switched on at t = 0"),
+    NUM("wind.air_density_kgpm3", wind.air_density_kgpm3, POS_TO, 0, 10, "kg/m^3", "Sect. 3.3"),
+    NUM("wind.area_m2", wind.area_m2, BOUNDED, 0, 1e5, "m^2", "Sect. 3.3"),
+    VEC("wind.direction", wind.direction, BOUNDED, -1e6, 1e6, "1", "Sect. 7: global X (normalised on use)"),
+    VEC("wind.application_point_m", wind.application_point_m, BOUNDED, -1e3, 1e3, "m", "Sect. 7: cable-platform centre, in {C}"),
+    NUM("wind.mean_ramp_s", wind.mean_ramp_s, BOUNDED, 0, 1e6, "s", "assumed: 0 = switched on at t = 0"),
 
-    PTS("cable.base_points_m", cable.base_points_m, "m", "App. B: c_j, global frame"),
-    PTS("cable.platform_points_m", cable.platform_points_m, "m", "App. B: d_j, in {C}"),
-    NUM("cable.area_m2", cable.area_m2, POS, 0, 0, "m^2", "Sect. 4"),
-    NUM("cable.modulus_pa", cable.modulus_pa, POS, 0, 0, "Pa", "Sect. 4"),
-    NUM("cable.damping_nspm", cable.damping_nspm, NONNEG, 0, 0, "N s/m", "Sect. 4"),
+    PTS("cable.base_points_m", cable.base_points_m, -1e4, 1e4, "m", "App. B: c_j, global frame"),
+    PTS("cable.platform_points_m", cable.platform_points_m, -100, 100, "m", "App. B: d_j, in {C}"),
+    NUM("cable.area_m2", cable.area_m2, POS_TO, 0, 1, "m^2", "Sect. 4"),
+    NUM("cable.modulus_pa", cable.modulus_pa, POS_TO, 0, 1e13, "Pa", "Sect. 4"),
+    NUM("cable.damping_nspm", cable.damping_nspm, BOUNDED, 0, 1e9, "N s/m", "Sect. 4"),
     ENUM("cable.convention", cable.convention, convention_names, "Eq. (11) as written | pretensioned (assumed)"),
     ENUM("cable.platform_equation", cable.platform_equation, equation_names, "Sect. 4: complete rigid body | as printed"),
     ENUM("cable.perturbation_reaction", cable.perturbation_reaction, reaction_names,
          "assumed: inertial (gravity wholly implicit in the perturbation model, docs/sim.md)"),
-    VEC("cable.nominal_position_m", cable.nominal_position_m, RG_ANY, 0, 0, "m", "Sect. 2: G t_C at the initial state"),
-    VEC("cable.nominal_rotation_rad", cable.nominal_rotation_rad, RG_ANY, 0, 0, "rad", "Sect. 2: rotation vector of G R_C"),
+    VEC("cable.nominal_position_m", cable.nominal_position_m, BOUNDED, -1e4, 1e4, "m", "Sect. 2: G t_C at the initial state"),
+    VEC("cable.nominal_rotation_rad", cable.nominal_rotation_rad, BOUNDED, -2 * M_PI, 2 * M_PI, "rad",
+        "Sect. 2: rotation vector of G R_C"),
 
     BODY("cabin.platform", cabin.platform, "App. B: m_C", "assumed: geometric centre, in {C}",
          "assumed: uniform disc of radius 6.5 m, about its com, in {C}"),
-    VEC("cabin.rotator_offset_m", cabin.rotator_offset_m, RG_ANY, 0, 0, "m", "App. B: C t_M"),
+    VEC("cabin.rotator_offset_m", cabin.rotator_offset_m, BOUNDED, -100, 100, "m", "App. B: C t_M"),
     BODY("cabin.framework", cabin.framework, "App. B: m_F", "App. B: e_f in {L_S}", "App. B: I_fo in {L_S}"),
-    VEC("cabin.framework_offset_m", cabin.framework_offset_m, RG_ANY, 0, 0, "m", "App. B: t_f, {L_S} in {L_f}"),
+    VEC("cabin.framework_offset_m", cabin.framework_offset_m, BOUNDED, -100, 100, "m", "App. B: t_f, {L_S} in {L_f}"),
     BODY("cabin.sas_base", cabin.sas_base, "App. B: m_B", "App. B: e_B in {B}", "App. B: I_Bo in {B}"),
-    VEC("cabin.sas_base_offset_m", cabin.sas_base_offset_m, RG_ANY, 0, 0, "m",
+    VEC("cabin.sas_base_offset_m", cabin.sas_base_offset_m, BOUNDED, -100, 100, "m",
         "App. B t_B, sign and size assumed so the terminal is 10.3 m below the platform"),
     NUM("cabin.theta_a_rad", cabin.theta_a_rad, BOUNDED, -M_PI, M_PI, "rad", "Sect. 2: 0 at the initial state"),
     NUM("cabin.theta_b_rad", cabin.theta_b_rad, BOUNDED, -M_PI, M_PI, "rad", "Sect. 2: 0 at the initial state"),
 
-    PTS("sas.base_points_m", sas.base_points_m, "m", "App. B: b_i in {B}"),
-    PTS("sas.platform_points_m", sas.platform_points_m, "m", "App. B: p_i in {P}"),
-    VEC("sas.nominal_position_m", sas.nominal_position_m, RG_ANY, 0, 0, "m", "Sect. 2: B t_P, 3.3 m below the base"),
-    VEC("sas.nominal_angles_rad", sas.nominal_angles_rad, RG_ANY, 0, 0, "rad", "App. A: psi, theta, phi (Z-Y-X)"),
+    PTS("sas.base_points_m", sas.base_points_m, -100, 100, "m", "App. B: b_i in {B}"),
+    PTS("sas.platform_points_m", sas.platform_points_m, -100, 100, "m", "App. B: p_i in {P}"),
+    VEC("sas.nominal_position_m", sas.nominal_position_m, BOUNDED, -100, 100, "m", "Sect. 2: B t_P, 3.3 m below the base"),
+    VEC("sas.nominal_angles_rad", sas.nominal_angles_rad, BOUNDED, -M_PI, M_PI, "rad", "App. A: psi, theta, phi (Z-Y-X)"),
     BODY("sas.leg_base_side", sas.leg_base_side, "App. B: m_L", "App. B (r_Uo = [1.9909,0,0]), leg frame from B_i",
          "App. B (I_Uo), leg frame"),
     BODY("sas.leg_platform_side", sas.leg_platform_side, "App. B: m_U", "App. B (r_Lo = [-1,0,0]), leg frame from P_i",
          "App. B (I_Lo), leg frame"),
     BODY("sas.end_effector", sas.end_effector, "App. B: m_P", "App. B: e_o in {P}", "App. B: I_Po in {P}"),
-    NUM("sas.workspace_radius_m", sas.workspace_radius_m, POS, 0, 0, "m", "Sect. 8.2"),
-    NUM("sas.leg_stroke_m", sas.leg_stroke_m, POS, 0, 0, "m", "assumed: +/- about the nominal leg length"),
-    NUM("sas.leg_force_max_n", sas.leg_force_max_n, POS, 0, 0, "N", "assumed"),
+    NUM("sas.workspace_radius_m", sas.workspace_radius_m, POS_TO, 0, 100, "m", "Sect. 8.2"),
+    NUM("sas.leg_stroke_m", sas.leg_stroke_m, POS_TO, 0, 100, "m", "assumed: +/- about the nominal leg length"),
+    NUM("sas.leg_force_max_N", sas.leg_force_max_n, POS_TO, 0, 1e9, "N",
+        "assumed (was sas.leg_force_max_n, still accepted)"),
 
-    NUM("sensors.pose_rate_hz", sensors.pose_rate_hz, POS, 0, 0, "Hz", "Sect. 8.1"),
-    NUM("sensors.pose_latency_s", sensors.pose_latency_s, NONNEG, 0, 0, "s", "assumed: 0, as the paper"),
-    NUM("sensors.pose_noise_m", sensors.pose_noise_m, NONNEG, 0, 0, "m", "assumed: 0, as the paper"),
-    NUM("sensors.pose_noise_rad", sensors.pose_noise_rad, NONNEG, 0, 0, "rad", "assumed: 0, as the paper"),
-    NUM("sensors.accel_rate_hz", sensors.accel_rate_hz, POS, 0, 0, "Hz", "Sect. 8.2"),
+    NUM("sensors.pose_rate_hz", sensors.pose_rate_hz, POS_TO, 0, 1e6, "Hz", "Sect. 8.1"),
+    NUM("sensors.pose_latency_s", sensors.pose_latency_s, BOUNDED, 0, 10, "s", "assumed: 0, as the paper"),
+    NUM("sensors.pose_noise_m", sensors.pose_noise_m, BOUNDED, 0, 100, "m", "assumed: 0, as the paper"),
+    NUM("sensors.pose_noise_rad", sensors.pose_noise_rad, BOUNDED, 0, M_PI, "rad", "assumed: 0, as the paper"),
+    NUM("sensors.accel_rate_hz", sensors.accel_rate_hz, POS_TO, 0, 1e6, "Hz", "Sect. 8.2"),
     ENUM("sensors.accel_sampling", sensors.accel_sampling, accel_sampling_names,
          "assumed: average (ideal integrating accelerometer; avoids a sampling drift, docs/sim.md)"),
-    NUM("sensors.accel_noise_mps2", sensors.accel_noise_mps2, NONNEG, 0, 0, "m/s^2", "assumed: 0, as the paper"),
-    NUM("sensors.accel_noise_radps2", sensors.accel_noise_radps2, NONNEG, 0, 0, "rad/s^2", "assumed: 0, as the paper"),
+    NUM("sensors.accel_noise_mps2", sensors.accel_noise_mps2, BOUNDED, 0, 1e3, "m/s^2", "assumed: 0, as the paper"),
+    NUM("sensors.accel_noise_radps2", sensors.accel_noise_radps2, BOUNDED, 0, 1e3, "rad/s^2", "assumed: 0, as the paper"),
 
     ENUM("control.kind", control.kind, control_names, "Sect. 8"),
     NUM("control.gain", control.gain, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda"),
@@ -123,20 +130,70 @@ const model_field model_fields[] = {
     ENUM("control.kinematic_mode", control.kinematic_mode, kinmode_names, "Sect. 8.1 interpretation"),
     ENUM("control.frame", control.frame, frame_names, "Sect. 8.2: rotation of the dynamic law (measured as printed)"),
 
-    NUM("sim.dt_s", sim.dt_s, POS | RG_HI, 0, 1, "s", "Sect. 6: h = 0.01 s"),
-    NUM("sim.duration_s", sim.duration_s, POS | RG_HI, 0, 1e6, "s", "assumed: 600 s"),
+    NUM("sim.dt_s", sim.dt_s, BOUNDED, 1e-6, 1, "s", "Sect. 6: h = 0.01 s"),
+    NUM("sim.duration_s", sim.duration_s, POS_TO, 0, 1e6, "s", "assumed: 600 s (at most 1e8 steps of sim.dt_s)"),
     {"sim.seed", FT_U64, OFF(sim.seed), 1, RG_ANY, 0, 0, NULL, "1", "RNG seed"},
     ENUM("sim.start", sim.start, start_names, "Sect. 8: rest"),
-    NUM("sim.stats_from_s", sim.stats_from_s, NONNEG, 0, 0, "s", "assumed: 0"),
-    NUM("sim.divergence_bound_m", sim.divergence_bound_m, POS, 0, 0, "m", "assumed: 1 m"),
+    NUM("sim.stats_from_s", sim.stats_from_s, BOUNDED, 0, 1e6, "s", "assumed: 0 (must be < sim.duration_s)"),
+    NUM("sim.divergence_bound_m", sim.divergence_bound_m, POS_TO, 0, 1e4, "m", "assumed: 1 m"),
 };
 const int model_field_count = (int)(sizeof model_fields / sizeof model_fields[0]);
 
+/* Renamed fields: the old path is still accepted (docs/model-file.md lists it as deprecated). */
+static const struct {
+    const char *old_path, *new_path;
+} renamed_fields[] = {
+    {"sas.leg_force_max_n", "sas.leg_force_max_N"}, /* units in every name: N, not n */
+};
+
+const char *fss_model_field_renamed(const char *path)
+{
+    for (size_t i = 0; i < sizeof renamed_fields / sizeof renamed_fields[0]; i++)
+        if (strcmp(renamed_fields[i].old_path, path) == 0) return renamed_fields[i].new_path;
+    return NULL;
+}
+
 const model_field *model_field_find(const char *path)
 {
+    const char *renamed = fss_model_field_renamed(path);
+    if (renamed) path = renamed;
     for (int i = 0; i < model_field_count; i++)
         if (strcmp(model_fields[i].path, path) == 0) return &model_fields[i];
     return NULL;
+}
+
+/* Edit distance of two short strings (for "did you mean"). */
+static int edit_distance(const char *a, const char *b)
+{
+    int la = (int)strlen(a), lb = (int)strlen(b);
+    if (la > 63 || lb > 63) return 99;
+    int d[64][64];
+    for (int i = 0; i <= la; i++) d[i][0] = i;
+    for (int j = 0; j <= lb; j++) d[0][j] = j;
+    for (int i = 1; i <= la; i++)
+        for (int j = 1; j <= lb; j++) {
+            int c = d[i - 1][j - 1] + (a[i - 1] != b[j - 1]);
+            if (d[i - 1][j] + 1 < c) c = d[i - 1][j] + 1;
+            if (d[i][j - 1] + 1 < c) c = d[i][j - 1] + 1;
+            d[i][j] = c;
+        }
+    return d[la][lb];
+}
+
+const char *model_field_suggest(const char *path)
+{
+    /* a field whose path starts with the given one ("wind.v10" -> "wind.v10_mps": the unit
+     * suffix was left out), else the nearest path by edit distance (at most 3 edits) */
+    size_t n = strlen(path);
+    const char *best = NULL;
+    int bestd = 4;
+    for (int i = 0; i < model_field_count; i++) {
+        const char *f = model_fields[i].path;
+        if (n > 0 && strncmp(f, path, n) == 0 && f[n] == '_') return f;
+        int d = edit_distance(path, f);
+        if (d < bestd) bestd = d, best = f;
+    }
+    return best;
 }
 
 int model_field_ndoubles(const model_field *f)
@@ -190,7 +247,10 @@ int model_field_check(const model_field *f, const char *name, double v, char *er
     if (ok && (f->range & RG_HI_OPEN) && v >= f->hi) ok = 0;
     if (ok) return FSS_OK;
     model_field_range_text(f, range, sizeof range);
-    if (err) snprintf(err, errlen, "%s=%.17g: must be %s (%s)", name, v, range, f->unit);
+    char val[40];
+    snprintf(val, sizeof val, "%g", v);
+    if (strtod(val, NULL) != v) snprintf(val, sizeof val, "%.17g", v); /* %g only where it is exact */
+    if (err) snprintf(err, errlen, "%s=%s: must be %s%s (%s)", name, val, range[0] == '[' || range[0] == '(' ? "in " : "", range, f->unit);
     return FSS_ERR_INVALID;
 }
 

@@ -28,6 +28,8 @@ extern const model_field model_fields[];
 extern const int model_field_count;
 
 const model_field *model_field_find(const char *path);
+/* The field nearest to an unknown path (a missing unit suffix or a typo), or NULL. */
+const char *model_field_suggest(const char *path);
 /* Number of doubles held by a numeric field (1, 3, 9, 18, n). */
 int model_field_ndoubles(const model_field *f);
 /* Check one double against the field's range; writes the message on failure. */

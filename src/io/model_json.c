@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "fss/modelfile.h"
 #include "fss/status.h"
@@ -179,8 +180,13 @@ static int apply_object(fss_model_def *def, const json_t *obj, const char *prefi
             if (st) return st;
             continue;
         }
-        seterr(err, errlen, "unknown key \"%s\"%s: see docs/model-file.md or `fss params --json` for the accepted keys", path,
-               prefix[0] ? "" : " at the top level");
+        const char *near = model_field_suggest(path);
+        if (near && err)
+            snprintf(err, errlen, "unknown key \"%s\": did you mean \"%s\"? (accepted keys: docs/model-file.md, `fss params --json`)",
+                     path, near);
+        else
+            seterr(err, errlen, "unknown key \"%s\"%s: see docs/model-file.md or `fss params --json` for the accepted keys", path,
+                   prefix[0] ? "" : " at the top level");
         return FSS_ERR_PARSE;
     }
     return FSS_OK;
@@ -198,10 +204,45 @@ static int apply_root(fss_model_def *def, json_t *root, char *err, size_t errlen
     return st;
 }
 
+/* Bound the work before parsing: at most FSS_MODEL_FILE_MAX_BYTES bytes and
+ * FSS_MODEL_FILE_MAX_VALUES values (counted as separators and openings outside strings). */
+static int check_bounds(const char *name, const char *text, size_t len, char *err, size_t errlen)
+{
+    if (len > FSS_MODEL_FILE_MAX_BYTES) {
+        if (err) snprintf(err, errlen, "%s: %zu bytes, more than the %d accepted for a model file", name, len, FSS_MODEL_FILE_MAX_BYTES);
+        return FSS_ERR_PARSE;
+    }
+    if (memchr(text, 0, len)) {
+        if (err) snprintf(err, errlen, "%s: contains a NUL byte (not a JSON text)", name);
+        return FSS_ERR_PARSE;
+    }
+    long values = 0;
+    int in_string = 0;
+    for (size_t i = 0; i < len; i++) {
+        char c = text[i];
+        if (in_string) {
+            if (c == '\\') i++;
+            else if (c == '"') in_string = 0;
+        } else if (c == '"') {
+            in_string = 1;
+        } else if (c == ',' || c == '[' || c == '{' || c == ':') {
+            values++;
+        }
+    }
+    if (values > FSS_MODEL_FILE_MAX_VALUES) {
+        if (err) snprintf(err, errlen, "%s: more than %d values, more than any model file holds", name, FSS_MODEL_FILE_MAX_VALUES);
+        return FSS_ERR_PARSE;
+    }
+    return FSS_OK;
+}
+
 int fss_model_def_load_string(fss_model_def *def, const char *json, char *err, size_t errlen)
 {
     json_error_t je;
-    json_t *root = json_loads(json, JSON_REJECT_DUPLICATES, &je);
+    size_t len = strnlen(json, (size_t)FSS_MODEL_FILE_MAX_BYTES + 1);
+    int sb = check_bounds("model JSON", json, len, err, errlen);
+    if (sb) return sb;
+    json_t *root = json_loadb(json, len, JSON_REJECT_DUPLICATES, &je);
     if (!root) {
         if (err) snprintf(err, errlen, "model JSON: line %d, column %d: %s", je.line, je.column, je.text);
         return FSS_ERR_PARSE;
@@ -214,14 +255,43 @@ int fss_model_def_load_string(fss_model_def *def, const char *json, char *err, s
 static json_t *load_path(const char *path, char *err, size_t errlen, int *status)
 {
     json_error_t je;
+    struct stat sb;
+    if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        if (err) snprintf(err, errlen, "%s: is a directory, not a model file (a JSON file, e.g. from `fss params --json`)", path);
+        *status = FSS_ERR_IO;
+        return NULL;
+    }
     FILE *fp = fopen(path, "rb");
     if (!fp) {
         if (err) snprintf(err, errlen, "%s: cannot open model file: %s", path, strerror(errno));
         *status = FSS_ERR_IO;
         return NULL;
     }
-    json_t *root = json_loadf(fp, JSON_REJECT_DUPLICATES, &je);
+    /* read at most one byte more than the limit (also from a pipe), then check the bounds */
+    size_t cap = (size_t)FSS_MODEL_FILE_MAX_BYTES + 1, len = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        fclose(fp);
+        if (err) snprintf(err, errlen, "%s: out of memory", path);
+        *status = FSS_ERR_NOMEM;
+        return NULL;
+    }
+    size_t got;
+    while (len < cap && (got = fread(buf + len, 1, cap - len, fp)) > 0) len += got;
+    int rerr = ferror(fp);
     fclose(fp);
+    if (rerr) {
+        free(buf);
+        if (err) snprintf(err, errlen, "%s: cannot read model file", path);
+        *status = FSS_ERR_IO;
+        return NULL;
+    }
+    if ((*status = check_bounds(path, buf, len, err, errlen))) {
+        free(buf);
+        return NULL;
+    }
+    json_t *root = json_loadb(buf, len, JSON_REJECT_DUPLICATES, &je);
+    free(buf);
     if (!root) {
         if (err) snprintf(err, errlen, "%s: line %d, column %d: %s", path, je.line, je.column, je.text);
         *status = FSS_ERR_PARSE;
@@ -260,7 +330,8 @@ int fss_model_file_preset(const char *path, char *err, size_t errlen)
     return result;
 }
 
-/* Parse a comma-separated list of exactly n numbers. */
+/* Parse a comma-separated list of exactly n numbers: 0, -1 on a syntax error, or -2 when a
+ * number is beyond the range of a double (1e999). */
 static int parse_list(const char *s, double *out, int n)
 {
     const char *q = s;
@@ -269,7 +340,8 @@ static int parse_list(const char *s, double *out, int n)
         while (*q == ' ' || *q == '[') q++;
         errno = 0;
         out[i] = strtod(q, &end);
-        if (end == q || errno) return -1;
+        if (end == q) return -1;
+        if (errno == ERANGE && fabs(out[i]) > 1.0) return -2; /* overflow; underflow gives a tiny value */
         q = end;
         while (*q == ' ' || *q == ']') q++;
         if (i < n - 1) {
@@ -284,7 +356,11 @@ int fss_model_def_set(fss_model_def *def, const char *path, const char *value, c
 {
     const model_field *f = model_field_find(path);
     if (!f) {
-        if (err) snprintf(err, errlen, "unknown model field \"%s\": see docs/model-file.md", path);
+        const char *near = model_field_suggest(path);
+        if (err && near)
+            snprintf(err, errlen, "unknown model field \"%s\": did you mean \"%s\"? (fields: docs/model-file.md)", path, near);
+        else if (err)
+            snprintf(err, errlen, "unknown model field \"%s\": see docs/model-file.md", path);
         return FSS_ERR_INVALID;
     }
     json_t *v = NULL;
@@ -302,7 +378,15 @@ int fss_model_def_set(fss_model_def *def, const char *path, const char *value, c
     } else {
         double d[18];
         int n = model_field_ndoubles(f);
-        if (parse_list(value, d, n)) {
+        int pl = parse_list(value, d, n);
+        if (pl == -2) {
+            char range[96];
+            model_field_range_text(f, range, sizeof range);
+            if (err) snprintf(err, errlen, "%s=\"%s\": a number beyond the range of a double; must be %s%s (%s)", path, value,
+                              range[0] == '[' || range[0] == '(' ? "in " : "", range, f->unit);
+            return FSS_ERR_INVALID;
+        }
+        if (pl) {
             if (err) snprintf(err, errlen, "%s=\"%s\": expected %d comma-separated number%s", path, value, n, n > 1 ? "s" : "");
             return FSS_ERR_INVALID;
         }

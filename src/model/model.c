@@ -69,6 +69,25 @@ static int cross_checks(const fss_model_def *d, char *err, size_t errlen)
         if (err) snprintf(err, errlen, "sim.duration_s=%g: must be >= sim.dt_s=%g (s)", d->sim.duration_s, d->sim.dt_s);
         return FSS_ERR_INVALID;
     }
+    /* bound the work and memory of a run before it starts */
+    if (d->sim.duration_s / d->sim.dt_s > FSS_MAX_STEPS) {
+        if (err)
+            snprintf(err, errlen, "sim.duration_s=%g with sim.dt_s=%g: %.3g steps, more than the %.0e accepted for one run",
+                     d->sim.duration_s, d->sim.dt_s, d->sim.duration_s / d->sim.dt_s, (double)FSS_MAX_STEPS);
+        return FSS_ERR_INVALID;
+    }
+    if (d->sensors.pose_latency_s / d->sim.dt_s > FSS_MAX_HISTORY) {
+        if (err)
+            snprintf(err, errlen, "sensors.pose_latency_s=%g with sim.dt_s=%g: a history of %.3g steps, more than the %.0e accepted",
+                     d->sensors.pose_latency_s, d->sim.dt_s, d->sensors.pose_latency_s / d->sim.dt_s, (double)FSS_MAX_HISTORY);
+        return FSS_ERR_INVALID;
+    }
+    if (!(d->sim.stats_from_s < d->sim.duration_s)) {
+        if (err)
+            snprintf(err, errlen, "sim.stats_from_s=%g: must be < sim.duration_s=%g (s): the statistics window would be empty",
+                     d->sim.stats_from_s, d->sim.duration_s);
+        return FSS_ERR_INVALID;
+    }
     return FSS_OK;
 }
 

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "fss/cable_analysis.h"
@@ -561,6 +562,15 @@ static int all_finite(const double *y, int n)
     return 1;
 }
 
+/* Every number of a record is finite (the doubles lead the struct, before slack_count). */
+static int record_finite(const fss_sim_record *r)
+{
+    enum { ND = offsetof(fss_sim_record, slack_count) / sizeof(double) };
+    double d[ND];
+    memcpy(d, r, sizeof d);
+    return all_finite(d, ND);
+}
+
 static void stop_diverged(fss_sim *s, double t)
 {
     s->diverged = 1;
@@ -590,7 +600,7 @@ int fss_sim_step(fss_sim *s)
         stop_diverged(s, t);
         return 0;
     }
-    if (!all_finite(s->y, NY) || !(s->rec.terminal_error_norm_m <= m->def.sim.divergence_bound_m)) {
+    if (!all_finite(s->y, NY) || !record_finite(&s->rec) || !(s->rec.terminal_error_norm_m <= m->def.sim.divergence_bound_m)) {
         stop_diverged(s, t);
         return 0;
     }

@@ -232,7 +232,14 @@ int wind_filter_init(fss_model *m, char *err, size_t errlen)
     wm->filter_c[2] = wm->filter_num[0];
     double P[9];
     if (wind_lyap_continuous(&wm->filter_a[0][0], wm->filter_b, P)) {
-        if (err) snprintf(err, errlen, "wind.filter_den: the filter's Lyapunov equation is singular");
+        if (err && wm->filter_ratio > 0 && wm->filter_ratio < 1e-2)
+            snprintf(err, errlen,
+                     "wind.v10_mps=%g: too weak a wind for the gust filter: scaled to %g m/s its time constants grow "
+                     "%.3g-fold and its stationary variance cannot be solved; use wind.v10_mps=0 (no wind) or at least "
+                     "0.01 m/s, or wind.filter_scaling=none", w->v10_mps, wm->spectrum_speed_mps, 1.0 / wm->filter_ratio);
+        else if (err)
+            snprintf(err, errlen, "wind.filter_den=[%g,%g,%g,%g]: the filter's stationary variance (Lyapunov equation) "
+                     "cannot be solved", w->filter_den[0], w->filter_den[1], w->filter_den[2], w->filter_den[3]);
         return FSS_ERR_INVALID;
     }
     double var = 0;
