@@ -28,6 +28,11 @@ if(FSS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+option(FSS_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only; see scripts/fuzz)" OFF)
+if(FSS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # version and git revision, recorded in every output file
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -95,3 +100,7 @@ install(TARGETS fss fss_cli
 install(DIRECTORY include/fss DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 configure_file(fss.pc.in ${CMAKE_BINARY_DIR}/fss.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/fss.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(FSS_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -322,6 +322,8 @@ int cli_output_open(cli_output *o, const char *path)
             fprintf(stderr, "fss: cannot write %s: %s\n", path, strerror(errno));
             return CLI_EXIT_IO;
         }
+        struct stat a, b;
+        o->is_stdout = fstat(fileno(o->fp), &a) == 0 && fstat(STDOUT_FILENO, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
         return CLI_EXIT_OK;
     }
     snprintf(o->tmp, sizeof o->tmp, "%s.tmp.%ld", path, (long)getpid());
@@ -363,6 +365,55 @@ void cli_output_abort(cli_output *o)
         unlink(o->tmp);
         cli_pending_remove(o->tmp);
     }
+}
+
+/* ---- manifests of written files ---- */
+static const char manifest_magic[] = "# fss manifest 2: size_bytes mtime_s mtime_ns name";
+
+int cli_manifest_write(const char *manifest, const char *dir, const char *names, int n, size_t stride)
+{
+    cli_output o;
+    int rc = cli_output_open(&o, manifest);
+    if (rc) return rc;
+    fprintf(o.fp, "%s\n", manifest_magic);
+    for (int i = 0; i < n; i++) {
+        const char *name = names + (size_t)i * stride;
+        char path[CLI_PATH_MAX + 128];
+        struct stat st;
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        if (lstat(path, &st) || !S_ISREG(st.st_mode)) continue; /* not written: nothing to claim */
+        fprintf(o.fp, "%lld %lld %ld %s\n", (long long)st.st_size, (long long)st.st_mtim.tv_sec, (long)st.st_mtim.tv_nsec, name);
+    }
+    return cli_output_commit(&o);
+}
+
+void cli_manifest_remove_stale(const char *manifest, const char *dir, const char *keep, int nkeep, size_t stride)
+{
+    FILE *fp = fopen(manifest, "r");
+    if (!fp) return;
+    char line[512];
+    int versioned = 0;
+    while (fgets(line, sizeof line, fp)) {
+        line[strcspn(line, "\n")] = 0;
+        if (!strcmp(line, manifest_magic)) versioned = 1;
+        if (!versioned || line[0] == '#') continue; /* an old manifest holds names only: delete nothing */
+        long long size, sec;
+        long nsec;
+        int off = 0;
+        if (sscanf(line, "%lld %lld %ld %n", &size, &sec, &nsec, &off) != 3 || !off) continue;
+        const char *name = line + off;
+        if (!name[0] || strchr(name, '/') || !strcmp(name, ".") || !strcmp(name, "..")) continue;
+        int kept = 0;
+        for (int i = 0; i < nkeep && !kept; i++) kept = !strcmp(keep + (size_t)i * stride, name);
+        if (kept) continue;
+        char path[CLI_PATH_MAX + 512];
+        struct stat st;
+        snprintf(path, sizeof path, "%s/%s", dir, name);
+        if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) && (long long)st.st_size == size &&
+            (long long)st.st_mtim.tv_sec == sec && (long)st.st_mtim.tv_nsec == nsec)
+            unlink(path);
+    }
+    fclose(fp);
 }
 
 int cli_close_stdout(void)

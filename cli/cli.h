@@ -75,7 +75,8 @@ enum { CLI_PATH_MAX = 4096 };
  * return CLI_EXIT_INPUT (an unusable path) or CLI_EXIT_IO; abort removes the temporary file. */
 typedef struct {
     FILE *fp;
-    int direct; /* written through (not a regular file): no temporary, no rename */
+    int direct;    /* written through (not a regular file): no temporary, no rename */
+    int is_stdout; /* the same file as the standard output (--csv /dev/stdout): print no summary there */
     char path[CLI_PATH_MAX];
     char tmp[CLI_PATH_MAX + 32];
 } cli_output;
@@ -88,6 +89,14 @@ void cli_output_abort(cli_output *o);
 void cli_install_signal_handlers(void);
 void cli_pending_add(const char *path);
 void cli_pending_remove(const char *path);
+
+/* A manifest of the files a command wrote into a directory (the report): one line per file with
+ * its size and modification time as written. cli_manifest_remove_stale removes the files of an
+ * older manifest that are not in keep, but only those still exactly as that run left them (a
+ * regular file of the recorded size and time): a file listed in a manifest but replaced or edited
+ * since, or one the manifest merely names, is never deleted. names: n strings, stride bytes apart. */
+int cli_manifest_write(const char *manifest, const char *dir, const char *names, int n, size_t stride);
+void cli_manifest_remove_stale(const char *manifest, const char *dir, const char *keep, int nkeep, size_t stride);
 
 /* Flush and close stdout; on failure print the error and return CLI_EXIT_IO. */
 int cli_close_stdout(void);

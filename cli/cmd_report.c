@@ -196,26 +196,14 @@ static int make_outdir(const char *dir)
     return 0;
 }
 
-/* Files the previous report in this directory wrote (its manifest); those not
- * written again are removed at commit so the directory holds one report. */
+/* Files the previous report in this directory wrote (its manifest); those not written again
+ * are removed at commit so the directory holds one report, but only if still exactly as that
+ * report left them (cli_manifest_remove_stale). */
 static void remove_stale(const report_ctx *ctx)
 {
-    char path[1200], line[200];
+    char path[1200];
     snprintf(path, sizeof path, "%s/.fss-report-files", ctx->outdir);
-    FILE *fp = fopen(path, "r");
-    if (!fp) return;
-    while (fgets(line, sizeof line, fp)) {
-        line[strcspn(line, "\n")] = 0;
-        if (!line[0] || strchr(line, '/')) continue;
-        int keep = 0;
-        for (int i = 0; i < ctx->nfiles; i++)
-            if (!strcmp(ctx->files[i], line)) keep = 1;
-        if (keep) continue;
-        char old[1400];
-        snprintf(old, sizeof old, "%s/%s", ctx->outdir, line);
-        remove(old);
-    }
-    fclose(fp);
+    cli_manifest_remove_stale(path, ctx->outdir, ctx->files[0], ctx->nfiles, sizeof ctx->files[0]);
 }
 
 /* Rename every temporary file to its final name: report.html last, after
@@ -240,11 +228,8 @@ static int commit(report_ctx *ctx)
         }
     }
     /* the manifest of this report, then the page itself */
-    cli_output o;
     snprintf(final, sizeof final, "%s/.fss-report-files", ctx->outdir);
-    if (cli_output_open(&o, final)) return 2;
-    for (int i = 0; i < ctx->nfiles; i++) fprintf(o.fp, "%s\n", ctx->files[i]);
-    if (cli_output_commit(&o)) return 2;
+    if (cli_manifest_write(final, ctx->outdir, ctx->files[0], ctx->nfiles, sizeof ctx->files[0])) return 2;
     if (html >= 0) {
         tmp_name(ctx, "report.html", tmp, sizeof tmp);
         snprintf(final, sizeof final, "%s/report.html", ctx->outdir);

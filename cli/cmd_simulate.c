@@ -133,7 +133,7 @@ int cmd_simulate(int argc, char **argv)
     free(wt);
     free(wv);
     if (!rc && ab_file) rc = cli_read_rotator_csv(ab_file, s);
-    cli_output out;
+    cli_output out = {0};
     if (!rc && csv && (rc = cli_output_open(&out, csv)) == 0) {
         cli_provenance_comment(out.fp, m);
         fprintf(out.fp, "# control=%s gain=%g gain_rot=%g wind=%s\n", fss_control_name(m->def.control.kind),
@@ -176,7 +176,7 @@ int cmd_simulate(int argc, char **argv)
         json_object_set_new(o, "provenance", cli_provenance(m));
         cli_print_json(o);
         json_decref(o);
-    } else {
+    } else if (!out.is_stdout) { /* not beside a CSV written to stdout */
         printf("terminal error %.2f mm RMS (max %.2f mm), pointing %.2f arcmin RMS, platform offset max %.2f mm, "
                "SAS displacement max %.2f mm, leg force max %.0f N%s\n",
                sum.terminal_error_rms_m * 1e3, sum.terminal_error_max_m * 1e3, sum.pointing_error_rms_arcmin,

@@ -45,7 +45,7 @@ int cmd_spectrum(int argc, char **argv)
     }
     fss_model m;
     if (cli_resolve_model(&mo, &m)) return 2;
-    cli_output out;
+    cli_output out = {0};
     int rc;
     if (csv) {
         if ((rc = cli_output_open(&out, csv))) return rc;
@@ -94,6 +94,8 @@ int cmd_spectrum(int argc, char **argv)
         json_object_set_new(o, "provenance", cli_provenance(&m));
         cli_print_json(o);
         json_decref(o);
+    } else if (out.is_stdout) {
+        /* the spectra went to stdout: no summary beside them */
     } else if (no_wind) {
         printf("no wind (spectrum speed 0): all spectra are zero\n");
     } else {
@@ -104,6 +106,6 @@ int cmd_spectrum(int argc, char **argv)
                m.wind.filter_variance_m2ps2);
     }
     if (!csv && !as_json) fprintf(stderr, "fss spectrum: (no file written: give --csv FILE for the spectra)\n");
-    else if (csv && !as_json) printf("  spectra written to %s\n", csv);
+    else if (csv && !as_json && !out.is_stdout) printf("  spectra written to %s\n", csv);
     return 0;
 }

@@ -101,6 +101,7 @@ int cmd_step(int argc, char **argv)
     }
     const int rot = axis >= 3;
     const char *ou = rot ? "rad" : "m", *ku = rot ? "N m/rad" : "N/m", *mu = rot ? "N m" : "N";
+    int csv_on_stdout = 0;
     if (csv) {
         cli_output o;
         int rc = cli_output_open(&o, csv);
@@ -115,6 +116,7 @@ int cmd_step(int argc, char **argv)
             const double *row = rec + 7 * i;
             fprintf(o.fp, "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n", row[0], row[1], row[2], row[3], row[4], row[5], row[6]);
         }
+        csv_on_stdout = o.is_stdout;
         if ((rc = cli_output_commit(&o))) {
             free(rec);
             return rc;
@@ -163,7 +165,7 @@ int cmd_step(int argc, char **argv)
         json_object_set_new(root, "provenance", cli_provenance(&m));
         cli_print_json(root);
         json_decref(root);
-    } else {
+    } else if (!csv_on_stdout) { /* not beside a CSV written to stdout */
         printf("step %s %g %s (%s, %g s, h = %g s): frequency %.5f Hz (nearest mode %.5f Hz about the loaded "
                "equilibrium, %.5f Hz unloaded), static offset %.6g %s "
                "(K^-1 w %.6g, equilibrium %.6g), stiffness %.5g %s, slack steps %ld\n",

@@ -110,7 +110,7 @@ int cmd_wind(int argc, char **argv)
         fprintf(stderr, "fss wind: cannot create the gust generator: %s\n", fss_status_string(st));
         return cli_exit_status(st);
     }
-    cli_output out;
+    cli_output out = {0};
     int rc;
     if (csv && (rc = cli_output_open(&out, csv))) {
         fss_wind_gen_free(g);
@@ -150,7 +150,7 @@ int cmd_wind(int argc, char **argv)
         json_t *o = summary_json(&m, g, n, &svg, &sv, &sf, csv);
         cli_print_json(o);
         json_decref(o);
-    } else {
+    } else if (!out.is_stdout) { /* not beside a CSV written to stdout */
         printf("wind %zu samples of %g s: v %.3f m/s mean, gust std %.3f m/s (expected %.3f), force %.1f N mean, "
                "%.1f N std, max %.1f N%s%s\n",
                n, dt, sv.mean, stats_std(&svg), sqrt(fss_wind_gen_variance(g)), sf.mean, stats_std(&sf), sf.max,

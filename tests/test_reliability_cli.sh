@@ -129,6 +129,7 @@ expect_rc 4 "cannot write" "$F" wind --duration 1 --csv /proc/version
 
 # ---- first use ----
 expect_rc 2 'did you mean "wind.v10_mps"' "$F" params --set wind.v10=8
+expect_rc 2 "not UTF-8 text; must be one of filter|spectral" "$F" params --set $'wind.generator=sp\xe5ctral' # a crash found by fuzz_model_file
 echo '{"wind": {"v10": 8}}' >"$tmp/typo.json"; expect_rc 2 'did you mean "wind.v10_mps"' "$F" params --model "$tmp/typo.json"
 expect_rc 2 "beyond the range of a double; must be in [0, 100]" "$F" params --set wind.v10_mps=1e999
 expect_rc 2 "too weak a wind for the gust filter" "$F" wind --set wind.v10_mps=1e-4

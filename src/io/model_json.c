@@ -365,7 +365,13 @@ int fss_model_def_set(fss_model_def *def, const char *path, const char *value, c
     }
     json_t *v = NULL;
     if (f->type == FT_ENUM) {
-        v = json_string(value);
+        v = json_string(value); /* NULL for text that is not UTF-8 (found by fuzz/fuzz_model_file) */
+        if (!v) {
+            char range[96];
+            model_field_range_text(f, range, sizeof range);
+            if (err) snprintf(err, errlen, "%s: the value is not UTF-8 text; must be one of %s", path, range);
+            return FSS_ERR_INVALID;
+        }
     } else if (f->type == FT_INT || f->type == FT_U64) {
         char *end;
         errno = 0;
