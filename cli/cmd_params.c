@@ -29,8 +29,8 @@ static json_t *derived_block(const fss_model *m)
     json_object_set_new(d, "terminal_m", term);
     json_object_set_new(d, "v_mean_mps", json_real(m->wind.v_mean_mps));
     json_object_set_new(d, "cable_length0_m", L0);
-    json_object_set_new(d, "cable_stiffness_npm", K);
-    json_object_set_new(d, "cable_tension0_n", T0);
+    json_object_set_new(d, "cable_stiffness_Npm", K);
+    json_object_set_new(d, "cable_tension0_N", T0);
     json_object_set_new(d, "leg_length0_m", legs);
     return d;
 }

@@ -149,4 +149,9 @@ awk '!/^#/ {print; exit}' "$tmp/s.csv" | grep -q ',slack_count,limit_flags$' && 
 "$F" step --axis y --json | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin)
 assert abs(d["modal_frequency_hz"] - d["frequency_hz"]) < 1e-3 * d["frequency_hz"], d
 assert d["modal_frequency_unloaded_hz"] < d["modal_frequency_hz"]' && ok || bad "step y: loaded and unloaded modes"
+# scripts/test after scripts/reproduce rebuilds nothing: the same folder and the same configure flags
+S=$FSS_SOURCE_DIR/scripts
+t=$(grep -o 'cmake -S [^>]*' "$S/test" | sed 's/"$build"/build/; s/ "$@"//') r=$(grep -o 'cmake -S [^>]*' "$S/reproduce")
+[ "$(echo $t)" = "$(echo $r)" ] && grep -q 'source scripts/build-config' "$S/test" && grep -q 'source scripts/build-config' "$S/reproduce" \
+  && ok || bad "scripts/test and scripts/reproduce configure differently: '$t' vs '$r'"
 cli_test_done test_reliability_cli

@@ -107,6 +107,8 @@ left=$(find "$out" -name '*.tmp.*' -o -name '*.part' | head -3)
 # deterministic: the same rows with one thread and several, also re-using the directory
 # (one seed keeps these runs short)
 "$FSS_BIN" report --quick --seeds 1 --jobs 1 --no-svg --out "$tmp/j1" 2>/dev/null && ok || bad "report --jobs 1"
+# a file the manifest names but the report did not leave as it is (here: never wrote) must survive the rerun
+echo mine >"$out/notes.txt"; echo "1 1 1 notes.txt" >>"$out/.fss-report-files"
 "$FSS_BIN" report --quick --seeds 1 --jobs 3 --no-svg --out "$out" 2>/dev/null && ok || bad "report --jobs 3 (rerun)"
 python3 - "$tmp/j1/summary.json" "$out/summary.json" <<'PY' && ok || bad "rows differ between --jobs 1 and --jobs 3"
 import json, sys
@@ -119,6 +121,7 @@ python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["preset"] == "p
   && ok || bad "summary.json of --preset physical"
 # the rerun without SVG removed the previous run's SVGs
 [ -z "$(find "$out" -name '*.svg')" ] && ok || bad "stale SVG files after a rerun with --no-svg"
+[ "$(cat "$out/notes.txt" 2>/dev/null)" = mine ] && ok || bad "the rerun deleted a file it had not written (notes.txt)"
 
 # --- bad input ---
 expect_fail "unknown option '--bogus'" "$FSS_BIN" report --bogus
