@@ -128,7 +128,7 @@ static int forces_finite(const fss_cabin_forces *f)
            all_finite(f->MB_Nm, 3);
 }
 
-int cli_id_run(const fss_model *m, FILE *in, const char *path, FILE *out)
+int cli_id_run(const fss_model *m, FILE *in, const char *path, FILE *out, long *rows_written)
 {
     char *line = NULL, *fld[CSV_MAX_COLS], *p;
     size_t cap = 0;
@@ -207,6 +207,7 @@ int cli_id_run(const fss_model *m, FILE *in, const char *path, FILE *out)
             continue;
         }
         write_row(out, v[0], &f);
+        if (rows_written) ++*rows_written;
     }
     free(line);
     if (!rc && got < 0) rc = CLI_EXIT_INPUT;
@@ -260,14 +261,17 @@ int cmd_id(int argc, char **argv)
         fclose(in);
         return CLI_EXIT_IO;
     }
-    rc = cli_id_run(&m, in, traj, fp);
+    long rows = 0;
+    rc = cli_id_run(&m, in, traj, fp, &rows);
     fclose(in);
     if (csv) {
         if (rc) {
             cli_output_abort(&out);
             return rc;
         }
-        return cli_output_commit(&out);
+        if ((rc = cli_output_commit(&out))) return rc;
+        if (!out.is_stdout) printf("fss id: %ld rows of inverse dynamics written to %s\n", rows, csv);
+        return 0;
     }
     /* standard output: copy the complete result only */
     if (!rc) {

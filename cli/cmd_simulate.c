@@ -40,23 +40,30 @@ static void write_row(FILE *fp, const fss_sim_record *r)
     fprintf(fp, ",%.9g,%.9g,%.9g,%d,%d\n", r->TA_Nm, r->TB_Nm, r->wind_force_N, r->slack_count, r->limits);
 }
 
+/* A statistic of the window: null if the window holds no record (a run that diverged before
+ * sim.stats_from_s) or the value is not finite, never a silent 0. */
+static json_t *stat_real(const fss_sim_summary *s, double x)
+{
+    return s->steps > 0 && isfinite(x) ? json_real(x) : json_null();
+}
+
 json_t *cli_sim_summary_json(const fss_sim_summary *s)
 {
     json_t *o = json_object();
-    json_object_set_new(o, "terminal_error_rms_m", json_real(s->terminal_error_rms_m));
-    json_object_set_new(o, "terminal_error_max_m", json_real(s->terminal_error_max_m));
+    json_object_set_new(o, "terminal_error_rms_m", stat_real(s, s->terminal_error_rms_m));
+    json_object_set_new(o, "terminal_error_max_m", stat_real(s, s->terminal_error_max_m));
     json_object_set_new(o, "terminal_error_rms_xyz_m",
-                        json_pack("[f,f,f]", s->terminal_error_rms_xyz_m[0], s->terminal_error_rms_xyz_m[1],
-                                  s->terminal_error_rms_xyz_m[2]));
-    json_object_set_new(o, "pointing_error_rms_arcmin", json_real(s->pointing_error_rms_arcmin));
-    json_object_set_new(o, "pointing_error_max_arcmin", json_real(s->pointing_error_max_arcmin));
-    json_object_set_new(o, "platform_offset_max_m", json_real(s->platform_offset_max_m));
+                        s->steps > 0 ? json_pack("[f,f,f]", s->terminal_error_rms_xyz_m[0], s->terminal_error_rms_xyz_m[1],
+                                               s->terminal_error_rms_xyz_m[2]) : json_null());
+    json_object_set_new(o, "pointing_error_rms_arcmin", stat_real(s, s->pointing_error_rms_arcmin));
+    json_object_set_new(o, "pointing_error_max_arcmin", stat_real(s, s->pointing_error_max_arcmin));
+    json_object_set_new(o, "platform_offset_max_m", stat_real(s, s->platform_offset_max_m));
     json_object_set_new(o, "platform_offset_max_xyz_m",
-                        json_pack("[f,f,f]", s->platform_offset_max_xyz_m[0], s->platform_offset_max_xyz_m[1],
-                                  s->platform_offset_max_xyz_m[2]));
-    json_object_set_new(o, "sas_displacement_max_m", json_real(s->sas_displacement_max_m));
-    json_object_set_new(o, "leg_force_max_N", json_real(s->leg_force_max_N));
-    json_object_set_new(o, "leg_force_deviation_max_N", json_real(s->leg_force_deviation_max_N));
+                        s->steps > 0 ? json_pack("[f,f,f]", s->platform_offset_max_xyz_m[0], s->platform_offset_max_xyz_m[1],
+                                               s->platform_offset_max_xyz_m[2]) : json_null());
+    json_object_set_new(o, "sas_displacement_max_m", stat_real(s, s->sas_displacement_max_m));
+    json_object_set_new(o, "leg_force_max_N", stat_real(s, s->leg_force_max_N));
+    json_object_set_new(o, "leg_force_deviation_max_N", stat_real(s, s->leg_force_deviation_max_N));
     json_object_set_new(o, "cable_slack_steps", json_integer(s->cable_slack_steps));
     json_object_set_new(o, "workspace_violations", json_integer(s->workspace_violations));
     json_object_set_new(o, "diverged", json_boolean(s->diverged));
@@ -176,6 +183,9 @@ int cmd_simulate(int argc, char **argv)
         json_object_set_new(o, "provenance", cli_provenance(m));
         cli_print_json(o);
         json_decref(o);
+    } else if (!out.is_stdout && sum.steps == 0) {
+        printf("no statistics: the run diverged at t = %.2f s, before the statistics window starts at sim.stats_from_s = %g s\n",
+               sum.diverged_at_s, m->def.sim.stats_from_s);
     } else if (!out.is_stdout) { /* not beside a CSV written to stdout */
         printf("terminal error %.2f mm RMS (max %.2f mm), pointing %.2f arcmin RMS, platform offset max %.2f mm, "
                "SAS displacement max %.2f mm, leg force max %.0f N%s\n",

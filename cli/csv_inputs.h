@@ -31,8 +31,8 @@ int cli_read_rotator_fp(FILE *fp, const char *path, fss_sim *s);
 int cli_read_rotator_csv(const char *path, fss_sim *s);
 
 /* fss id: the inverse dynamics of every row of the trajectory read from in (named path in
- * messages), written as CSV to out. Returns 0, CLI_EXIT_INPUT (a bad file or bad rows: each
+ * messages), written as CSV to out; *rows_written (if not NULL) counts the rows. Returns 0, CLI_EXIT_INPUT (a bad file or bad rows: each
  * reported by line, nothing of the result is meaningful) or another CLI_EXIT_* status. */
-int cli_id_run(const fss_model *m, FILE *in, const char *path, FILE *out);
+int cli_id_run(const fss_model *m, FILE *in, const char *path, FILE *out, long *rows_written);
 
 #endif

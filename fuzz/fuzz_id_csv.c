@@ -16,7 +16,7 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
         fclose(in);
         return 0;
     }
-    int rc = cli_id_run(fuzz_model(), in, "fuzz.csv", out);
+    int rc = cli_id_run(fuzz_model(), in, "fuzz.csv", out, NULL);
     fclose(in);
     fclose(out);
     if (rc == 0) fuzz_assert_finite_text(buf, len, "the fss id output");

@@ -53,6 +53,12 @@ rc=$?; { [ $rc -eq 0 ] && no_nonfinite "$tmp/big.out"; } || { [ $rc -eq 2 ] && g
 "$F" simulate --control kinematic --duration 200 --json >"$tmp/k.json" 2>"$tmp/k.err" && grep -q '"diverged": true' "$tmp/k.json" \
   && grep -q "diverged at t" "$tmp/k.err" && ok || bad "a diverged run: exit 0, flagged"
 
+# a window that holds no record (the run diverged before it starts): null statistics, never zeros
+"$F" simulate --control kinematic --duration 200 --stats-from 150 --json 2>/dev/null | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin)
+assert d["diverged"] and d["steps"] == 0 and d["terminal_error_rms_m"] is None and d["leg_force_max_N"] is None, d' \
+  && ok || bad "statistics of an empty window are null"
+"$F" simulate --control kinematic --duration 200 --stats-from 150 2>/dev/null | grep -q "^no statistics: the run diverged" && ok || bad "text summary of an empty window"
+
 # ---- CSV inputs: strict, every error with its line ----
 printf 't_s,force_N\n0,1,7\n1,2\n' >"$tmp/w1.csv"; expect_rc 2 "line 2: 3 values, the header names 2" "$F" simulate --duration 1 --wind "$tmp/w1.csv"
 printf 't_s,force_N\n0,1\n1,\n' >"$tmp/w2.csv"; expect_rc 2 "line 3, column 2 (force_N): '' is not" "$F" simulate --duration 1 --wind "$tmp/w2.csv"
@@ -142,6 +148,8 @@ for c in "params" "modes" "wind --duration 5" "spectrum" "step --axis x --durati
   [ -n "$("$F" $c 2>/dev/null)" ] && ok || bad "fss $c prints a summary on stdout"
 done
 "$F" simulate --duration 2 --csv "$tmp/s.csv" | grep -q '^terminal error' && ok || bad "simulate --csv still prints its summary"
+"$F" id --trajectory "$FSS_SOURCE_DIR/examples/id_trajectory.csv" --csv "$tmp/id.csv" | grep -q "101 rows of inverse dynamics written" && ok || bad "id --csv prints a summary"
+"$F" wind --duration 5 --csv /dev/stdout >"$tmp/so.txt" && grep -q '^t_s,' "$tmp/so.txt" && ! grep -q '^wind ' "$tmp/so.txt" && ok || bad "no summary beside a CSV written to stdout"
 awk '!/^#/ {print; exit}' "$tmp/s.csv" | grep -q ',slack_count,limit_flags$' && ok || bad "simulate CSV: unit-bearing names of slack, limits"
 "$F" modes | awk '$1 ~ /^[1-6]$/ {print $2}' | sort | tr -d '\n' | grep -qx abcxyz && ok || bad "modes: one distinct label per mode"
 "$F" modes | awk '$2 == "c" {print $3}' | grep -q '^0.92' && ok || bad "modes: the 0.927 Hz mode is labelled c"
