@@ -158,27 +158,34 @@ int cli_parse(const char *cmd, const char *summary, const cli_opt *opts, int arg
 int cli_resolve_def(const cli_model_opts *mo, fss_model_def *def)
 {
     char err[1024];
-    int preset = FSS_PRESET_PAPER;
+    int preset = FSS_PRESET_PAPER, file_preset = -1;
+    char *text = NULL; /* the model file, read once (so --model <(...) works) */
     if (mo->model) {
-        int fp = fss_model_file_preset(mo->model, err, sizeof err);
-        if (fp == -2) {
-            fprintf(stderr, "fss: %s\n", err);
+        if (!(text = fss_model_file_read(mo->model, err, sizeof err, NULL))) {
+            fprintf(stderr, "fss: --model %s\n", err);
             return 2;
         }
-        if (fp >= 0) preset = fp;
+        file_preset = fss_model_string_preset(text, err, sizeof err);
+        if (file_preset == -2) {
+            fprintf(stderr, "fss: --model %s: %s\n", mo->model, err);
+            free(text);
+            return 2;
+        }
+        if (file_preset >= 0) preset = file_preset;
     }
     if (mo->preset) {
         int cli_preset = fss_preset_from_name(mo->preset);
-        if (mo->model && cli_preset != preset && fss_model_file_preset(mo->model, NULL, 0) >= 0)
+        if (file_preset >= 0 && cli_preset != file_preset)
             fprintf(stderr, "fss: warning: --preset %s, but %s says \"preset\": \"%s\"; the file's values override "
-                            "the %s preset wherever it sets them\n", mo->preset, mo->model, fss_preset_name(preset), mo->preset);
+                            "the %s preset wherever it sets them\n", mo->preset, mo->model, fss_preset_name(file_preset), mo->preset);
         preset = cli_preset;
     }
     *def = fss_default_model_def((fss_preset)preset);
-    if (mo->model) {
-        int st = fss_model_def_load_file(def, mo->model, err, sizeof err);
+    if (text) {
+        int st = fss_model_def_load_string(def, text, err, sizeof err);
+        free(text);
         if (st) {
-            fprintf(stderr, "fss: %s\n", err);
+            fprintf(stderr, "fss: --model %s: %s\n", mo->model, err);
             return 2;
         }
         def->preset = preset;

@@ -38,6 +38,9 @@ expect_rc 2 "more than 100000 values" "$F" params --model "$tmp/many.json"
 printf '{"wind": {"v10_mps": 8}}\0' >"$tmp/nul.json"
 expect_rc 2 "NUL byte" "$F" params --model "$tmp/nul.json"
 
+# a model file read once: a pipe or process substitution works
+"$F" params --model <(echo '{"preset": "physical", "wind": {"v10_mps": 8}}') | grep -q '^wind.v10_mps  *8.0' && ok || bad "--model <(...)"
+
 # ---- no output with a non-finite number unless the run says why ----
 expect_rc 2 "--fmax 1e+300: the band must lie within [1e-09, 10000] Hz" "$F" spectrum --fmax 1e300 --csv "$tmp/sp.csv"
 [ ! -e "$tmp/sp.csv" ] && ok || bad "spectrum wrote a CSV for a bad band"

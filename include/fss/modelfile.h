@@ -16,6 +16,12 @@ extern "C" {
  * the file has no such key, or -2 on error (message in err). */
 int fss_model_file_preset(const char *path, char *err, size_t errlen);
 
+/* The text of a model file, read once (a pipe or `<(...)` works) and bounded in size and values
+ * before any parsing (FSS_MODEL_FILE_MAX_*); caller frees. NULL on error (message in err,
+ * status in *status if not NULL). */
+char *fss_model_file_read(const char *path, char *err, size_t errlen, int *status);
+/* The "preset" key of a model text: the preset, -1 if absent, -2 on error (message in err). */
+int fss_model_string_preset(const char *json, char *err, size_t errlen);
 /* Apply the overrides of a JSON model file to def. Unknown keys, wrong types and
  * non-finite numbers are errors (FSS_ERR_PARSE); ranges are checked later by
  * fss_model_def_validate(). Output-only blocks ("derived", "provenance") are

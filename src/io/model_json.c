@@ -252,9 +252,10 @@ int fss_model_def_load_string(fss_model_def *def, const char *json, char *err, s
     return st;
 }
 
-static json_t *load_path(const char *path, char *err, size_t errlen, int *status)
+/* The text of a model file, bounded (check_bounds) and NUL-terminated; NULL on error. Reads
+ * once, so a pipe or process substitution (--model <(...)) works. */
+static char *read_bounded(const char *path, char *err, size_t errlen, int *status)
 {
-    json_error_t je;
     struct stat sb;
     if (stat(path, &sb) == 0 && S_ISDIR(sb.st_mode)) {
         if (err) snprintf(err, errlen, "%s: is a directory, not a model file (a JSON file, e.g. from `fss params --json`)", path);
@@ -269,7 +270,7 @@ static json_t *load_path(const char *path, char *err, size_t errlen, int *status
     }
     /* read at most one byte more than the limit (also from a pipe), then check the bounds */
     size_t cap = (size_t)FSS_MODEL_FILE_MAX_BYTES + 1, len = 0;
-    char *buf = malloc(cap);
+    char *buf = malloc(cap + 1);
     if (!buf) {
         fclose(fp);
         if (err) snprintf(err, errlen, "%s: out of memory", path);
@@ -286,17 +287,58 @@ static json_t *load_path(const char *path, char *err, size_t errlen, int *status
         *status = FSS_ERR_IO;
         return NULL;
     }
+    buf[len] = 0;
     if ((*status = check_bounds(path, buf, len, err, errlen))) {
         free(buf);
         return NULL;
     }
-    json_t *root = json_loadb(buf, len, JSON_REJECT_DUPLICATES, &je);
+    return buf;
+}
+
+static json_t *load_path(const char *path, char *err, size_t errlen, int *status)
+{
+    char *buf = read_bounded(path, err, errlen, status);
+    if (!buf) return NULL;
+    json_error_t je;
+    json_t *root = json_loadb(buf, strlen(buf), JSON_REJECT_DUPLICATES, &je);
     free(buf);
     if (!root) {
         if (err) snprintf(err, errlen, "%s: line %d, column %d: %s", path, je.line, je.column, je.text);
         *status = FSS_ERR_PARSE;
     }
     return root;
+}
+
+char *fss_model_file_read(const char *path, char *err, size_t errlen, int *status)
+{
+    int st = FSS_OK;
+    char *text = read_bounded(path, err, errlen, &st);
+    if (status) *status = st;
+    return text;
+}
+
+int fss_model_string_preset(const char *json, char *err, size_t errlen)
+{
+    json_error_t je;
+    size_t len = strnlen(json, (size_t)FSS_MODEL_FILE_MAX_BYTES + 1);
+    if (check_bounds("model JSON", json, len, err, errlen)) return -2;
+    json_t *root = json_loadb(json, len, JSON_REJECT_DUPLICATES, &je);
+    if (!root) {
+        if (err) snprintf(err, errlen, "line %d, column %d: %s", je.line, je.column, je.text);
+        return -2;
+    }
+    int result = -1;
+    json_t *p = json_is_object(root) ? json_object_get(root, "preset") : NULL;
+    if (p) {
+        const char *name = json_is_string(p) ? json_string_value(p) : NULL;
+        result = name ? fss_preset_from_name(name) : -3;
+        if (result < 0) {
+            if (err) snprintf(err, errlen, "preset: must be one of paper|physical");
+            result = -2;
+        }
+    }
+    json_decref(root);
+    return result;
 }
 
 int fss_model_def_load_file(fss_model_def *def, const char *path, char *err, size_t errlen)
