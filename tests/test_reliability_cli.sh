@@ -12,6 +12,8 @@ expect_rc() {
   if [ "$got" -ne "$rc" ]; then bad "$* exited $got, expected $rc: $(head -c 300 "$tmp/err")"; return; fi
   grep -qF -- "$needle" "$tmp/err" && ok || bad "$*: stderr lacks '$needle': $(head -c 300 "$tmp/err")"
 }
+# has NEEDLE CMD...: CMD succeeds and its stdout (read whole: no early-closed pipe) holds NEEDLE
+has() { local needle=$1; shift; "$@" >"$tmp/has.txt" 2>"$tmp/has.err" && grep -q -- "$needle" "$tmp/has.txt"; }
 no_nonfinite() { ! grep -qiE '(^|[,: \[])[-+]?(nan|inf)' "$1"; }
 
 # ---- fields: a physical range with an upper bound; work and memory bounded before a run ----
@@ -39,7 +41,7 @@ printf '{"wind": {"v10_mps": 8}}\0' >"$tmp/nul.json"
 expect_rc 2 "NUL byte" "$F" params --model "$tmp/nul.json"
 
 # a model file read once: a pipe or process substitution works
-"$F" params --model <(echo '{"preset": "physical", "wind": {"v10_mps": 8}}') | grep -q '^wind.v10_mps  *8.0' && ok || bad "--model <(...)"
+"$F" params --model <(echo '{"preset": "physical", "wind": {"v10_mps": 8}}') >"$tmp/ps.txt" && grep -q '^wind.v10_mps  *8.0' "$tmp/ps.txt" && ok || bad "--model <(...)"
 
 # ---- no output with a non-finite number unless the run says why ----
 expect_rc 2 "--fmax 1e+300: the band must lie within [1e-09, 10000] Hz" "$F" spectrum --fmax 1e300 --csv "$tmp/sp.csv"
@@ -134,7 +136,7 @@ done
 "$F" id --model "$tmp/sing.json" --trajectory "$tmp/one.csv" >/dev/null 2>&1; rc=$?
 [ $rc -eq 2 ] || [ $rc -eq 3 ] && ok || bad "a singular SAS model: exit $rc"
 expect_rc 4 "cannot write" "$F" wind --duration 1 --csv /proc/version
-"$F" --help | grep -q "3 numerical failure" && ok || bad "exit codes in fss --help"
+has "3 numerical failure" "$F" --help && ok || bad "exit codes in fss --help"
 
 # ---- first use ----
 expect_rc 2 'did you mean "wind.v10_mps"' "$F" params --set wind.v10=8
@@ -142,8 +144,8 @@ expect_rc 2 "not UTF-8 text; must be one of filter|spectral" "$F" params --set $
 echo '{"wind": {"v10": 8}}' >"$tmp/typo.json"; expect_rc 2 'did you mean "wind.v10_mps"' "$F" params --model "$tmp/typo.json"
 expect_rc 2 "beyond the range of a double; must be in [0, 100]" "$F" params --set wind.v10_mps=1e999
 expect_rc 2 "too weak a wind for the gust filter" "$F" wind --set wind.v10_mps=1e-4
-"$F" wind -h | grep -q '^usage: fss wind' && ok || bad "-h"
-"$F" params --set sas.leg_force_max_n=3e4 2>"$tmp/err" | grep -q 'sas.leg_force_max_N *30000' && grep -q "now called sas.leg_force_max_N" "$tmp/err" \
+has '^usage: fss wind' "$F" wind -h && ok || bad "-h"
+has 'sas.leg_force_max_N *30000' "$F" params --set sas.leg_force_max_n=3e4 && grep -q "now called sas.leg_force_max_N" "$tmp/has.err" \
   && ok || bad "the renamed field sas.leg_force_max_n is still accepted, with a note"
 for c in "params" "modes" "wind --duration 5" "spectrum" "step --axis x --duration 20" "simulate --duration 2" \
          "sweep --gain-from 1 --gain-to 1 --duration 2"; do
@@ -156,7 +158,7 @@ done
 awk '!/^#/ {print; exit}' "$tmp/s.csv" | grep -q ',slack_count,limit_flags$' && ok || bad "simulate CSV: unit-bearing names of slack, limits"
 "$F" modes | awk '$1 ~ /^[1-6]$/ {print $2}' | sort | tr -d '\n' | grep -qx abcxyz && ok || bad "modes: one distinct label per mode"
 "$F" modes | awk '$2 == "c" {print $3}' | grep -q '^0.92' && ok || bad "modes: the 0.927 Hz mode is labelled c"
-"$F" step --help | grep -q 'LOADED equilibrium' && ok || bad "step --help names its reference state"
+has 'LOADED equilibrium' "$F" step --help && ok || bad "step --help names its reference state"
 "$F" step --axis y --json | /usr/bin/python3 -c 'import json,sys; d=json.load(sys.stdin)
 assert abs(d["modal_frequency_hz"] - d["frequency_hz"]) < 1e-3 * d["frequency_hz"], d
 assert d["modal_frequency_unloaded_hz"] < d["modal_frequency_hz"]' && ok || bad "step y: loaded and unloaded modes"
