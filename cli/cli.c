@@ -250,6 +250,20 @@ void cli_print_json(json_t *v)
     }
 }
 
+int cli_check_wind_length(const fss_model *m, const char *cmd)
+{
+    const fss_wind_def *w = &m->def.wind;
+    double dt = m->def.sim.dt_s, T = m->def.sim.duration_s;
+    if (w->generator == FSS_GEN_SPECTRAL && fss_wind_spectral_length(m, dt, T) == 0) {
+        fprintf(stderr,
+                "fss %s: the spectral generator would need more than 2^26 samples for dt=%g s, duration=%g s and "
+                "wind.spectral_fmin_hz=%g (period >= 1/fmin): raise --dt or wind.spectral_fmin_hz, or use --generator filter\n",
+                cmd, dt, T, w->spectral_fmin_hz);
+        return CLI_EXIT_INPUT;
+    }
+    return 0;
+}
+
 int cli_exit_status(int st)
 {
     switch (st) {

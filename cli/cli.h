@@ -63,6 +63,10 @@ enum {
     CLI_EXIT_NUMERIC = 3,  /* numerical failure: no convergence, a singular system, a non-finite result */
     CLI_EXIT_IO = 4        /* an output could not be written (disk full, permissions, closed stdout) */
 };
+/* The spectral gust generator's series fits in memory (at most 2^26 samples); else prints the
+ * error naming the options and returns CLI_EXIT_INPUT (checked before any run). */
+int cli_check_wind_length(const fss_model *m, const char *cmd);
+
 /* The exit status for a library status code. */
 int cli_exit_status(int fss_status);
 

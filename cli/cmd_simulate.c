@@ -120,6 +120,10 @@ int cmd_simulate(int argc, char **argv)
         free(m);
         return CLI_EXIT_INPUT;
     }
+    if (!wind_file && cli_check_wind_length(m, "simulate")) {
+        free(m);
+        return CLI_EXIT_INPUT;
+    }
     double *wt = NULL, *wv = NULL;
     int wn = 0, is_speed = 0, rc = 0;
     if (wind_file && (rc = cli_read_wind_csv(wind_file, &wt, &wv, &wn, &is_speed))) {

@@ -95,6 +95,10 @@ int cmd_sweep(int argc, char **argv)
         free(m);
         return bad;
     }
+    if (cli_check_wind_length(m, "sweep")) {
+        free(m);
+        return CLI_EXIT_INPUT;
+    }
     double *gains = malloc((size_t)ng * sizeof *gains);
     fss_sweep_run *runs = malloc((size_t)ng * (size_t)seeds * sizeof *runs);
     if (!gains || !runs) {

@@ -94,13 +94,7 @@ int cmd_wind(int argc, char **argv)
     double dt = m.def.sim.dt_s, T = m.def.sim.duration_s;
     size_t n = (size_t)llround(T / dt);
     if (n < 1) n = 1;
-    if (w->generator == FSS_GEN_SPECTRAL && fss_wind_spectral_length(&m, dt, T) == 0) {
-        fprintf(stderr,
-                "fss wind: the spectral generator would need more than 2^26 samples for dt=%g s, duration=%g s and "
-                "wind.spectral_fmin_hz=%g (period >= 1/fmin): raise --dt or wind.spectral_fmin_hz\n",
-                dt, T, w->spectral_fmin_hz);
-        return 2;
-    }
+    if (cli_check_wind_length(&m, "wind")) return CLI_EXIT_INPUT;
     if (w->generator == FSS_GEN_FILTER && w->spectrum != FSS_SPECTRUM_DAVENPORT)
         fprintf(stderr, "fss wind: note: the filter generator follows its fit to Davenport; --spectrum %s affects "
                         "the spectral generator only\n", name_of(spectrum_names, 3, w->spectrum));

@@ -1,6 +1,7 @@
 /* libFuzzer harness: the model-file reader (fss_model_def_load_string) and --set
  * (fss_model_def_set), then fss_model_init. An input starting with '{' or '[' is a model file;
- * any other input is a list of PATH=VALUE lines. Oracles (besides ASan/UBSan): a definition
+ * any other input is a list of PATH=VALUE lines. The model file's "preset" is read first, as the
+ * command line does (fss_model_string_preset). Oracles (besides ASan/UBSan): a definition
  * that loads and validates prints as JSON that loads again to the same hash (round trip), and
  * a built model has finite derived quantities. */
 #include "fuzz_common.h"
@@ -16,6 +17,8 @@ int LLVMFuzzerTestOneInput(const unsigned char *data, size_t size)
     fss_model_def d = fss_default_model_def(FSS_PRESET_PAPER);
     int st;
     if (size && (text[0] == '{' || text[0] == '[')) {
+        int preset = fss_model_string_preset(text, err, sizeof err); /* as fss --model does first */
+        if (preset >= 0) d = fss_default_model_def((fss_preset)preset);
         st = fss_model_def_load_string(&d, text, err, sizeof err);
     } else {
         st = FSS_OK;

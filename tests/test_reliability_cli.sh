@@ -23,6 +23,9 @@ expect_rc 2 "more than the 1e+08 accepted" "$F" simulate --dt 1e-5 --duration 1e
 expect_rc 2 "sensors.pose_latency_s=100000: must be in [0, 10]" "$F" simulate --duration 1 --set sensors.pose_latency_s=1e5
 expect_rc 2 "sensors.pose_latency_s=1e+300: must be in [0, 10]" "$F" simulate --duration 1 --set sensors.pose_latency_s=1e300
 expect_rc 2 "a history of 5e+06 steps" "$F" simulate --duration 1 --dt 1e-6 --set sensors.pose_latency_s=5
+for c in simulate sweep wind; do
+  expect_rc 2 "fss $c: the spectral generator would need more than 2^26 samples" "$F" $c --generator spectral --duration 1e5 --dt 0.001
+done
 expect_rc 2 "sim.stats_from_s=1e+09: must be in [0, 1e+06]" "$F" simulate --stats-from 1e9 --duration 1
 expect_rc 2 "sim.stats_from_s=5: must be < sim.duration_s=1" "$F" simulate --stats-from 5 --duration 1
 expect_rc 2 "gravity_mps2[0]=1e+308: must be in [-100, 100]" "$F" simulate --duration 1 --set gravity_mps2=1e308,0,0

@@ -24,8 +24,8 @@ struct fss_model {
 
 /* Work and memory bounds checked by fss_model_init before any run: the steps of one run
  * (sim.duration_s / sim.dt_s) and the pose-latency history (sensors.pose_latency_s / sim.dt_s). */
-#define FSS_MAX_STEPS 1e8
-#define FSS_MAX_HISTORY 1e6
+#define FSS_MAX_STEPS 100000000
+#define FSS_MAX_HISTORY 1000000
 
 /* Validate def (every field's range, then cross-field checks) and build the
  * model into *m. On failure returns a status and writes "field=value: reason

@@ -55,7 +55,7 @@ int fss_model_field_info(int index, fss_field_info *info);
  * Renamed paths are still accepted everywhere a path is. */
 const char *fss_model_field_renamed(const char *path);
 /* Limits checked before a model file or string is parsed. */
-enum { FSS_MODEL_FILE_MAX_BYTES = 1 << 20, FSS_MODEL_FILE_MAX_VALUES = 100000 };
+enum { FSS_MODEL_FILE_MAX_BYTES = 1048576, FSS_MODEL_FILE_MAX_VALUES = 100000 };
 /* Current value of a field as text (for help defaults); writes into buf. */
 int fss_model_def_get_text(const fss_model_def *def, const char *path, char *buf, size_t n);
 
