@@ -1,5 +1,6 @@
 /* fss modes: the linearised stiffness, mass and damping matrices of the cable robot
  * carrying the whole cabin, and its modes (Sect. 6). */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -54,6 +55,11 @@ int cmd_modes(int argc, char **argv)
         fprintf(stderr, "fss modes: %s\n", err);
         return cli_exit_status(st) == CLI_EXIT_INPUT ? CLI_EXIT_NUMERIC : cli_exit_status(st);
     }
+    for (int k = 0; k < 6; k++)
+        if (!isfinite(md.frequency_hz[k]) || !isfinite(md.damping_ratio[k])) {
+            fprintf(stderr, "fss modes: mode %d is not finite (frequency %g Hz)\n", k + 1, md.frequency_hz[k]);
+            return CLI_EXIT_NUMERIC;
+        }
     int label[6];
     fss_modes_labels(&md, label);
     /* stiffness along each axis as a step response sees it: 1 / (K^-1)_ii */

@@ -99,6 +99,13 @@ int cmd_step(int argc, char **argv)
         free(rec);
         return st == FSS_ERR_INVALID ? CLI_EXIT_INPUT : (st == FSS_ERR_NOMEM ? CLI_EXIT_INTERNAL : CLI_EXIT_NUMERIC);
     }
+    for (size_t i = 0; i < n * 7; i++)
+        if (!isfinite(rec[i])) {
+            fprintf(stderr, "fss step: the response is not finite at t = %g s (the load is too large for the model): no output "
+                            "written\n", rec[i - i % 7]);
+            free(rec);
+            return CLI_EXIT_NUMERIC;
+        }
     const int rot = axis >= 3;
     const char *ou = rot ? "rad" : "m", *ku = rot ? "N m/rad" : "N/m", *mu = rot ? "N m" : "N";
     int csv_on_stdout = 0;
