@@ -39,8 +39,10 @@ static const char *const summary =
     "  cabmx_Nm,cabmy_Nm,cabmz_Nm (wrench the whole cabin exerts on the cable platform, global, moment about the\n"
     "  platform centre), TA_Nm,TB_Nm (A drive torque on the SAS base, B drive torque on the framework, about their\n"
     "  axes), FBx_N..FBz_N, MBx_Nm..MBz_Nm (the paper's F_B, M_B: platform on framework, moment about the rotator\n"
-    "  centre). Rows that are non-finite, outside the SAS workspace or singular are reported by row number and no\n"
-    "  output is written.";
+    "  centre). Rows with a value that is not a finite number or outside its range (SAS positions 100 m, platform offsets 1e3 m, velocities\n"
+    "  1e3 m/s or rad/s, accelerations 1e5 m/s^2 or rad/s^2, angles 2 pi, A-B angles pi, rates 100 rad/s, 1e4 rad/s^2),\n"
+    "  outside the SAS workspace, singular, or whose results are not finite are reported by row and line number\n"
+    "  and no output is written (exit 2). Example: examples/id_trajectory.csv.";
 
 /* The motion of one row: values v[] of every column (defaults filled in). */
 static void row_motion(const fss_model *m, const double v[NCOL], fss_cabin_motion *in)
