@@ -2,11 +2,11 @@
  * (seeds, model variants) on the report's worker threads, each with its summary,
  * a few statistics over every step and, on request, a decimated time series for
  * the figures. */
-#ifndef FSS_REPORT_SIM_H
-#define FSS_REPORT_SIM_H
+#ifndef FSS_REPORT_EXPERIMENTS_SIM_H
+#define FSS_REPORT_EXPERIMENTS_SIM_H
 
 #include "fss/sim.h"
-#include "report.h"
+#include "core/context.h"
 
 /* Channels of a trace (SI: m, m/s^2, N, rad; pointing in arcmin). */
 enum {
@@ -47,6 +47,8 @@ void rs_seed_runs(rs_run *runs, int n, const fss_model_def *def);
 /* Run all n on ctx->jobs threads (progress on the terminal); 0, or non-zero with ctx->err set
  * when a run could not start. A diverged run is a result, not a failure. */
 int rs_run_all(report_ctx *ctx, rs_run *runs, int n);
+/* n doubles (malloc), or NULL with ctx->err set. */
+double *rs_buffer(report_ctx *ctx, int n);
 /* Free the traces. */
 void rs_free(rs_run *runs, int n);
 

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "report.h"
+#include "core/context.h"
 
 static json_t *number_or_null(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
@@ -101,7 +101,7 @@ int report_write_summary(report_ctx *ctx, const char *tmp_path)
     for (int i = 0; i < ctx->nrows; i++) json_array_append_new(rows, row_json(&ctx->rows[i]));
     json_object_set_new(root, "rows", rows);
     json_object_set_new(root, "tables", tables_json(ctx));
-    json_t *prov = cli_provenance(ctx->model);
+    json_t *prov = report_provenance(ctx->model);
     json_object_set_new(prov, "quick", json_boolean(ctx->quick));
     json_object_set_new(root, "provenance", prov);
     int st = json_dump_file(root, tmp_path, JSON_INDENT(2) | JSON_REAL_PRECISION(10) | JSON_PRESERVE_ORDER);

@@ -4,7 +4,7 @@
 #include <stdarg.h>
 #include <string.h>
 
-#include "report.h"
+#include "core/context.h"
 
 /* One required row. Tolerances: the precision the paper quotes its number
  * with (printed digits, or a value read off a figure). */

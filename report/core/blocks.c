@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "report.h"
+#include "core/context.h"
 
 report_stat report_stats(const double *v, int n)
 {

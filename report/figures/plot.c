@@ -2,7 +2,7 @@
  * stream (plmkstrm ... plend1), so figures can be drawn one after another in
  * one process; PLplot itself is not thread-safe, so figures are drawn from one
  * thread at a time (a mutex guards rp_write). */
-#include "report_plot.h"
+#include "figures/plot.h"
 
 #include <errno.h>
 #include <math.h>

@@ -5,8 +5,9 @@
 #include <string.h>
 
 #include "fss/cable_analysis.h"
-#include "report_figs.h"
-#include "report_sim.h"
+#include "experiments/series.h"
+#include "experiments/sim.h"
+#include "figures/figure.h"
 
 /* Sect. 6: 500 N / 500 N m steps; the frequencies the paper reads off Fig. 13. */
 static const double step_load = 500.0;
@@ -160,4 +161,6 @@ int rs_do_step(report_ctx *ctx, const fss_model *m, int main)
     return st;
 }
 
-int report_exp_step(report_ctx *ctx) { return rs_do_step(ctx, ctx->model, 1); }
+static int run(report_ctx *ctx) { return rs_do_step(ctx, ctx->model, 1); }
+
+REPORT_EXPERIMENT("fig13", "Step responses and natural frequencies", "Sect. 6, Fig. 13", run);

@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "report.h"
+#include "core/context.h"
 
 static void esc(FILE *fp, const char *s)
 {
@@ -195,7 +195,7 @@ static const char *style =
     "table.data caption{text-align:left;font-weight:bold;padding:2px 0}"
     "figure{margin:0.5em 0 1em}figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:90%;color:#333}";
 
-int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, const char *tmp_path)
+int report_write_html(report_ctx *ctx, const report_experiment *const *exps, int nexp, const char *tmp_path)
 {
     FILE *fp = fopen(tmp_path, "w");
     if (!fp) {
@@ -219,8 +219,8 @@ int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, 
 
     fputs("<nav><b>Contents:</b> <a href=\"#summary\">Summary</a>", fp);
     for (int e = 0; e < nexp; e++) {
-        fprintf(fp, " &middot; <a href=\"#%s\">", exps[e].key);
-        esc(fp, exps[e].title);
+        fprintf(fp, " &middot; <a href=\"#%s\">", exps[e]->key);
+        esc(fp, exps[e]->title);
         fputs("</a>", fp);
     }
     fputs(" &middot; <a href=\"#settings\">Run settings</a> &middot; <a href=\"#provenance\">Provenance</a></nav>\n", fp);
@@ -228,7 +228,7 @@ int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, 
     row_table(fp, ctx, NULL);
 
     for (int e = 0; e < nexp; e++) {
-        const report_experiment *x = &exps[e];
+        const report_experiment *x = exps[e];
         fprintf(fp, "<h2 id=\"%s\">", x->key);
         esc(fp, x->title);
         fputs(" <small>(", fp);
@@ -268,7 +268,7 @@ int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, 
     fputs("<h2 id=settings>Run settings</h2>\n", fp);
     settings_table(fp, ctx, "");
     fputs("<h2 id=provenance>Provenance</h2>\n<table class=settings>\n", fp);
-    json_t *prov = cli_provenance(ctx->model);
+    json_t *prov = report_provenance(ctx->model);
     const char *k;
     json_t *v;
     json_object_foreach(prov, k, v)

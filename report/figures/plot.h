@@ -5,8 +5,8 @@
  *
  * Text goes to PLplot unchanged: '#' is PLplot's escape character
  * ("m#u2#d" is m squared); write "##" for a literal '#'. */
-#ifndef FSS_REPORT_PLOT_H
-#define FSS_REPORT_PLOT_H
+#ifndef FSS_REPORT_FIGURES_PLOT_H
+#define FSS_REPORT_FIGURES_PLOT_H
 
 #include <stddef.h>
 

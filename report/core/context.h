@@ -1,22 +1,31 @@
-/* fss report: the framework shared by the report's experiments.
+/* fss report: the context shared by the report's layers (docs/report.md).
  *
- * An experiment is one function (report_fn) in the table of cmd_report.c. It
- * computes with the library, draws its figures with report_figure() and fills
- * summary rows with report_set_number() / report_set_bool(). The rows the issue
- * requires are declared in report_rows.c with the paper's value and the
- * comparison rule, so an experiment only supplies fss's number; a required row
- * that no experiment fills appears as "not yet implemented" (fss null).
+ *   experiments/NN_name.c  run the library, fill rows, describe figures (one file each)
+ *   figures/               render figure descriptions (PLplot) into PNG / SVG files
+ *   documents/             write report.html and summary.json from the context
+ *   core/                  this context: rows, text blocks, settings, files, the run loop
+ *
+ * An experiment is one file report/experiments/NN_name.c ending with
+ * REPORT_EXPERIMENT(key, title, ref, run); NN orders the report (the build
+ * collects every such file). Its run function computes with the library, draws
+ * its figures with report_figure() (figures/figure.h) and fills summary rows with
+ * report_set_number() / report_set_bool(). The rows the issue requires are
+ * declared in core/rows.c with the paper's value and the comparison rule, so an
+ * experiment only supplies fss's number; a required row that no experiment
+ * fills appears as "not yet implemented" (fss null).
  *
  * Every file goes to a temporary name in the output directory and is renamed
- * in report_commit(), report.html last: an interrupted report never leaves a
- * file that looks finished. */
-#ifndef FSS_REPORT_H
-#define FSS_REPORT_H
+ * when the report is committed, report.html last: an interrupted report never
+ * leaves a file that looks finished. */
+#ifndef FSS_REPORT_CONTEXT_H
+#define FSS_REPORT_CONTEXT_H
 
+#include <stddef.h>
 #include <stdio.h>
 
-#include "cli.h"
-#include "report_plot.h"
+#include <jansson.h>
+
+#include "fss/fss.h"
 
 enum { REPORT_MAX_ROWS = 160, REPORT_MAX_FIGS = 64, REPORT_MAX_SETTINGS = 128, REPORT_MAX_FILES = 160 };
 enum { REPORT_MAX_BLOCKS = 64, REPORT_MAX_SEEDSETS = 48 };
@@ -126,6 +135,10 @@ typedef struct {
     report_fn run;     /* NULL: not yet implemented */
 } report_experiment;
 
+/* The experiment of this file (report/experiments/NN_name.c): the build defines
+ * REPORT_EXPERIMENT_SYMBOL for each such file and lists it in the report's order. */
+#define REPORT_EXPERIMENT(key, title, ref, run) const report_experiment REPORT_EXPERIMENT_SYMBOL = {key, title, ref, run}
+
 struct report_ctx {
     const fss_model *model;   /* the chosen preset (with --model/--set applied) */
     const fss_model *paper;   /* the paper preset (for the study with both presets) */
@@ -152,7 +165,7 @@ struct report_ctx {
     int tty;                          /* stderr is a terminal: runs counted on the progress line */
 };
 
-/* --- rows (report_rows.c) --- */
+/* --- rows (core/rows.c) --- */
 /* Put the required rows (paper values, comparison rules) into ctx. */
 void report_rows_init(report_ctx *ctx);
 /* The row id, or NULL. */
@@ -171,10 +184,10 @@ int report_row_matches(const report_row *r);
 /* Ids every summary.json must carry (NULL-terminated). */
 extern const char *const report_required_ids[];
 
-/* --- figures, settings, files (cmd_report.c) --- */
-/* Draw f as DIR/<name>.png (and .svg) for the current experiment's section.
- * Returns 0, or non-zero with ctx->err set. */
-int report_figure(report_ctx *ctx, const char *name, const char *caption, rp_figure *f);
+/* --- settings, files, threads (core/run.c) --- */
+/* Register an output file of the report (name in the output directory); its temporary
+ * name goes into buf. Returns 0, or non-zero with ctx->err set. */
+int report_file_register(report_ctx *ctx, const char *file, char *buf, size_t n);
 /* A run setting shown in the report ("Fig. 5 grid", "191 heights from 10 to 200 m"). */
 void report_setting_add(report_ctx *ctx, const char *name, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 /* The footer (provenance) line of every figure. */
@@ -187,7 +200,7 @@ void report_progress(int done, int total, void *ctx);
 /* Full or quick value of a duration / grid size. */
 double report_pick(const report_ctx *ctx, double full, double quick);
 
-/* --- text, tables, per-seed values (report_blocks.c) --- */
+/* --- text, tables, per-seed values (core/blocks.c) --- */
 /* A paragraph of the current section (plain text, escaped in the HTML). */
 void report_text(report_ctx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* A table of the current section: header = tab-separated column names. Returns NULL when full. */
@@ -199,24 +212,12 @@ void report_seed_values(report_ctx *ctx, const char *label, const char *unit, co
 /* Free what the blocks and seed sets hold. */
 void report_blocks_free(report_ctx *ctx);
 
-/* --- output (report_html.c, report_summary.c) --- */
+/* --- documents (documents/html.c, documents/summary.c) --- */
 /* Write DIR/report.html (temporary name) from ctx. */
-int report_write_html(report_ctx *ctx, const report_experiment *exps, int nexp, const char *tmp_path);
+int report_write_html(report_ctx *ctx, const report_experiment *const *exps, int nexp, const char *tmp_path);
 /* Write DIR/summary.json (temporary name). */
 int report_write_summary(report_ctx *ctx, const char *tmp_path);
-
-/* --- experiments (report_wind.c, ...) --- */
-int report_exp_mean_wind(report_ctx *ctx);   /* Fig. 5 */
-int report_exp_spectrum(report_ctx *ctx);    /* Fig. 6 */
-int report_exp_wind_force(report_ctx *ctx);  /* Fig. 8 */
-int report_exp_step(report_ctx *ctx);        /* Fig. 13 (report_cable.c) */
-int report_exp_offsets(report_ctx *ctx);     /* Figs. 14, 15 (report_sim.c) */
-int report_exp_kinematic(report_ctx *ctx);   /* Figs. 17-19 (report_control.c) */
-int report_exp_sweep(report_ctx *ctx);       /* Fig. 20 */
-int report_exp_best(report_ctx *ctx);        /* Figs. 21-24 */
-int report_exp_seeds(report_ctx *ctx);       /* beyond the paper (report_beyond.c) */
-int report_exp_sensitivity(report_ctx *ctx);
-int report_exp_presets(report_ctx *ctx);
-int report_exp_require(report_ctx *ctx);
+/* Provenance of the report: {"fss_version", "git_revision", "preset", "seed", "model_hash"}. */
+json_t *report_provenance(const fss_model *m);
 
 #endif

@@ -1,0 +1,315 @@
+/* The report's run loop and its files: every experiment in order (the list the
+ * build generates from report/experiments/NN_name.c), then summary.json and
+ * report.html, all under temporary names until the report is committed. */
+#include <errno.h>
+#include <math.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "core/context.h"
+#include "figures/plot.h"
+#include "fss/sweep.h"
+#include "fss_version.h"
+#include "report.h"
+
+/* The experiments, in the order of their file names (report_experiments.h is generated). */
+#define REPORT_EXPERIMENT_ENTRY(sym) extern const report_experiment sym;
+#include "report_experiments.h"
+#undef REPORT_EXPERIMENT_ENTRY
+#define REPORT_EXPERIMENT_ENTRY(sym) &sym,
+static const report_experiment *const experiments[] = {
+#include "report_experiments.h"
+};
+#undef REPORT_EXPERIMENT_ENTRY
+enum { NEXP = sizeof experiments / sizeof experiments[0] };
+
+/* Temporary files, removed by the signal handler if the run is interrupted. */
+static char pending[2 * REPORT_MAX_FILES + 8][1300];
+static volatile sig_atomic_t npending;
+
+static void on_signal(int sig)
+{
+    for (int i = 0; i < npending; i++) unlink(pending[i]);
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void add_pending(const char *path)
+{
+    if (npending >= (int)(sizeof pending / sizeof pending[0])) return;
+    snprintf(pending[npending], sizeof pending[0], "%s", path);
+    npending = npending + 1;
+}
+
+static void tmp_name(const report_ctx *ctx, const char *file, char *buf, size_t n)
+{
+    snprintf(buf, n, "%s/%s.tmp.%ld", ctx->outdir, file, (long)getpid());
+}
+
+/* Register a file of the report: its temporary name goes into buf. */
+int report_file_register(report_ctx *ctx, const char *file, char *buf, size_t n)
+{
+    if (ctx->nfiles >= REPORT_MAX_FILES) {
+        snprintf(ctx->err, sizeof ctx->err, "too many output files (at most %d)", REPORT_MAX_FILES);
+        return 2;
+    }
+    for (int i = 0; i < ctx->nfiles; i++)
+        if (!strcmp(ctx->files[i], file)) {
+            snprintf(ctx->err, sizeof ctx->err, "output file %s written twice", file);
+            return 2;
+        }
+    snprintf(ctx->files[ctx->nfiles++], sizeof ctx->files[0], "%s", file);
+    tmp_name(ctx, file, buf, n);
+    add_pending(buf);
+    char part[1300];
+    snprintf(part, sizeof part, "%s.part", buf);
+    add_pending(part);
+    return 0;
+}
+
+const char *report_footer(const report_ctx *ctx) { return ctx->footer; }
+
+void report_setting_add(report_ctx *ctx, const char *name, const char *fmt, ...)
+{
+    if (ctx->nsettings >= REPORT_MAX_SETTINGS) return;
+    report_setting *s = &ctx->settings[ctx->nsettings++];
+    snprintf(s->section, sizeof s->section, "%s", ctx->exp ? ctx->exp->key : "");
+    snprintf(s->name, sizeof s->name, "%s", name);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(s->value, sizeof s->value, fmt, ap);
+    va_end(ap);
+}
+
+double report_pick(const report_ctx *ctx, double full, double quick) { return ctx->quick ? quick : full; }
+
+void report_progress(int done, int total, void *user)
+{
+    const report_ctx *ctx = user;
+    if (!ctx->tty) return;
+    fprintf(stderr, "\r%s%d/%d runs", ctx->progress, done, total);
+    fflush(stderr);
+}
+
+/* report_parallel on the library's thread pool (fss_parallel_for). */
+typedef struct {
+    int *status;
+    int (*fn)(int, void *);
+    void *user;
+} par_job;
+
+static void par_one(int i, void *arg)
+{
+    par_job *j = arg;
+    j->status[i] = j->fn(i, j->user);
+}
+
+int report_parallel(const report_ctx *ctx, int n, int (*fn)(int i, void *user), void *user)
+{
+    if (n <= 0) return 0;
+    par_job j = {calloc((size_t)n, sizeof(int)), fn, user};
+    if (!j.status) return FSS_ERR_NOMEM;
+    int r = fss_parallel_for(n, ctx->jobs, par_one, &j, NULL, NULL);
+    for (int i = 0; i < n && !r; i++) r = j.status[i];
+    free(j.status);
+    return r;
+}
+
+static double now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* The list of the files this report wrote, written atomically to path. */
+static int write_manifest(const report_ctx *ctx, const char *path)
+{
+    char tmp[1300];
+    snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid());
+    FILE *fp = fopen(tmp, "w");
+    if (!fp) {
+        fprintf(stderr, "fss: cannot write %s: %s\n", path, strerror(errno));
+        return 2;
+    }
+    for (int i = 0; i < ctx->nfiles; i++) fprintf(fp, "%s\n", ctx->files[i]);
+    int bad = ferror(fp);
+    if (fclose(fp)) bad = 1;
+    if (bad || rename(tmp, path)) {
+        fprintf(stderr, "fss: cannot write %s: %s\n", path, strerror(errno));
+        remove(tmp);
+        return 2;
+    }
+    return 0;
+}
+
+/* Files the previous report in this directory wrote (its manifest); those not
+ * written again are removed at commit so the directory holds one report. */
+static void remove_stale(const report_ctx *ctx)
+{
+    char path[1200], line[200];
+    snprintf(path, sizeof path, "%s/.fss-report-files", ctx->outdir);
+    FILE *fp = fopen(path, "r");
+    if (!fp) return;
+    while (fgets(line, sizeof line, fp)) {
+        line[strcspn(line, "\n")] = 0;
+        if (!line[0] || strchr(line, '/')) continue;
+        int keep = 0;
+        for (int i = 0; i < ctx->nfiles; i++)
+            if (!strcmp(ctx->files[i], line)) keep = 1;
+        if (keep) continue;
+        char old[1400];
+        snprintf(old, sizeof old, "%s/%s", ctx->outdir, line);
+        remove(old);
+    }
+    fclose(fp);
+}
+
+/* Rename every temporary file to its final name: report.html last, after
+ * removing the old one so a half-renamed directory never looks finished. */
+static int commit(report_ctx *ctx)
+{
+    char final[1200], tmp[1200];
+    snprintf(final, sizeof final, "%s/report.html", ctx->outdir);
+    remove(final);
+    remove_stale(ctx);
+    int html = -1;
+    for (int i = 0; i < ctx->nfiles; i++) {
+        if (!strcmp(ctx->files[i], "report.html")) {
+            html = i;
+            continue;
+        }
+        tmp_name(ctx, ctx->files[i], tmp, sizeof tmp);
+        snprintf(final, sizeof final, "%s/%s", ctx->outdir, ctx->files[i]);
+        if (rename(tmp, final)) {
+            fprintf(stderr, "fss report: cannot rename %s to %s: %s\n", tmp, final, strerror(errno));
+            return 2;
+        }
+    }
+    /* the manifest of this report, then the page itself */
+    snprintf(final, sizeof final, "%s/.fss-report-files", ctx->outdir);
+    if (write_manifest(ctx, final)) return 2;
+    if (html >= 0) {
+        tmp_name(ctx, "report.html", tmp, sizeof tmp);
+        snprintf(final, sizeof final, "%s/report.html", ctx->outdir);
+        if (rename(tmp, final)) {
+            fprintf(stderr, "fss report: cannot rename %s to %s: %s\n", tmp, final, strerror(errno));
+            return 2;
+        }
+    }
+    npending = 0;
+    return 0;
+}
+
+static void abort_all(void)
+{
+    for (int i = 0; i < npending; i++) unlink(pending[i]);
+    npending = 0;
+}
+
+json_t *report_provenance(const fss_model *m)
+{
+    char hash[32];
+    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)m->hash);
+    return json_pack("{s:s, s:s, s:s, s:I, s:s}", "fss_version", FSS_VERSION, "git_revision", FSS_GIT_REV, "preset",
+                     fss_preset_name(m->def.preset), "seed", (json_int_t)m->def.sim.seed, "model_hash", hash);
+}
+
+int report_device_available(const char *device) { return rp_device_available(device); }
+
+int report_run(const report_options *o)
+{
+    report_ctx *ctx = calloc(1, sizeof *ctx);
+    if (!ctx) {
+        fprintf(stderr, "fss report: out of memory\n");
+        return 2;
+    }
+    int rc = 2;
+    ctx->model = o->model;
+    ctx->paper = o->paper;
+    ctx->physical = o->physical;
+    ctx->outdir = o->outdir;
+    ctx->seeds = o->seeds;
+    ctx->jobs = o->jobs;
+    ctx->quick = o->quick;
+    ctx->svg = o->svg;
+    ctx->tty = isatty(2);
+    snprintf(ctx->footer, sizeof ctx->footer, "fss %s (git %s), preset %s, model %016llx%s", FSS_VERSION,
+             FSS_GIT_REV, fss_preset_name(ctx->model->def.preset), (unsigned long long)ctx->model->hash,
+             o->quick ? ", quick" : "");
+    report_rows_init(ctx);
+    report_setting_add(ctx, "preset", "%s", fss_preset_name(ctx->model->def.preset));
+    report_setting_add(ctx, "mode", "%s", o->quick ? "quick (--quick: shortened durations and grids)" : "full");
+    report_setting_add(ctx, "wind seeds", "%d (base seed %llu; seed k uses base + k)", o->seeds,
+                       (unsigned long long)ctx->model->def.sim.seed);
+    report_setting_add(ctx, "worker threads", "%d", o->jobs);
+    report_setting_add(ctx, "time step", "%g s (RK4)", ctx->model->def.sim.dt_s);
+    report_setting_add(ctx, "model changes", "%s%s%d --set option(s)", o->model_file ? "model file " : "",
+                       o->model_file ? o->model_file : "", o->n_set);
+
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+
+    double t_all = now_s();
+    clock_t cpu0 = clock();
+    int failed = 0;
+    for (int e = 0; e < NEXP; e++) {
+        const report_experiment *x = experiments[e];
+        snprintf(ctx->progress, sizeof ctx->progress, "[%d/%d] %s (%s) ... ", e + 1, (int)NEXP, x->title, x->ref);
+        fputs(ctx->progress, stderr);
+        fflush(stderr);
+        double t0 = now_s();
+        ctx->exp = x;
+        ctx->err[0] = 0;
+        int st = x->run ? x->run(ctx) : REPORT_NOT_IMPLEMENTED;
+        ctx->exp = NULL;
+        ctx->exp_seconds[e] = now_s() - t0;
+        ctx->exp_status[e] = st == REPORT_NOT_IMPLEMENTED ? st : (st ? 1 : 0);
+        if (ctx->tty) fprintf(stderr, "\r%s%20s\r%s", ctx->progress, "", ctx->progress);
+        if (st == REPORT_NOT_IMPLEMENTED) {
+            fprintf(stderr, "not yet implemented\n");
+        } else if (st) {
+            failed++;
+            snprintf(ctx->exp_message[e], sizeof ctx->exp_message[e], "%s", ctx->err[0] ? ctx->err : "error");
+            fprintf(stderr, "FAILED: %s\n", ctx->exp_message[e]);
+        } else {
+            fprintf(stderr, "%.1f s\n", ctx->exp_seconds[e]);
+        }
+    }
+    /* rows no experiment filled: say why */
+    for (int i = 0; i < ctx->nrows; i++) {
+        report_row *row = &ctx->rows[i];
+        for (int e = 0; e < NEXP && row->kind == RV_NONE; e++)
+            if (!strcmp(experiments[e]->key, row->section) && ctx->exp_status[e] > 0)
+                snprintf(row->note, sizeof row->note, "not computed: the experiment failed: %.500s",
+                         ctx->exp_message[e]);
+    }
+    report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads)",
+                       now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs);
+
+    char tmp[1200];
+    if (report_file_register(ctx, "summary.json", tmp, sizeof tmp) || report_write_summary(ctx, tmp) ||
+        report_file_register(ctx, "report.html", tmp, sizeof tmp) ||
+        report_write_html(ctx, experiments, NEXP, tmp)) {
+        fprintf(stderr, "fss report: %s\n", ctx->err);
+        goto done;
+    }
+    if (commit(ctx)) goto done;
+    fprintf(stderr, "fss report: wrote %s/report.html, %s/summary.json and %d figure(s) in %.1f s%s\n", o->outdir, o->outdir,
+            ctx->nfigs, now_s() - t_all, failed ? " (with failed experiments)" : "");
+    rc = failed ? 1 : 0;
+
+done:
+    abort_all();
+    report_blocks_free(ctx);
+    free(ctx);
+    return rc;
+}

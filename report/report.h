@@ -1,0 +1,28 @@
+/* The report module (report/): runs every experiment of the paper and writes
+ * DIR/report.html, DIR/summary.json and the figures (docs/report.md). The
+ * `fss report` command (cli/cmd_report.c) parses the options, builds the models
+ * and calls report_run. */
+#ifndef FSS_REPORT_REPORT_H
+#define FSS_REPORT_REPORT_H
+
+#include "fss/fss.h"
+
+typedef struct {
+    const fss_model *model;    /* the chosen preset with --model/--set applied */
+    const fss_model *paper;    /* the paper preset, same changes */
+    const fss_model *physical; /* the physical preset, same changes */
+    const char *outdir;        /* an existing, writable directory */
+    int seeds, jobs, quick, svg;
+    const char *model_file;    /* --model FILE, NULL if none (shown in the run settings) */
+    int n_set;                 /* number of model overrides (shown in the run settings) */
+} report_options;
+
+/* 1 when figures can be drawn with the device ("pngcairo", "svgcairo"). */
+int report_device_available(const char *device);
+
+/* Run every experiment and write the report; progress and errors go to stderr.
+ * Returns the exit status: 0 every experiment ran, 1 one failed (the report is
+ * still written and names it), 2 the report could not be written. */
+int report_run(const report_options *o);
+
+#endif
