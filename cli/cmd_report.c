@@ -58,10 +58,10 @@ static int build_preset(const cli_model_opts *mo, const char *preset, fss_model 
 
 int cmd_report(int argc, char **argv)
 {
-    const char *out = "report";
+    const char *out = "fss-report";
     int seeds = -1, jobs = 0, quick = 0, no_svg = 0;
     const cli_opt opts[] = {
-        {"--out", OPT_STRING, &out, NULL, "DIR", "output directory (created) [report]"},
+        {"--out", OPT_STRING, &out, NULL, "DIR", "output directory (created) [fss-report]"},
         {"--seeds", OPT_INT, &seeds, NULL, "N", "wind seeds per wind-driven number, 1..1000 [10; 2 with --quick]"},
         {"--jobs", OPT_INT, &jobs, NULL, "J", "worker threads, 1..256 (0: the number of online CPUs) [0]"},
         {"--quick", OPT_FLAG, &quick, NULL, NULL, "shorter durations and coarser grids (a smoke test)"},
