@@ -58,7 +58,7 @@ static int build_preset(const cli_model_opts *mo, const char *preset, fss_model 
 
 int cmd_report(int argc, char **argv)
 {
-    const char *out = "fss-report";
+    const char *out = "fss-report", *only = NULL;
     int seeds = -1, jobs = 0, quick = 0, no_svg = 0;
     const cli_opt opts[] = {
         {"--out", OPT_STRING, &out, NULL, "DIR", "output directory (created) [fss-report]"},
@@ -66,6 +66,8 @@ int cmd_report(int argc, char **argv)
         {"--jobs", OPT_INT, &jobs, NULL, "J", "worker threads, 1..256 (0: the number of online CPUs) [0]"},
         {"--quick", OPT_FLAG, &quick, NULL, NULL, "shorter durations and coarser grids (a smoke test)"},
         {"--no-svg", OPT_FLAG, &no_svg, NULL, NULL, "write PNG figures only (no SVG beside them)"},
+        {"--only", OPT_STRING, &only, NULL, "KEYS",
+         "run only these experiments (comma-separated section keys: fig05,...,require; for developing one) [all]"},
         {NULL, 0, NULL, NULL, NULL, NULL}};
     cli_model_opts mo;
     int r = cli_parse("report",
@@ -84,6 +86,11 @@ int cmd_report(int argc, char **argv)
     }
     if (jobs < 1 || jobs > 256) {
         fprintf(stderr, "fss report: --jobs %d: must be 1..256\n", jobs);
+        return 2;
+    }
+    char err[600];
+    if (only && report_check_only(only, err, sizeof err)) {
+        fprintf(stderr, "fss report: %s\n", err);
         return 2;
     }
     if (!report_device_available("pngcairo")) {
@@ -111,7 +118,8 @@ int cmd_report(int argc, char **argv)
                          .quick = quick,
                          .svg = !no_svg && report_device_available("svgcairo"),
                          .model_file = mo.model,
-                         .n_set = mo.n};
+                         .n_set = mo.n,
+                         .only = only};
     rc = report_run(&ro);
 
 done:

@@ -5,6 +5,8 @@
 #ifndef FSS_REPORT_REPORT_H
 #define FSS_REPORT_REPORT_H
 
+#include <stddef.h>
+
 #include "fss/fss.h"
 
 typedef struct {
@@ -15,7 +17,12 @@ typedef struct {
     int seeds, jobs, quick, svg;
     const char *model_file;    /* --model FILE, NULL if none (shown in the run settings) */
     int n_set;                 /* number of model overrides (shown in the run settings) */
+    const char *only;          /* comma-separated experiment keys to run (--only), NULL: all */
 } report_options;
+
+/* 0 when every comma-separated key of only names an experiment; else 2 with a message in err
+ * naming the key and the accepted ones. */
+int report_check_only(const char *only, char *err, size_t errlen);
 
 /* 1 when figures can be drawn with the device ("pngcairo", "svgcairo"). */
 int report_device_available(const char *device);

@@ -120,6 +120,58 @@ python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["preset"] == "p
 # the rerun without SVG removed the previous run's SVGs
 [ -z "$(find "$out" -name '*.svg')" ] && ok || bad "stale SVG files after a rerun with --no-svg"
 
+# --- progress in a log: a line at least every FSS_REPORT_PROGRESS_S while an experiment runs,
+# one run counter per experiment (the default interval is 10 s; 0.3 s here) ---
+FSS_REPORT_PROGRESS_S=0.3 python3 - "$FSS_BIN" "$tmp/prog" <<'PY2' && ok || bad "progress lines in a log"
+import re, subprocess, sys, time
+p = subprocess.Popen([sys.argv[1], "report", "--quick", "--seeds", "1", "--no-svg", "--out", sys.argv[2]],
+                     stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+import os
+chunks, last, gaps = [], time.monotonic(), []
+while True:
+    b = os.read(p.stderr.fileno(), 4096)
+    if not b:
+        break
+    now = time.monotonic()
+    gaps.append(now - last)
+    last = now
+    chunks.append(b.decode())
+assert p.wait() == 0
+text = "".join(chunks)
+lines = text.splitlines()
+# every experiment starts with its "[k/n] title (ref) ... " line and ends with its time
+starts = [l for l in lines if re.match(r"^\[\d+/\d+\] .* \.\.\. ", l)]
+assert len(starts) >= 12, text
+counters = [l for l in lines if re.match(r"^\[\d+/\d+\] (\d+/\d+ runs|running), \d+ s$", l)]
+assert counters, "no counter line: " + text
+# the counter of one experiment never goes back
+last_by_exp = {}
+for l in counters:
+    m = re.match(r"^\[(\d+)/\d+\] (\d+)/(\d+) runs", l)
+    if m:
+        k, d = m.group(1), int(m.group(2))
+        assert d >= last_by_exp.get(k, 0), l
+        last_by_exp[k] = d
+# generous against a loaded machine: the watchdog prints every 0.3 s
+assert max(gaps) < 3.0, f"{max(gaps):.1f} s without a progress line"
+PY2
+
+# --- --only: the chosen sections run, the others are listed as skipped ---
+if "$FSS_BIN" report --quick --seeds 1 --no-svg --only fig05,fig13 --out "$tmp/only" 2>"$tmp/only.err"; then ok; else bad "report --only failed: $(cat "$tmp/only.err")"; fi
+grep -q 'skipped (--only)' "$tmp/only.err" && ok || bad "--only: no skipped experiment in the progress"
+python3 - "$tmp/only" <<'PY2' && ok || bad "--only: summary.json / report.html"
+import json, os, sys
+d = sys.argv[1]
+s = json.load(open(os.path.join(d, "summary.json")))
+rows = {r["id"]: r for r in s["rows"]}
+assert rows["freq_x"]["fss"] is not None and rows["mean_wind_operational"]["fss"] is not None
+assert rows["best_gain"]["fss"] is None and "skipped" in rows["best_gain"]["note"], rows["best_gain"]
+html = open(os.path.join(d, "report.html")).read()
+assert "Skipped in this run" in html
+assert not [f for f in os.listdir(d) if f.startswith("fig20")], "a skipped section wrote its figure"
+PY2
+expect_fail "--only 'fig05,nope': 'nope' is not an experiment" "$FSS_BIN" report --only fig05,nope --out "$tmp/x"
+
 # --- bad input ---
 expect_fail "unknown option '--bogus'" "$FSS_BIN" report --bogus
 expect_fail "--seeds 0: must be 1..1000" "$FSS_BIN" report --seeds 0 --out "$tmp/x"

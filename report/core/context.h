@@ -30,8 +30,9 @@
 enum { REPORT_MAX_ROWS = 160, REPORT_MAX_FIGS = 64, REPORT_MAX_SETTINGS = 128, REPORT_MAX_FILES = 160 };
 enum { REPORT_MAX_BLOCKS = 64, REPORT_MAX_SEEDSETS = 48 };
 
-/* Return value of an experiment whose computation is not available yet. */
-enum { REPORT_NOT_IMPLEMENTED = -1 };
+/* Return value of an experiment whose computation is not available yet; status of one
+ * that --only left out. */
+enum { REPORT_NOT_IMPLEMENTED = -1, REPORT_SKIPPED = -2 };
 
 /* How a row's fss value is compared with the paper. */
 typedef enum {
@@ -127,6 +128,7 @@ enum { REPORT_SEED_PLOT = 32 };
 
 typedef struct report_ctx report_ctx;
 typedef int (*report_fn)(report_ctx *ctx);
+typedef struct report_progress_state report_progress_state;
 
 typedef struct {
     const char *key;   /* short id: anchors, figure names, row sections ("fig05") */
@@ -145,6 +147,7 @@ struct report_ctx {
     const fss_model *physical;/* the physical preset */
     const char *outdir;
     int seeds, jobs, quick, svg;
+    const char *only;         /* --only KEYS, NULL: every experiment */
     const report_experiment *exp; /* the experiment running now */
 
     int nrows, nfigs, nsettings, nfiles;
@@ -152,7 +155,7 @@ struct report_ctx {
     report_fig figs[REPORT_MAX_FIGS];
     report_setting settings[REPORT_MAX_SETTINGS];
     char files[REPORT_MAX_FILES][96]; /* final names of the files written (rename list) */
-    int exp_status[64];               /* per experiment: 0 done, REPORT_NOT_IMPLEMENTED, >0 failed */
+    int exp_status[64];               /* per experiment: 0 done, REPORT_NOT_IMPLEMENTED, REPORT_SKIPPED, >0 failed */
     double exp_seconds[64];
     char exp_message[64][600];
     char footer[256];                 /* provenance line drawn on every figure */
@@ -161,7 +164,7 @@ struct report_ctx {
     report_seedset seedsets[REPORT_MAX_SEEDSETS];
     report_headline head[2];          /* by preset (FSS_PRESET_PAPER, FSS_PRESET_PHYSICAL) */
     char err[600];                    /* message of the last failure */
-    char progress[320];               /* the progress line of the running experiment ("[4/12] ... ") */
+    report_progress_state *prog;      /* progress on stderr (core/progress.c); NULL: none */
     int tty;                          /* stderr is a terminal: runs counted on the progress line */
 };
 
@@ -195,8 +198,19 @@ const char *report_footer(const report_ctx *ctx);
 /* Run fn(i, user) for i = 0..n-1 on ctx->jobs threads; each i must write only
  * its own results. Returns the first non-zero return value (by i), else 0. */
 int report_parallel(const report_ctx *ctx, int n, int (*fn)(int i, void *user), void *user);
-/* On a terminal: "k/n runs" after the progress line (called serialised from the workers). */
+
+/* --- progress on stderr (core/progress.c): one counter of runs per experiment --- */
+/* Announce n more runs of the current experiment (report_parallel and rs_run_all do it);
+ * report_progress(done, total, ctx) then counts the batch's finished runs (called serialised
+ * from the workers, the progress callback of fss_parallel_for and fss_sweep_gains). */
+void report_runs_begin(report_ctx *ctx, int n);
 void report_progress(int done, int total, void *ctx);
+/* The progress of the run loop: a watchdog thread prints a line at least every interval_s
+ * when stderr is not a terminal (tty = 0). */
+report_progress_state *report_progress_start(int tty, double interval_s);
+void report_progress_stop(report_progress_state *p);
+void report_progress_begin(report_progress_state *p, int index, int count, const char *title, const char *ref);
+void report_progress_end(report_progress_state *p, const char *result);
 /* Full or quick value of a duration / grid size. */
 double report_pick(const report_ctx *ctx, double full, double quick);
 

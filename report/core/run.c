@@ -87,14 +87,6 @@ void report_setting_add(report_ctx *ctx, const char *name, const char *fmt, ...)
 
 double report_pick(const report_ctx *ctx, double full, double quick) { return ctx->quick ? quick : full; }
 
-void report_progress(int done, int total, void *user)
-{
-    const report_ctx *ctx = user;
-    if (!ctx->tty) return;
-    fprintf(stderr, "\r%s%d/%d runs", ctx->progress, done, total);
-    fflush(stderr);
-}
-
 /* report_parallel on the library's thread pool (fss_parallel_for). */
 typedef struct {
     int *status;
@@ -113,7 +105,8 @@ int report_parallel(const report_ctx *ctx, int n, int (*fn)(int i, void *user), 
     if (n <= 0) return 0;
     par_job j = {calloc((size_t)n, sizeof(int)), fn, user};
     if (!j.status) return FSS_ERR_NOMEM;
-    int r = fss_parallel_for(n, ctx->jobs, par_one, &j, NULL, NULL);
+    report_runs_begin((report_ctx *)ctx, n);
+    int r = fss_parallel_for(n, ctx->jobs, par_one, &j, report_progress, (void *)ctx);
     for (int i = 0; i < n && !r; i++) r = j.status[i];
     free(j.status);
     return r;
@@ -221,6 +214,49 @@ json_t *report_provenance(const fss_model *m)
 
 int report_device_available(const char *device) { return rp_device_available(device); }
 
+/* 1 when key is one of the comma-separated keys in list. */
+static int key_listed(const char *list, const char *key)
+{
+    size_t n = strlen(key);
+    for (const char *p = list; *p;) {
+        size_t m = strcspn(p, ",");
+        if (m == n && !strncmp(p, key, n)) return 1;
+        p += m;
+        if (*p) p++;
+    }
+    return 0;
+}
+
+int report_check_only(const char *only, char *err, size_t errlen)
+{
+    char key[64];
+    for (const char *p = only; ; ) {
+        size_t m = strcspn(p, ",");
+        snprintf(key, sizeof key, "%.*s", (int)(m < sizeof key - 1 ? m : sizeof key - 1), p);
+        int found = 0;
+        for (int e = 0; e < NEXP; e++) found |= m < sizeof key && !strcmp(experiments[e]->key, key);
+        if (!found) {
+            int k = snprintf(err, errlen, "--only '%s': '%s' is not an experiment (one of", only, key);
+            for (int e = 0; e < NEXP && k > 0 && (size_t)k < errlen; e++)
+                k += snprintf(err + k, errlen - (size_t)k, "%s %s", e ? "," : "", experiments[e]->key);
+            if (k > 0 && (size_t)k < errlen) snprintf(err + k, errlen - (size_t)k, ")");
+            return 2;
+        }
+        p += m;
+        if (!*p) return 0;
+        p++;
+    }
+}
+
+/* Seconds between progress lines in a log: 10, or FSS_REPORT_PROGRESS_S (0.1..3600; for tests). */
+static double progress_interval_s(void)
+{
+    const char *e = getenv("FSS_REPORT_PROGRESS_S");
+    char *end;
+    double v = e ? strtod(e, &end) : 10.0;
+    return e && end != e && !*end && v >= 0.1 && v <= 3600 ? v : 10.0;
+}
+
 int report_run(const report_options *o)
 {
     report_ctx *ctx = calloc(1, sizeof *ctx);
@@ -237,7 +273,9 @@ int report_run(const report_options *o)
     ctx->jobs = o->jobs;
     ctx->quick = o->quick;
     ctx->svg = o->svg;
+    ctx->only = o->only;
     ctx->tty = isatty(2);
+    ctx->prog = report_progress_start(ctx->tty, progress_interval_s());
     snprintf(ctx->footer, sizeof ctx->footer, "fss %s (git %s), preset %s, model %016llx%s", FSS_VERSION,
              FSS_GIT_REV, fss_preset_name(ctx->model->def.preset), (unsigned long long)ctx->model->hash,
              o->quick ? ", quick" : "");
@@ -248,6 +286,7 @@ int report_run(const report_options *o)
                        (unsigned long long)ctx->model->def.sim.seed);
     report_setting_add(ctx, "worker threads", "%d", o->jobs);
     report_setting_add(ctx, "time step", "%g s (RK4)", ctx->model->def.sim.dt_s);
+    if (o->only) report_setting_add(ctx, "sections", "only %s (--only); the others are skipped", o->only);
     report_setting_add(ctx, "model changes", "%s%s%d --set option(s)", o->model_file ? "model file " : "",
                        o->model_file ? o->model_file : "", o->n_set);
 
@@ -263,9 +302,12 @@ int report_run(const report_options *o)
     int failed = 0;
     for (int e = 0; e < NEXP; e++) {
         const report_experiment *x = experiments[e];
-        snprintf(ctx->progress, sizeof ctx->progress, "[%d/%d] %s (%s) ... ", e + 1, (int)NEXP, x->title, x->ref);
-        fputs(ctx->progress, stderr);
-        fflush(stderr);
+        report_progress_begin(ctx->prog, e, NEXP, x->title, x->ref);
+        if (ctx->only && !key_listed(ctx->only, x->key)) {
+            ctx->exp_status[e] = REPORT_SKIPPED;
+            report_progress_end(ctx->prog, "skipped (--only)");
+            continue;
+        }
         double t0 = now_s();
         ctx->exp = x;
         ctx->err[0] = 0;
@@ -273,17 +315,20 @@ int report_run(const report_options *o)
         ctx->exp = NULL;
         ctx->exp_seconds[e] = now_s() - t0;
         ctx->exp_status[e] = st == REPORT_NOT_IMPLEMENTED ? st : (st ? 1 : 0);
-        if (ctx->tty) fprintf(stderr, "\r%s%20s\r%s", ctx->progress, "", ctx->progress);
+        char result[700];
         if (st == REPORT_NOT_IMPLEMENTED) {
-            fprintf(stderr, "not yet implemented\n");
+            snprintf(result, sizeof result, "not yet implemented");
         } else if (st) {
             failed++;
             snprintf(ctx->exp_message[e], sizeof ctx->exp_message[e], "%s", ctx->err[0] ? ctx->err : "error");
-            fprintf(stderr, "FAILED: %s\n", ctx->exp_message[e]);
+            snprintf(result, sizeof result, "FAILED: %s", ctx->exp_message[e]);
         } else {
-            fprintf(stderr, "%.1f s\n", ctx->exp_seconds[e]);
+            snprintf(result, sizeof result, "%.1f s", ctx->exp_seconds[e]);
         }
+        report_progress_end(ctx->prog, result);
     }
+    report_progress_stop(ctx->prog);
+    ctx->prog = NULL;
     /* rows no experiment filled: say why */
     for (int i = 0; i < ctx->nrows; i++) {
         report_row *row = &ctx->rows[i];
@@ -291,6 +336,9 @@ int report_run(const report_options *o)
             if (!strcmp(experiments[e]->key, row->section) && ctx->exp_status[e] > 0)
                 snprintf(row->note, sizeof row->note, "not computed: the experiment failed: %.500s",
                          ctx->exp_message[e]);
+            else if (!strcmp(experiments[e]->key, row->section) && ctx->exp_status[e] == REPORT_SKIPPED)
+                snprintf(row->note, sizeof row->note, "not computed: section %s skipped (--only %.400s)",
+                         row->section, ctx->only);
     }
     report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads)",
                        now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs);
@@ -309,6 +357,7 @@ int report_run(const report_options *o)
 
 done:
     abort_all();
+    report_progress_stop(ctx->prog);
     report_blocks_free(ctx);
     free(ctx);
     return rc;

@@ -236,6 +236,8 @@ int report_write_html(report_ctx *ctx, const report_experiment *const *exps, int
         fputs(")</small></h2>\n<p class=status>", fp);
         if (ctx->exp_status[e] == REPORT_NOT_IMPLEMENTED)
             fputs("Not yet implemented in this build.", fp);
+        else if (ctx->exp_status[e] == REPORT_SKIPPED)
+            fputs("Skipped in this run (<code>--only</code>).", fp);
         else if (ctx->exp_status[e] != 0) {
             fputs("Failed: ", fp);
             esc(fp, ctx->exp_message[e]);

@@ -32,6 +32,7 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
         free(v);
         return 2;
     }
+    report_runs_begin(ctx, ng * S);
     fss_sweep_gains(&d, gains, ng, S, NAN, ctx->jobs, runs, report_progress, ctx);
     int st = 0;
     for (int i = 0; i < ng * S && !st; i++)

@@ -94,6 +94,7 @@ static void run_one(int i, void *user)
 
 int rs_run_all(report_ctx *ctx, rs_run *runs, int n)
 {
+    report_runs_begin(ctx, n);
     fss_parallel_for(n, ctx->jobs, run_one, runs, report_progress, ctx);
     for (int i = 0; i < n; i++)
         if (runs[i].status) {
