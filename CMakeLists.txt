@@ -16,6 +16,7 @@ include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
+pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
 find_package(Threads REQUIRED)
 
@@ -45,7 +46,7 @@ set_target_properties(fss PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJ
 target_include_directories(fss
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(fss PRIVATE PkgConfig::GSL PkgConfig::JANSSON Threads::Threads m)
+target_link_libraries(fss PRIVATE PkgConfig::GSL PkgConfig::JANSSON PkgConfig::LAPACKE Threads::Threads m)
 
 # the fss command-line tool
 file(GLOB FSS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cli/*.c)

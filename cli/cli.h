@@ -73,6 +73,8 @@ int cmd_step(int argc, char **argv);
 int cmd_id(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_linearize(int argc, char **argv);
+int cmd_stability(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 
 #endif

@@ -22,6 +22,14 @@
  * rotational one (either may be NULL). Returns non-zero (message printed) on a bad value. */
 int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gain_rot);
 
+/* --gain / --gain-rot (from the command line, --set or the model file) with a controller that does
+ * not use them: message naming the source, returns 2; 0 otherwise. */
+int cli_check_gain_use(const char *cmd, const cli_model_opts *mo, const fss_model *m);
+
+/* The closed-loop stability as JSON (fss stability; with_modes: the eigenvalue list too). */
+#include "fss/linear.h"
+json_t *cli_stability_json(const fss_stability *s, int with_modes);
+
 /* The simulation summary as JSON (the keys of docs/cli.md). */
 json_t *cli_sim_summary_json(const fss_sim_summary *s);
 

@@ -139,10 +139,42 @@ json_t *cli_sim_summary_json(const fss_sim_summary *s)
     json_object_set_new(o, "cable_slack_steps", json_integer(s->cable_slack_steps));
     json_object_set_new(o, "workspace_violations", json_integer(s->workspace_violations));
     json_object_set_new(o, "diverged", json_boolean(s->diverged));
+    json_object_set_new(o, "diverged_reason", json_string(fss_diverged_reason_name(s->diverged_reason)));
     json_object_set_new(o, "diverged_at_s", s->diverged ? json_real(s->diverged_at_s) : json_null());
+    json_t *lim = json_object();
+    for (int k = 0; k < 3; k++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "steps", json_integer(s->limit_steps[k]));
+        json_object_set_new(e, "first_at_s", s->limit_steps[k] ? json_real(s->first_limit_at_s[k]) : json_null());
+        json_object_set_new(lim, fss_limit_name(k), e);
+    }
+    json_object_set_new(o, "limits", lim);
     json_object_set_new(o, "steps", json_integer(s->steps));
     json_object_set_new(o, "t_end_s", json_real(s->t_end_s));
     return o;
+}
+
+/* Why a run stopped, in words. */
+static const char *diverged_text(const fss_sim_summary *sum, const fss_model *m)
+{
+    static char buf[160];
+    switch (sum->diverged_reason) {
+    case FSS_DIVERGED_NON_FINITE: return "a state became non-finite";
+    case FSS_DIVERGED_TERMINAL_ERROR:
+        snprintf(buf, sizeof buf, "terminal error beyond sim.divergence_bound_m = %g m", m->def.sim.divergence_bound_m);
+        return buf;
+    case FSS_DIVERGED_PLATFORM_OFFSET:
+        snprintf(buf, sizeof buf, "platform offset beyond sim.platform_offset_bound_m = %g m", m->def.sim.platform_offset_bound_m);
+        return buf;
+    case FSS_DIVERGED_SAS_WORKSPACE:
+        snprintf(buf, sizeof buf, "the SAS left its workspace (sas.workspace_radius_m = %g m)", m->def.sas.workspace_radius_m);
+        return buf;
+    case FSS_DIVERGED_LEG_STROKE:
+        snprintf(buf, sizeof buf, "a SAS leg beyond its stroke (sas.leg_stroke_m = %g m)", m->def.sas.leg_stroke_m);
+        return buf;
+    case FSS_DIVERGED_SINGULAR: return "the equations could not be evaluated (singular pose)";
+    default: return "unknown";
+    }
 }
 
 int cmd_simulate(int argc, char **argv)
@@ -176,7 +208,7 @@ int cmd_simulate(int argc, char **argv)
     }
     if (cli_add_gain_overrides(&mo, gain, gain_rot)) return 2;
     fss_model *m = malloc(sizeof *m);
-    if (!m || cli_resolve_model(&mo, m)) {
+    if (!m || cli_resolve_model(&mo, m) || cli_check_gain_use("simulate", &mo, m)) {
         free(m);
         return 2;
     }
@@ -223,6 +255,11 @@ int cmd_simulate(int argc, char **argv)
     } else {
         fss_sim_set_detail(s, 0);
     }
+    /* the linear stability of this run's sampled loop (about the unloaded equilibrium; cheap) */
+    char serr[512];
+    fss_stability stab;
+    int have_stab = fss_closed_loop_stability(m, &stab, serr, sizeof serr) == 0;
+    if (!have_stab) fprintf(stderr, "fss simulate: warning: no closed-loop stability: %s\n", serr);
     int tty = isatty(2);
     long total = fss_sim_total_steps(s), k = 0;
     while (fss_sim_step(s)) {
@@ -235,10 +272,11 @@ int cmd_simulate(int argc, char **argv)
     fss_sim_get_summary(s, &sum);
     if (sum.diverged) {
         if (csv) write_row(out.fp, fss_sim_last(s)); /* the state that exceeded the bound */
-        fprintf(stderr, "fss simulate: warning: the run diverged at t = %.2f s (terminal error beyond %g m or non-finite); "
-                        "outputs cover the run up to then\n", sum.diverged_at_s, m->def.sim.divergence_bound_m);
+        fprintf(stderr, "fss simulate: warning: the run diverged at t = %.2f s (%s); outputs cover the run up to then\n",
+                sum.diverged_at_s, diverged_text(&sum, m));
     }
     if (csv && cli_output_commit(&out)) {
+        if (have_stab) fss_stability_free(&stab);
         fss_sim_free(s);
         free(m);
         return 2;
@@ -248,16 +286,31 @@ int cmd_simulate(int argc, char **argv)
         json_object_set_new(o, "control", json_string(fss_control_name(m->def.control.kind)));
         json_object_set_new(o, "gain", json_real(m->def.control.gain));
         json_object_set_new(o, "gain_rot", json_real(m->def.control.gain_rot));
+        json_object_set_new(o, "closed_loop_stable", have_stab ? json_boolean(stab.stable) : json_null());
+        json_object_set_new(o, "closed_loop_growth_rate_per_s",
+                            have_stab && isfinite(stab.max_growth_rate_per_s) ? json_real(stab.max_growth_rate_per_s)
+                                                                              : json_null());
+        json_object_set_new(o, "closed_loop_frequency_hz", have_stab ? json_real(stab.critical_frequency_hz) : json_null());
         json_object_set_new(o, "provenance", cli_provenance(m));
         cli_print_json(o);
         json_decref(o);
     } else if (!csv) {
         printf("terminal error %.2f mm RMS (max %.2f mm), pointing %.2f arcmin RMS, platform offset max %.2f mm, "
-               "SAS displacement max %.2f mm, leg force max %.0f N%s\n",
+               "SAS displacement max %.2f mm, leg force max %.0f N",
                sum.terminal_error_rms_m * 1e3, sum.terminal_error_max_m * 1e3, sum.pointing_error_rms_arcmin,
-               sum.platform_offset_max_m * 1e3, sum.sas_displacement_max_m * 1e3, sum.leg_force_max_N,
-               sum.diverged ? " (diverged)" : "");
+               sum.platform_offset_max_m * 1e3, sum.sas_displacement_max_m * 1e3, sum.leg_force_max_N);
+        static const char *const limit_text[3] = {"SAS workspace", "leg stroke", "leg force"};
+        for (int q = 0; q < 3; q++)
+            if (sum.limit_steps[q])
+                printf("; %s limit exceeded in %ld steps from t = %.2f s", limit_text[q], sum.limit_steps[q],
+                       sum.first_limit_at_s[q]);
+        if (sum.diverged) printf("; DIVERGED at t = %.2f s: %s", sum.diverged_at_s, diverged_text(&sum, m));
+        if (have_stab && !stab.stable)
+            printf("; closed loop NOT STABLE (growth %.3g 1/s at %.3g Hz%s)", stab.max_growth_rate_per_s,
+                   stab.critical_frequency_hz, stab.excited_integrators ? ", drifting integrator" : "");
+        printf("\n");
     }
+    if (have_stab) fss_stability_free(&stab);
     fss_sim_free(s);
     free(m);
     return 0;

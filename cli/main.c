@@ -19,6 +19,8 @@ static const struct {
     {"step", cmd_step, "step response of the cable robot to a 500 N / 500 N m load (Fig. 13)"},
     {"id", cmd_id, "SAS inverse dynamics along a trajectory: leg forces, cabin wrench, A-B torques (Sect. 5)"},
     {"simulate", cmd_simulate, "coupled FSS simulation under wind with a vibration controller (Sects. 7, 8)"},
+    {"linearize", cmd_linearize, "the coupled model linearised about its equilibrium: A, B, C, D (state space)"},
+    {"stability", cmd_stability, "stability of the sampled closed loop as fss simulate runs it (growth rates)"},
     {"sweep", cmd_sweep, "sweep the dynamic controller's gain over seeds (Fig. 20)"},
 };
 

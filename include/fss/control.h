@@ -51,7 +51,6 @@ typedef struct {
     double a2_mps2[3], e2_radps2[3]; /* kinematic "rest": the second half-cycle's acceleration */
     double t_switch_s;               /* when it starts */
     int phase;                       /* 1 during the first half-cycle */
-    double R_GB0[3][3];            /* G R_C C R_B at the nominal initial state */
 } fss_builtin_ctx;
 
 /* "none", "kinematic", "dynamic", "user" */

@@ -140,7 +140,8 @@ typedef struct {
                             continuous (ideal: exact, continuous measurement) | rest (two constant accelerations,
                             arriving at rest at the end of the cycle) */
     int frame;           /* fss_control_frame of the dynamic law's rotation (G R_C C R_B)^T: measured (the
-                            platform's measured orientation, as printed) | nominal (its initial orientation) */
+                            platform's measured orientation, as printed) | nominal (the platform's nominal
+                            orientation; both with the A-B rotator's actual angles) */
 } fss_control_def;
 
 /* Simulation settings. */
@@ -151,6 +152,9 @@ typedef struct {
     int start;                 /* fss_start_kind: rest | equilibrium */
     double stats_from_s;       /* statistics window start, 0 */
     double divergence_bound_m; /* terminal error that stops a run as diverged, 1 m */
+    double platform_offset_bound_m; /* platform offset that stops a run as diverged, assumed 1 m */
+    int stop_at_limits;        /* 1: leaving the SAS workspace or a leg's stroke stops the run as diverged (the
+                                  SAS cannot go there); 0: counted only */
 } fss_sim_def;
 
 typedef struct {

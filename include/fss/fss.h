@@ -16,6 +16,7 @@
 #include "fss/control.h"
 #include "fss/sim.h"
 #include "fss/sweep.h"
+#include "fss/linear.h"
 
 #ifdef __cplusplus
 extern "C" {

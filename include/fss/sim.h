@@ -75,9 +75,28 @@ typedef struct {
     double leg_force_deviation_max_N;   /* max |F_i - F_i(0)| */
     long cable_slack_steps;             /* steps with any slack cable */
     long workspace_violations;          /* steps with any limit exceeded */
-    int diverged;                       /* the run stopped: terminal error beyond the bound or non-finite */
+    long limit_steps[3];                /* steps beyond each limit: SAS workspace sphere, leg stroke, leg force */
+    double first_limit_at_s[3];         /* when each limit was first exceeded (NAN if never) */
+    int diverged;                       /* the run stopped early: see diverged_reason */
+    int diverged_reason;                /* fss_diverged_reason (FSS_DIVERGED_NONE if the run went to its end) */
     double diverged_at_s;               /* when (NAN if not) */
 } fss_sim_summary;
+
+/* Why a run stopped early. A diverging simulation is a result, not an error. */
+typedef enum {
+    FSS_DIVERGED_NONE = 0,
+    FSS_DIVERGED_NON_FINITE,       /* a state became NaN or infinite */
+    FSS_DIVERGED_TERMINAL_ERROR,   /* |terminal error| > sim.divergence_bound_m */
+    FSS_DIVERGED_PLATFORM_OFFSET,  /* |platform offset| > sim.platform_offset_bound_m */
+    FSS_DIVERGED_SAS_WORKSPACE,    /* SAS displacement beyond sas.workspace_radius_m (sim.stop_at_limits = 1) */
+    FSS_DIVERGED_LEG_STROKE,       /* a SAS leg beyond +/- sas.leg_stroke_m (sim.stop_at_limits = 1) */
+    FSS_DIVERGED_SINGULAR          /* the equations could not be evaluated (singular pose) */
+} fss_diverged_reason;
+
+/* "none", "non_finite", "terminal_error", "platform_offset", "sas_workspace", "leg_stroke", "singular" */
+const char *fss_diverged_reason_name(int reason);
+/* "sas_workspace", "leg_stroke", "leg_force" for limit bit index 0, 1, 2 */
+const char *fss_limit_name(int index);
 
 typedef struct fss_sim fss_sim;
 

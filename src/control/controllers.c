@@ -16,10 +16,8 @@
 static void builtin_init(void *ctx, const fss_model *m)
 {
     fss_builtin_ctx *c = ctx;
+    (void)m;
     memset(c, 0, sizeof *c);
-    fss_comp_frame f;
-    fss_comp_frame_init(m, &f);
-    m3_store(m3_mul(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), f.RCB), c->R_GB0);
 }
 
 static void none_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
@@ -34,9 +32,16 @@ static void none_update(void *ctx, const fss_model *m, const fss_measurement *me
 static void dynamic_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
 {
     (void)ctx;
-    fss_builtin_ctx *c = ctx;
     if (!meas->accel_new) return; /* hold the last command */
-    m3 RGB = m3_load(m->def.control.frame == FSS_FRAME_NOMINAL ? CM33(c->R_GB0) : meas->R_GB);
+    m3 RGB;
+    if (m->def.control.frame == FSS_FRAME_NOMINAL) {
+        /* the platform at its nominal orientation, the rotator at its actual angles (encoders):
+         * G R_C(nominal) C R_B(thA, thB), Eq. (18) */
+        m3 RCB = m3_mul(m3_rot_y(meas->thB_rad), m3_rot_x(meas->thA_rad));
+        RGB = m3_mul(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), RCB);
+    } else {
+        RGB = m3_load(meas->R_GB);
+    }
     v3 a = m3_tmulv(RGB, v3_load(meas->accel_mps2));
     v3 e = m3_tmulv(RGB, v3_load(meas->accel_radps2));
     v3_store(v3_scale(a, m->def.control.gain), cmd->a_mps2);

@@ -129,6 +129,9 @@ const model_field model_fields[] = {
     ENUM("sim.start", sim.start, start_names, "Sect. 8: rest"),
     NUM("sim.stats_from_s", sim.stats_from_s, NONNEG, 0, 0, "s", "assumed: 0"),
     NUM("sim.divergence_bound_m", sim.divergence_bound_m, POS, 0, 0, "m", "assumed: 1 m"),
+    NUM("sim.platform_offset_bound_m", sim.platform_offset_bound_m, POS, 0, 0, "m", "assumed: 1 m"),
+    INT("sim.stop_at_limits", sim.stop_at_limits, 0, 1, "1",
+        "assumed: 1 (leaving the SAS workspace or a leg stroke ends the run as diverged)"),
 };
 const int model_field_count = (int)(sizeof model_fields / sizeof model_fields[0]);
 

@@ -187,6 +187,8 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.sim.start = FSS_START_REST; /* Sect. 8: at rest when the wind starts */
     d.sim.stats_from_s = 0.0;
     d.sim.divergence_bound_m = 1.0;
+    d.sim.platform_offset_bound_m = 1.0; /* assumed: 30x the uncontrolled operational offset */
+    d.sim.stop_at_limits = 1;            /* assumed: a run past the SAS's limits has no physical meaning */
 
     if (preset == FSS_PRESET_PAPER) {
         /* the paper read literally: white noise of unit standard deviation per sample (Sect. 3.2),

@@ -14,6 +14,7 @@
 #include "math/rotation.h"
 #include "sim/compensation.h"
 #include "sim/series.h"
+#include "sim/sim_internal.h"
 
 enum { NY = 28 }; /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping, A-B drives */
 
@@ -68,10 +69,12 @@ struct fss_sim {
     /* statistics */
     long ns;
     double sum_e2, sum_exyz2[3], sum_p2, max_e, max_p, max_off, max_off_xyz[3], max_sas, max_F, max_dF;
-    long slack_steps, limit_steps;
-    int stopped, diverged;
+    long slack_steps, limit_steps, limit_kind_steps[3];
+    double first_limit_at[3];
+    int stopped, diverged, diverged_reason;
     double diverged_at;
     int detail; /* 1: compute the feedback force for every record */
+    double ext_wrench[6]; /* an external wrench added to the wind's (linear analysis, sim_internal.h) */
 };
 
 static void platform_of(const double y[NY], fss_platform_state *p) { fss_platform_state_unpack(y, p); }
@@ -139,6 +142,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
+    for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
     double wg[6];
     fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     double Mp[6][6], bias[6];
@@ -346,6 +350,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
         memcpy(s->hist[k] + 3, s->y + 3, 3 * sizeof(double));
     }
     s->diverged_at = NAN;
+    for (int k = 0; k < 3; k++) s->first_limit_at[k] = NAN;
     s->detail = 1;
     *out = s;
     return FSS_OK;
@@ -528,12 +533,22 @@ static int record(fss_sim *s, double t, const eval_out *o)
     return FSS_OK;
 }
 
+/* Limit hits of the record just made: counted (whole run) and their first times. */
+static void count_limits(fss_sim *s)
+{
+    const fss_sim_record *r = &s->rec;
+    if (r->limits) s->limit_steps++;
+    for (int k = 0; k < 3; k++)
+        if (r->limits & (1 << k)) {
+            if (!s->limit_kind_steps[k]++) s->first_limit_at[k] = r->t_s;
+        }
+}
+
 static void accumulate(fss_sim *s)
 {
     const fss_sim_record *r = &s->rec;
     if (s->n == 0) memcpy(s->F0, r->leg_force_N, sizeof s->F0);
     if (r->slack_count) s->slack_steps++;
-    if (r->limits) s->limit_steps++;
     if (r->t_s + 1e-9 < s->m->def.sim.stats_from_s) return;
     s->ns++;
     double e = r->terminal_error_norm_m;
@@ -561,11 +576,38 @@ static int all_finite(const double *y, int n)
     return 1;
 }
 
-static void stop_diverged(fss_sim *s, double t)
+static void stop_diverged(fss_sim *s, double t, int reason)
 {
     s->diverged = 1;
+    s->diverged_reason = reason;
     s->diverged_at = t;
     s->stopped = 1;
+}
+
+/* Why the state of the record just made ends the run (FSS_DIVERGED_NONE: it does not). */
+static int divergence_of(const fss_sim *s)
+{
+    const fss_sim_def *sd = &s->m->def.sim;
+    const fss_sim_record *r = &s->rec;
+    if (!all_finite(s->y, NY) || !isfinite(r->terminal_error_norm_m)) return FSS_DIVERGED_NON_FINITE;
+    if (!(r->terminal_error_norm_m <= sd->divergence_bound_m)) return FSS_DIVERGED_TERMINAL_ERROR;
+    if (!(v3_norm(v3_load(r->platform_offset_m)) <= sd->platform_offset_bound_m)) return FSS_DIVERGED_PLATFORM_OFFSET;
+    if (sd->stop_at_limits && (r->limits & 1)) return FSS_DIVERGED_SAS_WORKSPACE;
+    if (sd->stop_at_limits && (r->limits & 2)) return FSS_DIVERGED_LEG_STROKE;
+    return FSS_DIVERGED_NONE;
+}
+
+const char *fss_diverged_reason_name(int reason)
+{
+    static const char *const names[] = {"none",        "non_finite",    "terminal_error", "platform_offset",
+                                        "sas_workspace", "leg_stroke", "singular"};
+    return reason >= 0 && reason <= FSS_DIVERGED_SINGULAR ? names[reason] : "unknown";
+}
+
+const char *fss_limit_name(int index)
+{
+    static const char *const names[] = {"sas_workspace", "leg_stroke", "leg_force"};
+    return index >= 0 && index < 3 ? names[index] : "unknown";
 }
 
 int fss_sim_step(fss_sim *s)
@@ -579,7 +621,7 @@ int fss_sim_step(fss_sim *s)
     s->wind_force = wind_at(s, t); /* held over the step */
     rotator_at(s, t);
     if (sense(s, t)) {
-        stop_diverged(s, t);
+        stop_diverged(s, t, FSS_DIVERGED_SINGULAR);
         return 0;
     }
     if (s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
@@ -587,11 +629,13 @@ int fss_sim_step(fss_sim *s)
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
     if (evaluate(s, t, s->y, &s->cmd, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
-        stop_diverged(s, t);
+        stop_diverged(s, t, all_finite(s->y, NY) ? FSS_DIVERGED_SINGULAR : FSS_DIVERGED_NON_FINITE);
         return 0;
     }
-    if (!all_finite(s->y, NY) || !(s->rec.terminal_error_norm_m <= m->def.sim.divergence_bound_m)) {
-        stop_diverged(s, t);
+    count_limits(s);
+    int why = divergence_of(s);
+    if (why) {
+        stop_diverged(s, t, why);
         return 0;
     }
     accumulate(s);
@@ -614,7 +658,7 @@ int fss_sim_step(fss_sim *s)
         fss_compensation_motion(&s->comp, m, &p, zero6, s->y + 12, s->y + 18, ap, s->y + 15, s->y + 21, ep);
     }
     if (st || !all_finite(s->y, NY)) {
-        stop_diverged(s, (double)s->n * h);
+        stop_diverged(s, (double)s->n * h, all_finite(s->y, NY) ? FSS_DIVERGED_SINGULAR : FSS_DIVERGED_NON_FINITE);
         return 0;
     }
     if (s->n >= s->total) s->stopped = 1;
@@ -643,7 +687,12 @@ void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *o)
     o->leg_force_deviation_max_N = s->max_dF;
     o->cable_slack_steps = s->slack_steps;
     o->workspace_violations = s->limit_steps;
+    for (int k = 0; k < 3; k++) {
+        o->limit_steps[k] = s->limit_kind_steps[k];
+        o->first_limit_at_s[k] = s->first_limit_at[k];
+    }
     o->diverged = s->diverged;
+    o->diverged_reason = s->diverged_reason;
     o->diverged_at_s = s->diverged ? s->diverged_at : NAN;
 }
 
@@ -709,4 +758,56 @@ int fss_sim_run(const fss_model *m, const fss_controller *controller, fss_sim_su
     if (summary) fss_sim_get_summary(s, summary);
     fss_sim_free(s);
     return FSS_OK;
+}
+
+/* ---- hooks for the linear analysis (sim_internal.h) ---- */
+
+int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double sas_acc[6], const double W[6],
+                        double dy[FSS_SIM_NPLANT], double *out)
+{
+    double yy[NY] = {0}, d[NY];
+    memcpy(yy, y, FSS_SIM_NPLANT * sizeof(double));
+    fss_sas_command c;
+    memcpy(c.a_mps2, sas_acc, sizeof c.a_mps2);
+    memcpy(c.e_radps2, sas_acc + 3, sizeof c.e_radps2);
+    double keep[6];
+    memcpy(keep, s->ext_wrench, sizeof keep);
+    memcpy(s->ext_wrench, W, sizeof keep);
+    int st = evaluate(s, fss_sim_time(s), yy, &c, 0.0, &s->ev2);
+    memcpy(s->ext_wrench, keep, sizeof keep);
+    if (st) return st;
+    derivative(s, yy, &s->ev2, d);
+    memcpy(dy, d, FSS_SIM_NPLANT * sizeof(double));
+    if (out) {
+        const fss_model *m = s->m;
+        for (int i = 0; i < 3; i++) out[i] = s->ev2.kin.tP_m[i] - v3_get(s->comp.target, i);
+        v3 z = m3_col(m3_load(CM33(s->ev2.kin.RP)), 2), z0 = m3_col(s->comp.RP_target, 2);
+        v3_store(v3_cross(z0, z), out + 3);
+        memcpy(out + 6, s->ev2.acc, 6 * sizeof(double));
+        for (int i = 0; i < 3; i++) out[12 + i] = y[i] - m->def.cable.nominal_position_m[i];
+        memcpy(out + 15, y + 3, 3 * sizeof(double));
+    }
+    return FSS_OK;
+}
+
+void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wrench, W, sizeof s->ext_wrench); }
+
+int fss_sim_loop_size_(const fss_sim *s) { return FSS_SIM_NPLANT + 6 + 6 + 6 * s->hist_n; }
+
+void fss_sim_loop_get_(const fss_sim *s, double *x)
+{
+    memcpy(x, s->y, FSS_SIM_NPLANT * sizeof(double));
+    memcpy(x + FSS_SIM_NPLANT, s->cmd.a_mps2, 3 * sizeof(double));
+    memcpy(x + FSS_SIM_NPLANT + 3, s->cmd.e_radps2, 3 * sizeof(double));
+    memcpy(x + FSS_SIM_NPLANT + 6, s->v_prev, 6 * sizeof(double));
+    for (int k = 0; k < s->hist_n; k++) memcpy(x + FSS_SIM_NPLANT + 12 + 6 * k, s->hist[k], 6 * sizeof(double));
+}
+
+void fss_sim_loop_set_(fss_sim *s, const double *x)
+{
+    memcpy(s->y, x, FSS_SIM_NPLANT * sizeof(double));
+    memcpy(s->cmd.a_mps2, x + FSS_SIM_NPLANT, 3 * sizeof(double));
+    memcpy(s->cmd.e_radps2, x + FSS_SIM_NPLANT + 3, 3 * sizeof(double));
+    memcpy(s->v_prev, x + FSS_SIM_NPLANT + 6, 6 * sizeof(double));
+    for (int k = 0; k < s->hist_n; k++) memcpy(s->hist[k], x + FSS_SIM_NPLANT + 12 + 6 * k, 6 * sizeof(double));
 }

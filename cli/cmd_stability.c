@@ -1,0 +1,107 @@
+/* fss stability: the sampled closed loop as fss simulate runs it, as a discrete linear map; its
+ * eigenvalues as growth rates and frequencies (fss/linear.h, docs/stability.md). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "cli.h"
+#include "cli_sim_opts.h"
+#include "fss/linear.h"
+
+static json_t *num_or_null(double v) { return isfinite(v) ? json_real(v) : json_null(); }
+
+json_t *cli_stability_json(const fss_stability *s, int with_modes)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "stable", json_boolean(s->stable));
+    json_object_set_new(o, "max_growth_rate_per_s", num_or_null(s->max_growth_rate_per_s));
+    json_object_set_new(o, "critical_frequency_hz", json_real(s->critical_frequency_hz));
+    json_object_set_new(o, "critical_damping_ratio", json_real(s->critical_damping_ratio));
+    json_object_set_new(o, "efold_s", num_or_null(s->efold_s));
+    json_object_set_new(o, "period_s", json_real(s->period_s));
+    json_object_set_new(o, "steps_per_period", json_integer(s->steps_per_period));
+    json_object_set_new(o, "states", json_integer(s->n));
+    json_object_set_new(o, "excited_modes", json_integer(s->n_excited));
+    json_object_set_new(o, "excited_integrators", json_integer(s->excited_integrators));
+    json_object_set_new(o, "integrator_excitation", json_real(s->integrator_excitation));
+    if (with_modes) {
+        json_t *a = json_array();
+        for (int i = 0; i < s->n; i++) {
+            const fss_loop_mode *md = &s->modes[i];
+            json_t *e = json_object();
+            json_object_set_new(e, "growth_rate_per_s", num_or_null(md->growth_rate_per_s));
+            json_object_set_new(e, "frequency_hz", json_real(md->frequency_hz));
+            json_object_set_new(e, "damping_ratio", json_real(md->damping_ratio));
+            json_object_set_new(e, "z", json_pack("[f,f]", md->z_re, md->z_im));
+            json_object_set_new(e, "excited", json_boolean(md->excited));
+            json_object_set_new(e, "integrator", json_boolean(md->integrator));
+            json_array_append_new(a, e);
+        }
+        json_object_set_new(o, "eigenvalues", a);
+    }
+    return o;
+}
+
+int cmd_stability(int argc, char **argv)
+{
+    const char *gain = NULL, *gain_rot = NULL;
+    int as_json = 0, all = 0;
+    const cli_opt opts[] = {
+        CLI_SIM_OPTIONS,
+        {"--gain", OPT_STRING, &gain, NULL, "LAMBDA",
+         "dynamic-control gain lambda; sets --gain-rot too [model control.gain; paper default 2.6]"},
+        {"--gain-rot", OPT_STRING, &gain_rot, NULL, "LAMBDA",
+         "rotational gain, overriding --gain [model control.gain_rot; paper default 2.6]"},
+        {"--all", OPT_FLAG, &all, NULL, NULL, "list every eigenvalue, not only the excited ones (text output)"},
+        {"--json", OPT_FLAG, &as_json, NULL, NULL, "print the result and every eigenvalue as JSON"},
+        {NULL, 0, NULL, NULL, NULL, NULL}};
+    cli_model_opts mo;
+    int r = cli_parse("stability",
+                      "Linear stability of the sampled closed loop exactly as fss simulate runs it (RK4 steps, pose and "
+                      "accelerometer sampling with averaging, hold and latency, the controller): the map of the loop's "
+                      "state over one base period, by central differences of the simulation step with wind and noise "
+                      "off, about the unloaded equilibrium. Eigenvalues z as growth rates ln|z|/T (1/s) and "
+                      "frequencies arg(z)/(2 pi T); a mode counts if a wrench on the platform excites it.",
+                      opts, argc, argv, &mo);
+    if (r) return r == 1 ? 0 : 2;
+    if (cli_add_gain_overrides(&mo, gain, gain_rot)) return 2;
+    fss_model *m = malloc(sizeof *m);
+    if (!m || cli_resolve_model(&mo, m) || cli_check_gain_use("stability", &mo, m)) {
+        free(m);
+        return 2;
+    }
+    fss_stability s;
+    char err[512] = "";
+    if (fss_closed_loop_stability(m, &s, err, sizeof err)) {
+        fprintf(stderr, "fss stability: %s\n", err);
+        free(m);
+        return 2;
+    }
+    if (as_json) {
+        json_t *o = cli_stability_json(&s, 1);
+        json_object_set_new(o, "control", json_string(fss_control_name(m->def.control.kind)));
+        json_object_set_new(o, "gain", json_real(m->def.control.gain));
+        json_object_set_new(o, "gain_rot", json_real(m->def.control.gain_rot));
+        json_object_set_new(o, "provenance", cli_provenance(m));
+        cli_print_json(o);
+        json_decref(o);
+    } else {
+        printf("# fss stability, preset %s, control %s", fss_preset_name(m->def.preset), fss_control_name(m->def.control.kind));
+        if (m->def.control.kind == FSS_CONTROL_DYNAMIC) printf(", gain %g, gain_rot %g", m->def.control.gain, m->def.control.gain_rot);
+        printf(": period %g s (%d steps), %d states, %d excited\n", s.period_s, s.steps_per_period, s.n, s.n_excited);
+        printf("%s: max growth rate %.6g 1/s at %.6g Hz (damping ratio %.4g), e-folding %.4g s; integrators: %s "
+               "(excitation %.2g)\n",
+               s.stable ? "stable" : "NOT STABLE", s.max_growth_rate_per_s, s.critical_frequency_hz,
+               s.critical_damping_ratio, s.efold_s, s.excited_integrators ? "excited (the loop drifts)" : "not excited",
+               s.integrator_excitation);
+        printf("%18s %14s %14s %8s %11s\n", "growth_rate_per_s", "frequency_hz", "damping_ratio", "excited", "integrator");
+        for (int i = 0; i < s.n; i++) {
+            const fss_loop_mode *md = &s.modes[i];
+            if (!all && !md->excited) continue;
+            printf("%18.6g %14.6f %14.6g %8s %11s\n", md->growth_rate_per_s, md->frequency_hz, md->damping_ratio,
+                   md->excited ? "yes" : "no", md->integrator ? "yes" : "no");
+        }
+    }
+    fss_stability_free(&s);
+    free(m);
+    return 0;
+}

@@ -1,0 +1,146 @@
+/* The coupled plant linearised about its unloaded equilibrium: see fss/linear.h. */
+#include <gsl/gsl_eigen.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fss/linear.h"
+#include "fss/sim.h"
+#include "math/vec3.h"
+#include "sim/sim_internal.h"
+
+const char *const fss_lin_state_names[FSS_LIN_NX] = {
+    "platform_x_m",    "platform_y_m",    "platform_z_m",    "platform_phix_rad", "platform_phiy_rad", "platform_phiz_rad",
+    "platform_vx_mps", "platform_vy_mps", "platform_vz_mps", "platform_wx_radps", "platform_wy_radps", "platform_wz_radps",
+    "sas_x_m",         "sas_y_m",         "sas_z_m",         "sas_rhox_rad",      "sas_rhoy_rad",      "sas_rhoz_rad",
+    "sas_vx_mps",      "sas_vy_mps",      "sas_vz_mps",      "sas_wx_radps",      "sas_wy_radps",      "sas_wz_radps"};
+const char *const fss_lin_input_names[FSS_LIN_NU] = {
+    "wind_fx_N",      "wind_fy_N",      "wind_fz_N",      "wind_mx_Nm",        "wind_my_Nm",        "wind_mz_Nm",
+    "sas_cmd_ax_mps2", "sas_cmd_ay_mps2", "sas_cmd_az_mps2", "sas_cmd_ex_radps2", "sas_cmd_ey_radps2", "sas_cmd_ez_radps2"};
+const char *const fss_lin_output_names[FSS_LIN_NY] = {
+    "terminal_error_x_m", "terminal_error_y_m", "terminal_error_z_m", "pointing_error_x_rad", "pointing_error_y_rad",
+    "pointing_error_z_rad", "accel_x_mps2",     "accel_y_mps2",       "accel_z_mps2",         "accel_ex_radps2",
+    "accel_ey_radps2",      "accel_ez_radps2",  "pose_x_m",           "pose_y_m",             "pose_z_m",
+    "pose_phix_rad",        "pose_phiy_rad",    "pose_phiz_rad"};
+
+/* Wrench at O_C of force f and moment mo applied at the wind's application point (global). */
+static void wrench_of(const fss_model *m, const double R[3][3], const double u[6], double W[6])
+{
+    double r[3];
+    for (int i = 0; i < 3; i++)
+        r[i] = R[i][0] * m->def.wind.application_point_m[0] + R[i][1] * m->def.wind.application_point_m[1] +
+               R[i][2] * m->def.wind.application_point_m[2];
+    W[0] = u[0];
+    W[1] = u[1];
+    W[2] = u[2];
+    W[3] = u[3] + r[1] * u[2] - r[2] * u[1];
+    W[4] = u[4] + r[2] * u[0] - r[0] * u[2];
+    W[5] = u[5] + r[0] * u[1] - r[1] * u[0];
+}
+
+int fss_linearize(const fss_model *m0, fss_linear_model *out, char *err, size_t errlen)
+{
+    memset(out, 0, sizeof *out);
+    fss_model *mp = malloc(sizeof *mp);
+    if (!mp) return FSS_ERR_NOMEM;
+    fss_model_def d = m0->def;
+    d.control.kind = FSS_CONTROL_NONE;
+    d.sim.start = FSS_START_REST;
+    d.wind.generator = FSS_GEN_FILTER;
+    d.sim.duration_s = d.sim.dt_s;
+    int st = fss_model_init(mp, &d, err, errlen);
+    fss_sim *s = NULL;
+    if (!st) st = fss_sim_create(mp, NULL, &s, err, errlen);
+    if (st) {
+        free(mp);
+        return st;
+    }
+    double x0[FSS_LIN_NX], tP[3], rho[3], vP[3], wP[3];
+    fss_platform_state p;
+    fss_sim_platform(s, &p);
+    fss_platform_state_pack(&p, x0);
+    fss_sim_sas(s, tP, rho, vP, wP);
+    memcpy(x0 + 12, tP, sizeof tP);
+    memcpy(x0 + 15, rho, sizeof rho);
+    memcpy(x0 + 18, vP, sizeof vP);
+    memcpy(x0 + 21, wP, sizeof wP);
+    memcpy(out->x0, x0, sizeof x0);
+    double R[3][3];
+    fss_platform_rotation(mp, p.phi_rad, R);
+
+    double zero6[6] = {0}, fp[FSS_LIN_NX], fm[FSS_LIN_NX], yp[FSS_LIN_NY], ym[FSS_LIN_NY];
+    /* state columns: central differences, step 1e-6 in SI units (the map is smooth; roundoff on
+     * the 150 m platform height is 1e-14 m, truncation O(h^2)) */
+    const double h = 1e-6;
+    for (int j = 0; j < FSS_LIN_NX && !st; j++) {
+        double x[FSS_LIN_NX];
+        memcpy(x, x0, sizeof x);
+        x[j] = x0[j] + h;
+        st = fss_sim_plant_eval_(s, x, zero6, zero6, fp, yp);
+        x[j] = x0[j] - h;
+        if (!st) st = fss_sim_plant_eval_(s, x, zero6, zero6, fm, ym);
+        for (int i = 0; i < FSS_LIN_NX; i++) out->A[i][j] = (fp[i] - fm[i]) / (2 * h);
+        for (int i = 0; i < FSS_LIN_NY; i++) out->C[i][j] = (yp[i] - ym[i]) / (2 * h);
+    }
+    /* input columns: the equations are affine in the wrench and the SAS acceleration */
+    for (int j = 0; j < FSS_LIN_NU && !st; j++) {
+        double u[FSS_LIN_NU] = {0}, W[6], a[6];
+        double hu = j < 6 ? 1.0 : 1e-3;
+        for (int sg = 0; sg < 2 && !st; sg++) {
+            u[j] = sg ? -hu : hu;
+            wrench_of(mp, CM33(R), u, W);
+            memcpy(a, u + 6, sizeof a);
+            st = fss_sim_plant_eval_(s, x0, a, W, sg ? fm : fp, sg ? ym : yp);
+        }
+        for (int i = 0; i < FSS_LIN_NX; i++) out->B[i][j] = (fp[i] - fm[i]) / (2 * hu);
+        for (int i = 0; i < FSS_LIN_NY; i++) out->D[i][j] = (yp[i] - ym[i]) / (2 * hu);
+    }
+    if (st && err) snprintf(err, errlen, "linearisation: %s", fss_status_string(st));
+    fss_sim_free(s);
+    free(mp);
+    return st;
+}
+
+typedef struct {
+    double re, im;
+} cplx;
+
+static int cmp_cplx(const void *a, const void *b)
+{
+    const cplx *x = a, *y = b;
+    double fx = fabs(x->im), fy = fabs(y->im);
+    if (fx != fy) return (fx > fy) - (fx < fy);
+    if (x->im != y->im) return (x->im > y->im) - (x->im < y->im);
+    return (x->re > y->re) - (x->re < y->re);
+}
+
+int fss_linear_eigenvalues(const double *a, int n, double *re, double *im)
+{
+    gsl_matrix *A = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_vector_complex *ev = gsl_vector_complex_alloc((size_t)n);
+    gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc((size_t)n);
+    cplx *c = malloc((size_t)n * sizeof *c);
+    int rc = -1;
+    if (A && ev && w && c) {
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) gsl_matrix_set(A, (size_t)i, (size_t)j, a[i * n + j]);
+        if (!gsl_eigen_nonsymm(A, ev, w)) {
+            for (int i = 0; i < n; i++) {
+                c[i].re = GSL_REAL(gsl_vector_complex_get(ev, (size_t)i));
+                c[i].im = GSL_IMAG(gsl_vector_complex_get(ev, (size_t)i));
+            }
+            qsort(c, (size_t)n, sizeof *c, cmp_cplx);
+            for (int i = 0; i < n; i++) {
+                re[i] = c[i].re;
+                im[i] = c[i].im;
+            }
+            rc = n;
+        }
+    }
+    free(c);
+    if (w) gsl_eigen_nonsymm_free(w);
+    gsl_vector_complex_free(ev);
+    gsl_matrix_free(A);
+    return rc;
+}

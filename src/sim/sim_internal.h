@@ -1,0 +1,31 @@
+/* Internal hooks of the coupled simulation for the linear analysis (src/analysis/linearize.c,
+ * stability.c). Not part of the public API. */
+#ifndef FSS_SIM_INTERNAL_H
+#define FSS_SIM_INTERNAL_H
+
+#include "fss/sim.h"
+
+enum {
+    FSS_SIM_NPLANT = 24, /* platform t, phi, v, w; SAS B t_P, rho, v_P, w_P (no work integrals) */
+    FSS_SIM_NOUT = 18    /* terminal error (3), pointing error vector (3), platform {a; eps} (6), pose offset (6) */
+};
+
+/* The plant's derivative dy at state y (FSS_SIM_NPLANT values) with the SAS's relative
+ * acceleration sas_acc (6, {B}) and an external wrench W (force, moment about O_C; global) in place
+ * of the wind; out (may be NULL): the FSS_SIM_NOUT outputs. The rotator is at its present angles. */
+int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double sas_acc[6], const double W[6],
+                        double dy[FSS_SIM_NPLANT], double *out);
+
+/* A constant external wrench (force, moment about O_C; global) added to the wind's in every
+ * later step (0 by default): the input of the sampled loop's map. */
+void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]);
+
+/* The state of the sampled loop at a step boundary, as the step sees it: plant state, held SAS
+ * command, the accelerometer's averaging memory and the pose-latency history. */
+int fss_sim_loop_size_(const fss_sim *s);
+void fss_sim_loop_get_(const fss_sim *s, double *x);
+void fss_sim_loop_set_(fss_sim *s, const double *x);
+/* Index of the platform twist {v; w} in the plant and loop states (6 values). */
+enum { FSS_SIM_LOOP_TWIST = 6 };
+
+#endif
