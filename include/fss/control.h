@@ -51,6 +51,7 @@ typedef struct {
     double a2_mps2[3], e2_radps2[3]; /* kinematic "rest": the second half-cycle's acceleration */
     double t_switch_s;               /* when it starts */
     int phase;                       /* 1 during the first half-cycle */
+    double a_prev[6];                /* dynamic, delay compensation: the previous accelerometer sample {a; eps} */
 } fss_builtin_ctx;
 
 /* "none", "kinematic", "dynamic", "user" */

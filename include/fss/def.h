@@ -37,6 +37,7 @@ typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC,
 typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS, FSS_KIN_REST } fss_kinematic_mode;
 typedef enum { FSS_ACCEL_AVERAGE = 0, FSS_ACCEL_INSTANT } fss_accel_sampling;
 typedef enum { FSS_FRAME_MEASURED = 0, FSS_FRAME_NOMINAL } fss_control_frame;
+typedef enum { FSS_DELAY_NONE = 0, FSS_DELAY_EXTRAPOLATE } fss_delay_compensation;
 typedef enum { FSS_REACTION_INERTIAL = 0, FSS_REACTION_MINUS_STATIC } fss_perturbation_reaction;
 
 /* A rigid body's mass properties. The frame of com_m and inertia_kgm2 is
@@ -142,6 +143,10 @@ typedef struct {
     int frame;           /* fss_control_frame of the dynamic law's rotation (G R_C C R_B)^T: measured (the
                             platform's measured orientation, as printed) | nominal (the platform's nominal
                             orientation; both with the A-B rotator's actual angles) */
+    int delay_compensation; /* fss_delay_compensation of the dynamic law: none (the sample as it is, Sect. 8.2) |
+                               extrapolate (linear extrapolation of the last two accelerometer samples to the middle
+                               of the coming hold: a_k + (a_k - a_k-1) d / T, d = T for average sampling, T/2 for
+                               instant; cancels the sample-and-hold lag that destabilises the loop, docs/stability.md) */
 } fss_control_def;
 
 /* Simulation settings. */

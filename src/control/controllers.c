@@ -42,8 +42,22 @@ static void dynamic_update(void *ctx, const fss_model *m, const fss_measurement 
     } else {
         RGB = m3_load(meas->R_GB);
     }
-    v3 a = m3_tmulv(RGB, v3_load(meas->accel_mps2));
-    v3 e = m3_tmulv(RGB, v3_load(meas->accel_radps2));
+    double s6[6];
+    memcpy(s6, meas->accel_mps2, 3 * sizeof(double));
+    memcpy(s6 + 3, meas->accel_radps2, 3 * sizeof(double));
+    if (m->def.control.delay_compensation == FSS_DELAY_EXTRAPOLATE) {
+        /* the sample stands for the acceleration d before now (the averaging's centre, T/2, plus the
+         * hold's mean lag, T/2; instant: the hold's only): extrapolate the last two samples by d */
+        fss_builtin_ctx *c = ctx;
+        double f = m->def.sensors.accel_sampling == FSS_ACCEL_INSTANT ? 0.5 : 1.0;
+        for (int i = 0; i < 6; i++) {
+            double v = s6[i];
+            s6[i] = v + f * (v - c->a_prev[i]);
+            c->a_prev[i] = v;
+        }
+    }
+    v3 a = m3_tmulv(RGB, v3_load(s6));
+    v3 e = m3_tmulv(RGB, v3_load(s6 + 3));
     v3_store(v3_scale(a, m->def.control.gain), cmd->a_mps2);
     v3_store(v3_scale(e, m->def.control.gain_rot), cmd->e_radps2);
 }

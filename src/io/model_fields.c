@@ -38,6 +38,7 @@ static const char *const control_names[] = {"none", "kinematic", "dynamic", "use
 static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL};
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
+static const char *const delay_names[] = {"none", "extrapolate", NULL};
 static const char *const reaction_names[] = {"inertial", "minus-static", NULL};
 
 const model_field model_fields[] = {
@@ -122,6 +123,8 @@ const model_field model_fields[] = {
     NUM("control.gain_rot", control.gain_rot, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda (rotation)"),
     ENUM("control.kinematic_mode", control.kinematic_mode, kinmode_names, "Sect. 8.1 interpretation"),
     ENUM("control.frame", control.frame, frame_names, "Sect. 8.2: rotation of the dynamic law (measured as printed)"),
+    ENUM("control.delay_compensation", control.delay_compensation, delay_names,
+         "assumed: none, as the paper (extrapolate: a causal lead against the sample-and-hold lag)"),
 
     NUM("sim.dt_s", sim.dt_s, POS | RG_HI, 0, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS | RG_HI, 0, 1e6, "s", "assumed: 600 s"),

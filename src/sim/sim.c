@@ -792,7 +792,7 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
 
 void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wrench, W, sizeof s->ext_wrench); }
 
-int fss_sim_loop_size_(const fss_sim *s) { return FSS_SIM_NPLANT + 6 + 6 + 6 * s->hist_n; }
+int fss_sim_loop_size_(const fss_sim *s) { return FSS_SIM_NPLANT + 6 + 6 + 6 + 6 * s->hist_n; }
 
 void fss_sim_loop_get_(const fss_sim *s, double *x)
 {
@@ -800,7 +800,8 @@ void fss_sim_loop_get_(const fss_sim *s, double *x)
     memcpy(x + FSS_SIM_NPLANT, s->cmd.a_mps2, 3 * sizeof(double));
     memcpy(x + FSS_SIM_NPLANT + 3, s->cmd.e_radps2, 3 * sizeof(double));
     memcpy(x + FSS_SIM_NPLANT + 6, s->v_prev, 6 * sizeof(double));
-    for (int k = 0; k < s->hist_n; k++) memcpy(x + FSS_SIM_NPLANT + 12 + 6 * k, s->hist[k], 6 * sizeof(double));
+    memcpy(x + FSS_SIM_NPLANT + 12, s->bctx.a_prev, 6 * sizeof(double)); /* the built-in controller's memory */
+    for (int k = 0; k < s->hist_n; k++) memcpy(x + FSS_SIM_NPLANT + 18 + 6 * k, s->hist[k], 6 * sizeof(double));
 }
 
 void fss_sim_loop_set_(fss_sim *s, const double *x)
@@ -809,5 +810,6 @@ void fss_sim_loop_set_(fss_sim *s, const double *x)
     memcpy(s->cmd.a_mps2, x + FSS_SIM_NPLANT, 3 * sizeof(double));
     memcpy(s->cmd.e_radps2, x + FSS_SIM_NPLANT + 3, 3 * sizeof(double));
     memcpy(s->v_prev, x + FSS_SIM_NPLANT + 6, 6 * sizeof(double));
-    for (int k = 0; k < s->hist_n; k++) memcpy(s->hist[k], x + FSS_SIM_NPLANT + 12 + 6 * k, 6 * sizeof(double));
+    memcpy(s->bctx.a_prev, x + FSS_SIM_NPLANT + 12, 6 * sizeof(double));
+    for (int k = 0; k < s->hist_n; k++) memcpy(s->hist[k], x + FSS_SIM_NPLANT + 18 + 6 * k, 6 * sizeof(double));
 }

@@ -21,7 +21,8 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
 void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]);
 
 /* The state of the sampled loop at a step boundary, as the step sees it: plant state, held SAS
- * command, the accelerometer's averaging memory and the pose-latency history. */
+ * command, the accelerometer's averaging memory, the built-in controller's memory (its previous
+ * accelerometer sample) and the pose-latency history. */
 int fss_sim_loop_size_(const fss_sim *s);
 void fss_sim_loop_get_(const fss_sim *s, double *x);
 void fss_sim_loop_set_(fss_sim *s, const double *x);
