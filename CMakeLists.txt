@@ -5,7 +5,7 @@ set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+  set(CMAKE_BUILD_TYPE Release) # -O3: the simulation runs 1.6x faster than at RelWithDebInfo's -O2 (docs/performance.md)
 endif()
 
 option(FSS_WERROR "Treat warnings as errors" OFF)

@@ -97,6 +97,86 @@ static void test_locked_equals_rigid(void)
     }
 }
 
+/* ---- the locked cabin's fast path (control none) equals the full cabin evaluation ---- */
+static void zero_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
+{
+    (void)ctx, (void)m, (void)meas;
+    memset(cmd, 0, sizeof *cmd);
+}
+
+static void windy_run(fss_model_def *d)
+{
+    d->sim.duration_s = 30;
+    d->wind.v10_mps = 12;
+}
+
+static void windy_turned(fss_model_def *d)
+{
+    windy_run(d);
+    d->cabin.theta_a_rad = 0.25;
+    d->cabin.theta_b_rad = -0.15;
+}
+
+static void windy_minus_static(fss_model_def *d)
+{
+    windy_turned(d);
+    d->cable.perturbation_reaction = FSS_REACTION_MINUS_STATIC;
+}
+
+/* |a - b| relative to the largest |b| seen for that quantity (tracked in *scale) */
+static void track(double a, double b, double *scale, double *worst)
+{
+    *scale = fmax(*scale, fabs(b));
+    *worst = fmax(*worst, fabs(a - b));
+}
+
+static void test_locked_equals_full(void)
+{
+    void (*edits[4])(fss_model_def *) = {windy_run, windy_turned, windy_minus_static, windy_run};
+    for (int v = 0; v < 4; v++) {
+        fss_model *m = make(v < 3 ? FSS_PRESET_PAPER : FSS_PRESET_PHYSICAL, edits[v]);
+        /* the built-in 'none' takes the locked path; a user controller commanding zero, the full one */
+        fss_controller zero = {"zero", NULL, zero_update, NULL};
+        fss_sim *a = start(m, NULL), *b = start(m, &zero);
+        enum { NQ = 8 };
+        double sc[NQ] = {0}, wo[NQ] = {0}, feedback = 0;
+        long n = 0;
+        while (fss_sim_step(a) && fss_sim_step(b)) {
+            const fss_sim_record *x = fss_sim_last(a), *y = fss_sim_last(b);
+            for (int i = 0; i < 3; i++) {
+                track(x->platform_offset_m[i], y->platform_offset_m[i], &sc[0], &wo[0]);
+                track(x->platform_a_mps2[i], y->platform_a_mps2[i], &sc[1], &wo[1]);
+                track(x->platform_e_radps2[i], y->platform_e_radps2[i], &sc[2], &wo[2]);
+                track(x->terminal_error_m[i], y->terminal_error_m[i], &sc[3], &wo[3]);
+                feedback = fmax(feedback, fabs(y->feedback_force_N[i]) + fabs(y->feedback_moment_Nm[i]));
+            }
+            for (int i = 0; i < 6; i++) {
+                track(x->leg_force_N[i], y->leg_force_N[i], &sc[4], &wo[4]);
+                track(x->leg_force_coupling_N[i], y->leg_force_coupling_N[i], &sc[5], &wo[5]);
+                track(x->leg_length_m[i], y->leg_length_m[i], &sc[7], &wo[7]);
+            }
+            track(x->TA_Nm, y->TA_Nm, &sc[6], &wo[6]);
+            track(x->TB_Nm, y->TB_Nm, &sc[6], &wo[6]);
+            track(x->pointing_error_rad, y->pointing_error_rad, &sc[3], &wo[3]);
+            for (int i = 0; i < 4; i++) track(x->work_J[i], y->work_J[i], &sc[7], &wo[7]);
+            n++;
+        }
+        CHECK_MSG(n == fss_sim_total_steps(a), "variant %d: %ld steps", v, n);
+        for (int q = 0; q < NQ; q++)
+            CHECK_MSG(sc[q] > 0 && wo[q] <= 1e-8 * sc[q], "variant %d, quantity %d: locked vs full differ by %g (scale %g)",
+                      v, q, wo[q], sc[q]);
+        CHECK_MSG(feedback < 1e-6, "variant %d: the full path's feedback force of a locked SAS is %g", v, feedback);
+        fss_sim_summary sa, sb;
+        fss_sim_get_summary(a, &sa);
+        fss_sim_get_summary(b, &sb);
+        CHECK_MSG(fabs(sa.leg_force_max_N - sb.leg_force_max_N) <= 1e-8 * sb.leg_force_max_N, "variant %d: max leg force", v);
+        CHECK_MSG(fabs(sa.terminal_error_rms_m - sb.terminal_error_rms_m) <= 1e-8 * sb.terminal_error_rms_m, "variant %d: rms", v);
+        fss_sim_free(a);
+        fss_sim_free(b);
+        free(m);
+    }
+}
+
 /* ---- energy: wind work + SAS actuator work - cable damping = change of total energy ---- */
 static double rotator_now[6]; /* the rotator state total_energy() uses */
 
@@ -454,6 +534,7 @@ int main(void)
 {
     test_no_wind_equilibrium();
     test_locked_equals_rigid();
+    test_locked_equals_full();
     test_energy_balance();
     test_rotator_trajectory();
     test_ideal_compensation();

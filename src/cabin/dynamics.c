@@ -9,41 +9,77 @@
  * M_Ui s_i; the drive force is extension-positive, F = -(F_Leg + U). */
 #include <string.h>
 
+#include "cabin/cabin_eval.h"
 #include "cabin/cabin_internal.h"
-#include "math/lin6.h"
+
+/* One body's motion as the dynamics reads it: the kinematics' record, or (cabin_motion_shift)
+ * that motion with a platform acceleration added, or rest. */
+typedef struct {
+    double mass_kg;
+    v3 com, a, w, e;
+    m3 I;
+} body_motion;
+
+static body_motion body_read(const fss_cabin_body *b, const cabin_motion_shift *sh, v3 tC)
+{
+    body_motion r;
+    r.mass_kg = b->mass_kg;
+    r.com = v3_load(b->com_m);
+    r.I = m3_load(b->inertia_kgm2);
+    r.a = v3_load(b->a_mps2);
+    r.w = v3_load(b->w_radps);
+    r.e = v3_load(b->e_radps2);
+    if (sh) {
+        if (sh->statics) {
+            r.a = r.w = r.e = v3_zero();
+        } else {
+            /* the accelerations are affine in the platform's {a; eps}: the rigid field about O_C */
+            v3 aC = v3_load(sh->aC_mps2), eC = v3_load(sh->eC_radps2);
+            r.a = v3_add(r.a, v3_add(aC, v3_cross(eC, v3_sub(r.com, tC))));
+            r.e = v3_add(r.e, eC);
+        }
+    }
+    return r;
+}
 
 /* d'Alembert moment of a body about its mass centre: -(I eps + w x I w). */
-static v3 body_inertial_moment(const fss_cabin_body *b)
+static v3 body_inertial_moment(const body_motion *b)
 {
-    m3 I = m3_load(b->inertia_kgm2);
-    v3 w = v3_load(b->w_radps);
-    return v3_neg(v3_add(m3_mulv(I, v3_load(b->e_radps2)), v3_cross(w, m3_mulv(I, w))));
+    return v3_neg(v3_add(m3_mulv(b->I, b->e), v3_cross(b->w, m3_mulv(b->I, b->w))));
 }
 
 /* m (g - a): gravity plus d'Alembert force of a body. */
-static v3 body_net_force(const fss_cabin_body *b, v3 g) { return v3_scale(v3_sub(g, v3_load(b->a_mps2)), b->mass_kg); }
+static v3 body_net_force(const body_motion *b, v3 g) { return v3_scale(v3_sub(g, b->a), b->mass_kg); }
 
 int fss_cabin_dynamics(const fss_model *m, const fss_cabin_kin *k, fss_cabin_forces *out)
 {
+    return cabin_dynamics_ex(m, k, NULL, NULL, out);
+}
+
+int cabin_dynamics_ex(const fss_model *m, const fss_cabin_kin *k, const cabin_motion_shift *sh, cabin_hcache *hc,
+                      fss_cabin_forces *out)
+{
     v3 g = v3_load(m->def.gravity_mps2);
-    const fss_cabin_body *bd = k->body;
-    const fss_cabin_body *ee = &bd[FSS_BODY_END_EFFECTOR];
+    v3 tC0 = v3_load(k->tC_m);
+    body_motion bd[FSS_CABIN_NBODIES];
+    for (int j = 0; j < FSS_CABIN_NBODIES; j++) bd[j] = body_read(&k->body[j], sh, tC0);
+    const body_motion *ee = &bd[FSS_BODY_END_EFFECTOR];
     v3 tP = v3_load(k->tP_m), tM = v3_load(k->tM_m);
     v3 C[6], D[6];
     mat6 H;
     double N[6], FLeg[6];
 
     /* end effector: Newton (27) and Euler about o (28), as d'Alembert terms */
-    v3 e = v3_sub(v3_load(ee->com_m), tP);
+    v3 e = v3_sub(ee->com, tP);
     v3 fP = body_net_force(ee, g);
     v3 mP = v3_add(v3_cross(e, fP), body_inertial_moment(ee));
     v3 nf = fP, nm = mP;
 
     for (int i = 0; i < 6; i++) {
-        const fss_cabin_body *lo = &bd[FSS_BODY_LEG + 2 * i], *up = &bd[FSS_BODY_LEG + 2 * i + 1];
+        const body_motion *lo = &bd[FSS_BODY_LEG + 2 * i], *up = &bd[FSS_BODY_LEG + 2 * i + 1];
         v3 Bi = v3_load(k->Bi_m[i]), s = v3_load(k->s[i]);
         /* Eq. (30): D_i = sum m r x (a - g) + I A + W x I W over both parts, about B_i */
-        v3 rL = v3_sub(v3_load(lo->com_m), Bi), rU = v3_sub(v3_load(up->com_m), Bi);
+        v3 rL = v3_sub(lo->com, Bi), rU = v3_sub(up->com, Bi);
         D[i] = v3_neg(v3_add(v3_add(v3_cross(rL, body_net_force(lo, g)), body_inertial_moment(lo)),
                              v3_add(v3_cross(rU, body_net_force(up, g)), body_inertial_moment(up))));
         /* Eq. (26): F_Si = C_i + F_Leg,i s_i with C_i = D_i x s_i / L_i */
@@ -66,12 +102,20 @@ int fss_cabin_dynamics(const fss_model *m, const fss_cabin_kin *k, fss_cabin_for
     N[3] = nm.x;
     N[4] = nm.y;
     N[5] = nm.z;
-    if (mat6_solve(&H, N, FLeg) || !(mat6_pivot_ratio(&H) <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
+    /* H depends on the pose only: factorised once per kinematics when the caller keeps hc */
+    cabin_hcache local;
+    if (!hc) hc = &local, hc->have = 0;
+    if (!hc->have) {
+        mat6_lu_factor(&H, &hc->lu);
+        hc->have = 1;
+    }
+    if (!hc->lu.ok || !(mat6_lu_pivot_ratio(&hc->lu) <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
+    mat6_lu_solve(&hc->lu, N, FLeg);
 
     /* legs: spherical-joint force, drive force (31), universal joint (32) */
     v3 sumFU = v3_zero(), sumMFU = v3_zero();
     for (int i = 0; i < 6; i++) {
-        const fss_cabin_body *lo = &bd[FSS_BODY_LEG + 2 * i], *up = &bd[FSS_BODY_LEG + 2 * i + 1];
+        const body_motion *lo = &bd[FSS_BODY_LEG + 2 * i], *up = &bd[FSS_BODY_LEG + 2 * i + 1];
         v3 s = v3_load(k->s[i]);
         v3 FS = v3_axpy(FLeg[i], s, C[i]);
         /* U_i = m_U s_i . (g - a_U): platform-side part's axial Newton equation */
@@ -92,8 +136,8 @@ int fss_cabin_dynamics(const fss_model *m, const fss_cabin_kin *k, fss_cabin_for
     }
 
     /* SAS base: Eq. (33), Eq. (34) about M with the axial torques added */
-    const fss_cabin_body *base = &bd[FSS_BODY_SAS_BASE], *fw = &bd[FSS_BODY_FRAMEWORK];
-    v3 kB = v3_sub(v3_load(base->com_m), tM), kf = v3_sub(v3_load(fw->com_m), tM);
+    const body_motion *base = &bd[FSS_BODY_SAS_BASE], *fw = &bd[FSS_BODY_FRAMEWORK];
+    v3 kB = v3_sub(base->com, tM), kf = v3_sub(fw->com, tM);
     v3 FA = v3_sub(sumFU, body_net_force(base, g));
     v3 MA = v3_sub(sumMFU, v3_add(v3_cross(kB, body_net_force(base, g)), body_inertial_moment(base)));
     /* framework: Eqs. (35), (36) */

@@ -3,13 +3,18 @@
 #include <math.h>
 #include <string.h>
 
+/* fmax/fmin written out (they are library calls otherwise); same results, NaN included:
+ * a NaN candidate never replaces the running value. */
+static inline double max_of(double acc, double x) { return x > acc ? x : acc; }
+static inline double min_of(double acc, double x) { return x < acc ? x : acc; }
+
 static int lu6(double a[6][6], int piv[6], double *minpiv, double *maxpiv)
 {
     *minpiv = INFINITY;
     *maxpiv = 0.0;
     double scale = 0.0;
     for (int i = 0; i < 6; i++)
-        for (int j = 0; j < 6; j++) scale = fmax(scale, fabs(a[i][j]));
+        for (int j = 0; j < 6; j++) scale = max_of(scale, fabs(a[i][j]));
     for (int k = 0; k < 6; k++) {
         int p = k;
         for (int i = k + 1; i < 6; i++)
@@ -22,8 +27,8 @@ static int lu6(double a[6][6], int piv[6], double *minpiv, double *maxpiv)
                 a[p][j] = t;
             }
         double d = a[k][k];
-        *minpiv = fmin(*minpiv, fabs(d));
-        *maxpiv = fmax(*maxpiv, fabs(d));
+        *minpiv = min_of(*minpiv, fabs(d));
+        *maxpiv = max_of(*maxpiv, fabs(d));
         if (!(fabs(d) > 1e-14 * scale)) return -1;
         for (int i = k + 1; i < 6; i++) {
             double f = a[i][k] / d;
@@ -34,7 +39,7 @@ static int lu6(double a[6][6], int piv[6], double *minpiv, double *maxpiv)
     return 0;
 }
 
-static void lu6_solve(double a[6][6], const int piv[6], double x[6])
+static void lu6_solve(const double (*a)[6], const int piv[6], double x[6])
 {
     for (int k = 0; k < 6; k++) {
         double t = x[k];
@@ -56,7 +61,7 @@ int mat6_solve(const mat6 *A, const double b[6], double x[6])
     memcpy(a, A->a, sizeof a);
     if (lu6(a, piv, &mn, &mx)) return -1;
     memcpy(y, b, sizeof y);
-    lu6_solve(a, piv, y);
+    lu6_solve((const double(*)[6])a, piv, y);
     memcpy(x, y, sizeof y);
     return 0;
 }
@@ -70,7 +75,7 @@ int mat6_inverse(const mat6 *A, mat6 *inv)
     for (int j = 0; j < 6; j++) {
         double e[6] = {0};
         e[j] = 1.0;
-        lu6_solve(a, piv, e);
+        lu6_solve((const double(*)[6])a, piv, e);
         for (int i = 0; i < 6; i++) inv->a[i][j] = e[i];
     }
     return 0;
@@ -84,6 +89,23 @@ double mat6_pivot_ratio(const mat6 *A)
     if (lu6(a, piv, &mn, &mx)) return INFINITY;
     return mx / mn;
 }
+
+int mat6_lu_factor(const mat6 *A, mat6_lu *lu)
+{
+    memcpy(lu->a, A->a, sizeof lu->a);
+    lu->ok = lu6(lu->a, lu->piv, &lu->minpiv, &lu->maxpiv) == 0;
+    return lu->ok ? 0 : -1;
+}
+
+void mat6_lu_solve(const mat6_lu *lu, const double b[6], double x[6])
+{
+    double y[6];
+    memcpy(y, b, sizeof y);
+    lu6_solve(lu->a, lu->piv, y);
+    memcpy(x, y, sizeof y);
+}
+
+double mat6_lu_pivot_ratio(const mat6_lu *lu) { return lu->ok ? lu->maxpiv / lu->minpiv : INFINITY; }
 
 void mat6_mulv(const mat6 *A, const double x[6], double y[6])
 {

@@ -17,6 +17,20 @@ void mat6_zero(mat6 *A);
 /* Set the 3x3 block at (block row r, block col c), r, c in {0, 1}. */
 void mat6_set_block(mat6 *A, int r, int c, m3 blk);
 m3 mat6_get_block(const mat6 *A, int r, int c);
+/* LU factorisation kept for several right-hand sides (one factorisation, same results as
+ * mat6_solve and mat6_pivot_ratio of the same matrix). */
+typedef struct {
+    double a[6][6];
+    int piv[6];
+    int ok; /* 0: singular to working precision */
+    double minpiv, maxpiv;
+} mat6_lu;
+/* Returns 0, or -1 if A is singular (then lu->ok = 0). */
+int mat6_lu_factor(const mat6 *A, mat6_lu *lu);
+/* x = A^-1 b for a factorisation with lu->ok; x may alias b. */
+void mat6_lu_solve(const mat6_lu *lu, const double b[6], double x[6]);
+/* mat6_pivot_ratio of the factorised matrix (INFINITY when singular). */
+double mat6_lu_pivot_ratio(const mat6_lu *lu);
 /* Condition estimate: ratio of the largest to smallest pivot magnitude of the LU. */
 double mat6_pivot_ratio(const mat6 *A);
 

@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cabin/cabin_eval.h"
 #include "fss/cable_analysis.h"
 #include "fss/wind.h"
 #include "math/lin6.h"
@@ -25,6 +26,7 @@ typedef struct {
     fss_cabin_kin kin;
     fss_cabin_forces cab;   /* with the platform acceleration set to zero */
     fss_cabin_forces cabf;  /* at the solved platform acceleration (leg forces, joint forces, torques) */
+    cabin_hcache hc;        /* H of Eq. (29) for kin */
     double power[4];        /* wind, SAS actuators (sum F_i Ldot_i), cable damping loss, A-B drives (W) */
     double wind_wrench[6];
     double acc[6];          /* platform {a; eps} */
@@ -42,6 +44,14 @@ struct fss_sim {
     fss_builtin_ctx bctx;
     fss_comp_frame comp;
     fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
+    /* locked cabin (control none, constant rotator): platform + cabin is one rigid body */
+    int locked;
+    cabin_locked lk;
+    mat6_lu lk_M;            /* its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
+    double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
+    double lk_I[3][3];       /* inertia about O_C in {C} */
+    double Rnom[3][3];       /* exp(cable.nominal_rotation_rad) */
+    int Rnom_identity;
     fss_wind_gen *wind;
     fss_series wind_series;  /* a measured wind replacing the generator (n = 0: none) */
     int wind_is_speed;
@@ -127,15 +137,65 @@ static void rotator_at(fss_sim *s, double t)
     fss_comp_frame_at(s->m, s->ab_now[0], s->ab_now[3], &s->comp);
 }
 
+/* G R_C of the platform state: fss_platform_rotation with the nominal rotation kept (the
+ * product with an identity nominal rotation is exact, so it is skipped). */
+static void platform_R(const fss_sim *s, const double phi[3], double R[3][3])
+{
+    m3 Re = rot_exp(v3_load(phi));
+    m3_store(s->Rnom_identity ? Re : m3_mul(Re, m3_load(CM33(s->Rnom))), R);
+}
+
+/* The locked cabin: the evaluation of the same equations with the cabin as one rigid body of
+ * the platform, solved in {C} where its spatial inertia is constant (tests/test_sim.c compares
+ * it with the full evaluation). Leg forces are left to record() (cabin_locked_forces). */
+static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o)
+{
+    const fss_model *m = s->m;
+    const double *tv = y, *phi = y + 3, *v = y + 6, *w = y + 9;
+    platform_R(s, phi, o->R);
+    fss_cable_wrench(m, tv, CM33(o->R), v, w, &o->cable);
+    double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
+    fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
+    double wg[6];
+    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    m3 R = m3_load(CM33(o->R));
+    /* external wrench: cables + wind + platform gravity - the static reaction subtracted */
+    const double *cf = o->cable.force_N, *cm = o->cable.moment_Nm, *ww = o->wind_wrench, *ws = s->w_static;
+    v3 fext = v3_make(cf[0] + ww[0] + wg[0] - ws[0], cf[1] + ww[1] + wg[1] - ws[1], cf[2] + ww[2] + wg[2] - ws[2]);
+    v3 mext = v3_make(cm[0] + ww[3] + wg[3] - ws[3], cm[1] + ww[4] + wg[4] - ws[4], cm[2] + ww[5] + wg[5] - ws[5]);
+    v3 wb = m3_tmulv(R, v3_load(w)), h = v3_load(s->lk_h);
+    v3 fb = v3_sub(m3_tmulv(R, fext), v3_cross(wb, v3_cross(wb, h)));
+    v3 mb = v3_sub(m3_tmulv(R, mext), v3_cross(wb, m3_mulv(m3_load(CM33(s->lk_I)), wb)));
+    if (s->coupling_gravity) { /* the cabin's weight at its mass centre */
+        v3 gb = m3_tmulv(R, v3_load(m->def.gravity_mps2)), hc = v3_load(s->lk.moment_kgm);
+        fb = v3_add(fb, v3_scale(gb, s->lk.mass_kg));
+        mb = v3_add(mb, v3_cross(hc, gb));
+    }
+    double rhs[6] = {fb.x, fb.y, fb.z, mb.x, mb.y, mb.z}, ab[6];
+    mat6_lu_solve(&s->lk_M, rhs, ab);
+    v3_store(m3_mulv(R, v3_load(ab)), o->acc);
+    v3_store(m3_mulv(R, v3_load(ab + 3)), o->acc + 3);
+    memset(o->sas_acc, 0, sizeof o->sas_acc);
+    v3 vpt = v3_add(v3_load(v), v3_cross(v3_load(w), m3_mulv(R, v3_load(m->def.wind.application_point_m))));
+    o->power[0] = v3_dot(v3_load(Fv), vpt);
+    o->power[1] = 0; /* the legs do not move */
+    o->power[2] = 0;
+    o->power[3] = 0; /* nor the rotator */
+    for (int i = 0; i < 6; i++)
+        if (s->perturbation || o->cable.tension_N[i] > 0) o->power[2] += m->def.cable.damping_nspm * o->cable.rate_mps[i] * o->cable.rate_mps[i];
+    return FSS_OK;
+}
+
 /* One evaluation of the coupled equations of motion at y with SAS command cmd and wind force F.
  * Returns FSS_OK or an error status (singular pose). */
 static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_command *cmd, double F, eval_out *o)
 {
+    if (s->locked) return evaluate_locked(s, y, F, o);
     const fss_model *m = s->m;
     rotator_at(s, t);
     fss_platform_state p;
     platform_of(y, &p);
-    fss_platform_rotation(m, p.phi_rad, o->R);
+    platform_R(s, p.phi_rad, o->R);
     fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
@@ -156,8 +216,9 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         memcpy(o->sas_acc + 3, cmd->e_radps2, 3 * sizeof(double));
     }
     fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo);
+    o->hc.have = 0;
     int st = fss_cabin_kinematics(&s->mc, &o->mo, &o->kin);
-    if (!st) st = fss_cabin_dynamics(&s->mc, &o->kin, &o->cab);
+    if (!st) st = cabin_dynamics_ex(&s->mc, &o->kin, NULL, &o->hc, &o->cab);
     if (st) return st;
     mat6 A;
     if (s->continuous) {
@@ -198,14 +259,21 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         fss_compensation_motion(&s->comp, m, &p, o->acc, d3, d3, ap, d3, d3, ep);
         memcpy(o->sas_acc, ap, sizeof ap);
         memcpy(o->sas_acc + 3, ep, sizeof ep);
+        /* the cabin's forces at the solved platform and SAS accelerations */
+        s->mo2 = o->mo;
+        memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
+        memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
+        memcpy(s->mo2.aP_mps2, o->sas_acc, 3 * sizeof(double));
+        memcpy(s->mo2.eP_radps2, o->sas_acc + 3, 3 * sizeof(double));
+        st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &o->cabf);
+    } else {
+        /* the cabin's forces at the solved platform acceleration: the same kinematics with the
+         * platform's rigid acceleration field added (the SAS's relative motion is the command) */
+        cabin_motion_shift sh = {0};
+        memcpy(sh.aC_mps2, o->acc, 3 * sizeof(double));
+        memcpy(sh.eC_radps2, o->acc + 3, 3 * sizeof(double));
+        st = cabin_dynamics_ex(&s->mc, &o->kin, &sh, &o->hc, &o->cabf);
     }
-    /* the cabin's forces at the solved platform acceleration (they are affine in it too) */
-    s->mo2 = o->mo;
-    memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
-    memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
-    memcpy(s->mo2.aP_mps2, o->sas_acc, 3 * sizeof(double));
-    memcpy(s->mo2.eP_radps2, o->sas_acc + 3, 3 * sizeof(double));
-    st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &o->cabf);
     if (st) return st;
     /* power flows: wind at its point, the SAS actuators, the cable dampers */
     v3 w = v3_load(p.w_radps);
@@ -269,6 +337,29 @@ static void set_initial_state(fss_sim *s)
     memcpy(s->y + 12, m->def.sas.nominal_position_m, 3 * sizeof(double));
 }
 
+/* The locked cabin's maps and the composite's spatial inertia in {C}, at the initial SAS state. */
+static int locked_init(fss_sim *s)
+{
+    const fss_model *m = s->m;
+    fss_platform_state p0;
+    memset(&p0, 0, sizeof p0);
+    double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, zero6[6] = {0};
+    fss_cabin_motion rel;
+    fill_motion(s, &p0, CM33(I3), s->y + 12, zero6, &rel);
+    int st = cabin_locked_init(m, &rel, &s->lk);
+    if (st) return st;
+    mat6 M;
+    fss_platform_mass_matrix(m, &s->platform, CM33(I3), M.a);
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) M.a[i][j] += s->lk.reaction[i][j];
+    if (mat6_lu_factor(&M, &s->lk_M)) return FSS_ERR_SINGULAR;
+    int printed = m->def.cable.platform_equation == FSS_EQ_PRINTED;
+    v3 hp = printed ? v3_zero() : v3_scale(v3_load(s->platform.com_m), s->platform.mass_kg);
+    v3_store(v3_add(hp, v3_load(s->lk.moment_kgm)), s->lk_h);
+    m3_store(m3_add(m3_load(CM33(s->platform.inertia_kgm2)), m3_load(CM33(s->lk.inertia_kgm2))), s->lk_I);
+    return FSS_OK;
+}
+
 int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim **out, char *err, size_t errlen)
 {
     *out = NULL;
@@ -308,6 +399,11 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     } else {
         s->ctrl = fss_builtin_controller(m, &s->bctx);
     }
+    m3_store(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), s->Rnom);
+    s->Rnom_identity = 1;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (s->Rnom[i][j] != (i == j ? 1.0 : 0.0)) s->Rnom_identity = 0;
     if (s->ctrl.init) s->ctrl.init(s->ctrl.ctx, m);
     s->total = (long)floor(m->def.sim.duration_s / m->def.sim.dt_s + 0.5);
     int st = fss_wind_gen_create(m, m->def.sim.seed, m->def.sim.dt_s, m->def.sim.duration_s, &s->wind);
@@ -325,6 +421,14 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     }
     gsl_rng_set(s->rng, (unsigned long)(m->def.sim.seed * 2654435761u + 12345u));
     set_initial_state(s);
+    /* the built-in 'none' controller never moves the SAS and the rotator stays put (until a
+     * trajectory is set): the cabin is locked, one rigid body with the platform */
+    s->locked = !controller && m->def.control.kind == FSS_CONTROL_NONE && !s->continuous;
+    if (s->locked && (st = locked_init(s))) {
+        if (err) snprintf(err, errlen, "the locked cabin: %s", fss_status_string(st));
+        fss_sim_free(s);
+        return st;
+    }
     if (m->def.sim.start == FSS_START_EQUILIBRIUM) {
         /* the mean-wind static equilibrium with the SAS at nominal (the rigid composite) */
         fss_rigid_body b = fss_cabin_rigid_body(m);
@@ -370,6 +474,7 @@ int fss_sim_set_rotator_trajectory(fss_sim *s, int n, const double *t_s, const d
     }
     int st = fss_series_set(&s->ab, n, 6, t_s, &ab[0][0], "rotator trajectory", err, errlen);
     if (!st) rotator_at(s, fss_sim_time(s));
+    if (!st) s->locked = 0; /* the rotator moves: the full cabin from now on */
     return st;
 }
 
@@ -445,6 +550,13 @@ static int sense(fss_sim *s, double t)
     return FSS_OK;
 }
 
+/* The SAS's rotation vector relative to nominal as the cabin sees it (through its Z-Y-X angles). */
+static v3 sas_rotation(const fss_sim *s, const eval_out *o)
+{
+    m3 Rrel = m3_mul(rot_zyx(o->mo.angP_rad[0], o->mo.angP_rad[1], o->mo.angP_rad[2]), m3_transpose(s->comp.RP0));
+    return rot_log(Rrel);
+}
+
 /* Fill the record of time t from the evaluation at the step's start. */
 static int record(fss_sim *s, double t, const eval_out *o)
 {
@@ -452,66 +564,91 @@ static int record(fss_sim *s, double t, const eval_out *o)
     fss_sim_record *r = &s->rec;
     memset(r, 0, sizeof *r);
     r->t_s = t;
+    /* the cabin's side: terminal, SAS pose, legs and drives */
+    double tP[3], zP[3], F[6], TA, TB;
+    if (s->locked) {
+        m3 R = m3_load(CM33(o->R));
+        v3_store(v3_add(v3_load(s->y), m3_mulv(R, v3_load(s->lk.terminal_m))), tP);
+        v3_store(m3_mulv(R, m3_col(m3_load(CM33(s->lk.RP)), 2)), zP);
+        const double *g = m->def.gravity_mps2;
+        cabin_locked_forces(&s->lk, CM33(o->R), s->y + 9, o->acc, g, F, &TA, &TB);
+        for (int i = 0; i < 6; i++) {
+            r->leg_length_m[i] = s->lk.L_m[i];
+            r->leg_force_N[i] = F[i];
+            /* the coupling's share: without gravity when the coupling has none */
+            r->leg_force_coupling_N[i] = F[i];
+        }
+        if (!s->coupling_gravity) {
+            double Fg[6], TAg, TBg, zero6[6] = {0}, zero3[3] = {0};
+            cabin_locked_forces(&s->lk, CM33(o->R), zero3, zero6, g, Fg, &TAg, &TBg);
+            for (int i = 0; i < 6; i++) r->leg_force_coupling_N[i] -= Fg[i];
+        }
+        /* feedback force: the SAS is the locked one at nominal, so it is zero */
+    } else {
+        memcpy(tP, o->kin.tP_m, sizeof tP);
+        v3_store(m3_col(m3_load(o->kin.RP), 2), zP);
+        for (int i = 0; i < 6; i++) {
+            r->leg_length_m[i] = o->kin.L_m[i];
+            r->leg_rate_mps[i] = o->kin.Ldot_mps[i];
+            r->leg_force_coupling_N[i] = o->cabf.F_N[i];
+            F[i] = o->cabf.F_N[i];
+        }
+        TA = o->cabf.TA_Nm;
+        TB = o->cabf.TB_Nm;
+        if (!s->coupling_gravity) {
+            /* leg forces and drive torques with gravity: add the static gravity part at this
+             * configuration (every body at rest, same pose) */
+            cabin_motion_shift rest = {.statics = 1};
+            cabin_hcache hc = o->hc;
+            int st = cabin_dynamics_ex(m, &o->kin, &rest, &hc, &s->cab2);
+            if (st) return st;
+            for (int i = 0; i < 6; i++) F[i] += s->cab2.F_N[i];
+            TA += s->cab2.TA_Nm;
+            TB += s->cab2.TB_Nm;
+        }
+        for (int i = 0; i < 6; i++) r->leg_force_N[i] = F[i];
+        /* feedback force: the reaction minus that of a SAS locked at nominal, same platform motion */
+        if (s->detail) {
+            const fss_cabin_forces *actual = &o->cabf;
+            s->mo2 = o->mo;
+            memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
+            memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
+            v3_store(s->comp.tP0, s->mo2.tP_m);
+            rot_zyx_angles(s->comp.RP0, s->mo2.angP_rad);
+            memset(s->mo2.vP_mps, 0, sizeof s->mo2.vP_mps);
+            memset(s->mo2.aP_mps2, 0, sizeof s->mo2.aP_mps2);
+            memset(s->mo2.wP_radps, 0, sizeof s->mo2.wP_radps);
+            memset(s->mo2.eP_radps2, 0, sizeof s->mo2.eP_radps2);
+            int st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &s->cab2);
+            if (st) return st;
+            for (int i = 0; i < 3; i++) {
+                r->feedback_force_N[i] = actual->cab_force_N[i] - s->cab2.cab_force_N[i];
+                r->feedback_moment_Nm[i] = actual->cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
+            }
+        }
+    }
+    r->TA_Nm = TA;
+    r->TB_Nm = TB;
     for (int i = 0; i < 3; i++) {
         r->platform_offset_m[i] = s->y[i] - m->def.cable.nominal_position_m[i];
         r->platform_phi_rad[i] = s->y[3 + i];
         r->platform_a_mps2[i] = o->acc[i];
         r->platform_e_radps2[i] = o->acc[3 + i];
-        r->terminal_m[i] = o->kin.tP_m[i];
-        r->terminal_error_m[i] = o->kin.tP_m[i] - v3_get(s->comp.target, i);
-        r->sas_disp_m[i] = o->mo.tP_m[i] - m->def.sas.nominal_position_m[i];
+        r->terminal_m[i] = tP[i];
+        r->terminal_error_m[i] = tP[i] - v3_get(s->comp.target, i);
+        r->sas_disp_m[i] = (s->locked ? s->y[12 + i] : o->mo.tP_m[i]) - m->def.sas.nominal_position_m[i];
         r->sas_cmd_a_mps2[i] = o->sas_acc[i];
     }
-    m3 Rrel = m3_mul(rot_zyx(o->mo.angP_rad[0], o->mo.angP_rad[1], o->mo.angP_rad[2]), m3_transpose(s->comp.RP0));
-    v3_store(rot_log(Rrel), r->sas_rot_rad);
+    /* the SAS's rotation relative to nominal: the state's rotation vector (B R_P = exp(rho) R_P0) */
+    v3_store(s->locked ? v3_zero() : sas_rotation(s, o), r->sas_rot_rad);
     r->terminal_error_norm_m = v3_norm(v3_load(r->terminal_error_m));
-    v3 z = m3_col(m3_load(o->kin.RP), 2), z0 = m3_col(s->comp.RP_target, 2);
+    v3 z = v3_load(zP), z0 = m3_col(s->comp.RP_target, 2);
     r->pointing_error_rad = atan2(v3_norm(v3_cross(z, z0)), v3_dot(z, z0));
     for (int i = 0; i < 6; i++) {
-        r->leg_length_m[i] = o->kin.L_m[i];
-        r->leg_rate_mps[i] = o->kin.Ldot_mps[i];
-        r->leg_force_coupling_N[i] = o->cabf.F_N[i];
-        r->leg_force_N[i] = o->cabf.F_N[i];
         r->cable_tension_N[i] = o->cable.tension_N[i];
         r->cable_rate_mps[i] = o->cable.rate_mps[i];
     }
-    r->TA_Nm = o->cabf.TA_Nm;
-    r->TB_Nm = o->cabf.TB_Nm;
     for (int i = 0; i < 4; i++) r->work_J[i] = s->y[24 + i];
-    if (!s->coupling_gravity) {
-        /* leg forces and drive torques with gravity: add the static gravity part at this configuration */
-        s->mo2 = o->mo;
-        memset(s->mo2.vC_mps, 0, sizeof s->mo2.vC_mps);
-        memset(s->mo2.wC_radps, 0, sizeof s->mo2.wC_radps);
-        memset(s->mo2.vP_mps, 0, sizeof s->mo2.vP_mps);
-        memset(s->mo2.wP_radps, 0, sizeof s->mo2.wP_radps);
-        memset(s->mo2.aP_mps2, 0, sizeof s->mo2.aP_mps2);
-        memset(s->mo2.eP_radps2, 0, sizeof s->mo2.eP_radps2);
-        int st = fss_cabin_inverse_dynamics(m, &s->mo2, &s->cab2);
-        if (st) return st;
-        for (int i = 0; i < 6; i++) r->leg_force_N[i] += s->cab2.F_N[i];
-        r->TA_Nm += s->cab2.TA_Nm;
-        r->TB_Nm += s->cab2.TB_Nm;
-    }
-    /* feedback force: the reaction minus that of a SAS locked at nominal, same platform motion */
-    if (s->detail) {
-        const fss_cabin_forces *actual = &o->cabf;
-        s->mo2 = o->mo;
-        memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
-        memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
-        v3_store(s->comp.tP0, s->mo2.tP_m);
-        rot_zyx_angles(s->comp.RP0, s->mo2.angP_rad);
-        memset(s->mo2.vP_mps, 0, sizeof s->mo2.vP_mps);
-        memset(s->mo2.aP_mps2, 0, sizeof s->mo2.aP_mps2);
-        memset(s->mo2.wP_radps, 0, sizeof s->mo2.wP_radps);
-        memset(s->mo2.eP_radps2, 0, sizeof s->mo2.eP_radps2);
-        int st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &s->cab2);
-        if (st) return st;
-        for (int i = 0; i < 3; i++) {
-            r->feedback_force_N[i] = actual->cab_force_N[i] - s->cab2.cab_force_N[i];
-            r->feedback_moment_Nm[i] = actual->cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
-        }
-    }
     r->wind_force_N = s->wind_force;
     {
         v3 w = v3_make(s->y[9], s->y[10], s->y[11]);
