@@ -52,8 +52,9 @@ typedef struct {
 int cabin_locked_init(const fss_model *m, const fss_cabin_motion *rel, cabin_locked *L);
 
 /* Leg forces (with the gravity g_mps2, global) and drive torques of the locked cabin on a
- * platform with orientation R, angular velocity w and acceleration acc = {a; eps} (global). */
+ * platform with orientation R, angular velocity w and acceleration acc = {a; eps} (global);
+ * Fg_N: the leg forces' gravity part alone. */
 void cabin_locked_forces(const cabin_locked *L, const double R[3][3], const double w_radps[3], const double acc[6],
-                         const double g_mps2[3], double F_N[6], double *TA_Nm, double *TB_Nm);
+                         const double g_mps2[3], double F_N[6], double *TA_Nm, double *TB_Nm, double Fg_N[6]);
 
 #endif

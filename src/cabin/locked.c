@@ -88,7 +88,7 @@ done:
 }
 
 void cabin_locked_forces(const cabin_locked *L, const double R_[3][3], const double w_radps[3], const double acc[6],
-                         const double g_mps2[3], double F_N[6], double *TA_Nm, double *TB_Nm)
+                         const double g_mps2[3], double F_N[6], double *TA_Nm, double *TB_Nm, double Fg_N[6])
 {
     m3 R = m3_load(R_);
     double u[CABIN_LOCKED_NU], y[CABIN_LOCKED_NOUT];
@@ -102,6 +102,11 @@ void cabin_locked_forces(const cabin_locked *L, const double R_[3][3], const dou
         y[r] = sum;
     }
     memcpy(F_N, y, 6 * sizeof(double));
+    for (int r = 0; r < 6; r++) {
+        double sum = 0;
+        for (int c = 12; c < CABIN_LOCKED_NU; c++) sum += L->G[r][c] * u[c];
+        Fg_N[r] = sum;
+    }
     *TA_Nm = y[6];
     *TB_Nm = y[7];
 }

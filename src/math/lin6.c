@@ -107,16 +107,6 @@ void mat6_lu_solve(const mat6_lu *lu, const double b[6], double x[6])
 
 double mat6_lu_pivot_ratio(const mat6_lu *lu) { return lu->ok ? lu->maxpiv / lu->minpiv : INFINITY; }
 
-void mat6_mulv(const mat6 *A, const double x[6], double y[6])
-{
-    double t[6];
-    for (int i = 0; i < 6; i++) {
-        t[i] = 0;
-        for (int j = 0; j < 6; j++) t[i] += A->a[i][j] * x[j];
-    }
-    memcpy(y, t, sizeof t);
-}
-
 void mat6_mul(const mat6 *A, const mat6 *B, mat6 *C)
 {
     mat6 t;

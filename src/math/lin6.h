@@ -11,7 +11,16 @@ typedef struct { double a[6][6]; } mat6; /* row-major */
 int mat6_solve(const mat6 *A, const double b[6], double x[6]);
 /* Inverse of A; returns 0 or -1 (singular). */
 int mat6_inverse(const mat6 *A, mat6 *inv);
-void mat6_mulv(const mat6 *A, const double x[6], double y[6]);
+/* y = A x (y may alias x) */
+static inline void mat6_mulv(const mat6 *A, const double x[6], double y[6])
+{
+    double t[6];
+    for (int i = 0; i < 6; i++) {
+        t[i] = 0;
+        for (int j = 0; j < 6; j++) t[i] += A->a[i][j] * x[j];
+    }
+    for (int i = 0; i < 6; i++) y[i] = t[i];
+}
 void mat6_mul(const mat6 *A, const mat6 *B, mat6 *C);
 void mat6_zero(mat6 *A);
 /* Set the 3x3 block at (block row r, block col c), r, c in {0, 1}. */

@@ -92,3 +92,30 @@ m3 rot_orthonormalize(m3 R)
     v3 z = v3_cross(x, y);
     return m3_cols(x, y, z);
 }
+
+void rot_exp_jlinv(v3 phi, m3 *R, m3 *Jinv)
+{
+    /* the formulas of rot_exp and rot_left_jacobian_inv, the trigonometry once */
+    double t = v3_norm(phi);
+    m3 K = m3_skew(phi);
+    m3 K2 = m3_mul(K, K);
+    double st = 0.0, ct = 1.0;
+    if (!(t < 1e-5)) { /* every branch below that reads them */
+        st = sin(t);
+        ct = cos(t);
+    }
+    double a, b, c;
+    if (t < 1e-5) {
+        a = 1.0 - t * t / 6.0;
+        b = 0.5 - t * t / 24.0;
+    } else {
+        a = st / t;
+        b = (1.0 - ct) / (t * t);
+    }
+    if (t < 1e-4)
+        c = 1.0 / 12.0 + t * t / 720.0;
+    else
+        c = (1.0 - 0.5 * t * st / (1.0 - ct)) / (t * t);
+    *R = m3_add(m3_identity(), m3_add(m3_scale(K, a), m3_scale(K2, b)));
+    *Jinv = m3_add(m3_sub(m3_identity(), m3_scale(K, 0.5)), m3_scale(K2, c));
+}

@@ -18,6 +18,8 @@ m3 rot_zyx_rate_matrix(double psi, double theta, double phi);
 /* Inverse of the left Jacobian of SO(3): with R = exp([phi]x) R0 and w the angular
  * velocity in the fixed frame, d(phi)/dt = rot_left_jacobian_inv(phi) * w. */
 m3 rot_left_jacobian_inv(v3 phi);
+/* rot_exp(phi) and rot_left_jacobian_inv(phi) together (same results, one sin and cos). */
+void rot_exp_jlinv(v3 phi, m3 *R, m3 *Jinv);
 /* Left Jacobian itself: w = J_l(phi) d(phi)/dt. */
 m3 rot_left_jacobian(v3 phi);
 /* Re-orthonormalise a nearly orthonormal matrix (Gram-Schmidt on columns). */

@@ -21,6 +21,7 @@ enum { NY = 28 }; /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, S
 /* Everything one evaluation of the equations of motion produces. */
 typedef struct {
     double R[3][3];
+    double Jinv[3][3];      /* rot_left_jacobian_inv of the platform's rotation vector */
     fss_cable_forces cable;
     fss_cabin_motion mo;
     fss_cabin_kin kin;
@@ -47,7 +48,7 @@ struct fss_sim {
     /* locked cabin (control none, constant rotator): platform + cabin is one rigid body */
     int locked;
     cabin_locked lk;
-    mat6_lu lk_M;            /* its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
+    mat6 lk_Minv;            /* inverse of its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
     double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
     double lk_I[3][3];       /* inertia about O_C in {C} */
     double Rnom[3][3];       /* exp(cable.nominal_rotation_rad) */
@@ -139,10 +140,12 @@ static void rotator_at(fss_sim *s, double t)
 
 /* G R_C of the platform state: fss_platform_rotation with the nominal rotation kept (the
  * product with an identity nominal rotation is exact, so it is skipped). */
-static void platform_R(const fss_sim *s, const double phi[3], double R[3][3])
+static void platform_R(const fss_sim *s, const double phi[3], eval_out *o)
 {
-    m3 Re = rot_exp(v3_load(phi));
-    m3_store(s->Rnom_identity ? Re : m3_mul(Re, m3_load(CM33(s->Rnom))), R);
+    m3 Re, J;
+    rot_exp_jlinv(v3_load(phi), &Re, &J);
+    m3_store(s->Rnom_identity ? Re : m3_mul(Re, m3_load(CM33(s->Rnom))), o->R);
+    m3_store(J, o->Jinv);
 }
 
 /* The locked cabin: the evaluation of the same equations with the cabin as one rigid body of
@@ -152,13 +155,15 @@ static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o
 {
     const fss_model *m = s->m;
     const double *tv = y, *phi = y + 3, *v = y + 6, *w = y + 9;
-    platform_R(s, phi, o->R);
+    platform_R(s, phi, o);
     fss_cable_wrench(m, tv, CM33(o->R), v, w, &o->cable);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
-    fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
+    m3 R = m3_load(CM33(o->R));
+    v3 pw = m3_mulv(R, v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
+    v3_store(v3_load(Fv), o->wind_wrench);
+    v3_store(v3_cross(pw, v3_load(Fv)), o->wind_wrench + 3);
     double wg[6];
     fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
-    m3 R = m3_load(CM33(o->R));
     /* external wrench: cables + wind + platform gravity - the static reaction subtracted */
     const double *cf = o->cable.force_N, *cm = o->cable.moment_Nm, *ww = o->wind_wrench, *ws = s->w_static;
     v3 fext = v3_make(cf[0] + ww[0] + wg[0] - ws[0], cf[1] + ww[1] + wg[1] - ws[1], cf[2] + ww[2] + wg[2] - ws[2]);
@@ -172,11 +177,11 @@ static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o
         mb = v3_add(mb, v3_cross(hc, gb));
     }
     double rhs[6] = {fb.x, fb.y, fb.z, mb.x, mb.y, mb.z}, ab[6];
-    mat6_lu_solve(&s->lk_M, rhs, ab);
+    mat6_mulv(&s->lk_Minv, rhs, ab);
     v3_store(m3_mulv(R, v3_load(ab)), o->acc);
     v3_store(m3_mulv(R, v3_load(ab + 3)), o->acc + 3);
     memset(o->sas_acc, 0, sizeof o->sas_acc);
-    v3 vpt = v3_add(v3_load(v), v3_cross(v3_load(w), m3_mulv(R, v3_load(m->def.wind.application_point_m))));
+    v3 vpt = v3_add(v3_load(v), v3_cross(v3_load(w), pw));
     o->power[0] = v3_dot(v3_load(Fv), vpt);
     o->power[1] = 0; /* the legs do not move */
     o->power[2] = 0;
@@ -195,7 +200,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     rotator_at(s, t);
     fss_platform_state p;
     platform_of(y, &p);
-    platform_R(s, p.phi_rad, o->R);
+    platform_R(s, p.phi_rad, o);
     fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
@@ -294,7 +299,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
 /* dy/dt from an evaluation. */
 static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, double dy[NY])
 {
-    m3 Jp = rot_left_jacobian_inv(v3_make(y[3], y[4], y[5]));
+    m3 Jp = m3_load(CM33(o->Jinv)); /* from the evaluation at the same y */
     v3 dphi = m3_mulv(Jp, v3_make(y[9], y[10], y[11]));
     for (int i = 0; i < 3; i++) {
         dy[i] = y[6 + i];
@@ -304,6 +309,10 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
     v3_store(dphi, dy + 3);
     for (int i = 0; i < 4; i++) dy[24 + i] = o->power[i];
     if (s->continuous) { /* the SAS pose follows the platform: not integrated */
+        memset(dy + 12, 0, 12 * sizeof(double));
+        return;
+    }
+    if (s->locked) { /* the SAS rests at its initial pose */
         memset(dy + 12, 0, 12 * sizeof(double));
         return;
     }
@@ -352,7 +361,7 @@ static int locked_init(fss_sim *s)
     fss_platform_mass_matrix(m, &s->platform, CM33(I3), M.a);
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) M.a[i][j] += s->lk.reaction[i][j];
-    if (mat6_lu_factor(&M, &s->lk_M)) return FSS_ERR_SINGULAR;
+    if (mat6_inverse(&M, &s->lk_Minv)) return FSS_ERR_SINGULAR;
     int printed = m->def.cable.platform_equation == FSS_EQ_PRINTED;
     v3 hp = printed ? v3_zero() : v3_scale(v3_load(s->platform.com_m), s->platform.mass_kg);
     v3_store(v3_add(hp, v3_load(s->lk.moment_kgm)), s->lk_h);
@@ -571,17 +580,13 @@ static int record(fss_sim *s, double t, const eval_out *o)
         v3_store(v3_add(v3_load(s->y), m3_mulv(R, v3_load(s->lk.terminal_m))), tP);
         v3_store(m3_mulv(R, m3_col(m3_load(CM33(s->lk.RP)), 2)), zP);
         const double *g = m->def.gravity_mps2;
-        cabin_locked_forces(&s->lk, CM33(o->R), s->y + 9, o->acc, g, F, &TA, &TB);
+        double Fg[6];
+        cabin_locked_forces(&s->lk, CM33(o->R), s->y + 9, o->acc, g, F, &TA, &TB, Fg);
         for (int i = 0; i < 6; i++) {
             r->leg_length_m[i] = s->lk.L_m[i];
             r->leg_force_N[i] = F[i];
             /* the coupling's share: without gravity when the coupling has none */
-            r->leg_force_coupling_N[i] = F[i];
-        }
-        if (!s->coupling_gravity) {
-            double Fg[6], TAg, TBg, zero6[6] = {0}, zero3[3] = {0};
-            cabin_locked_forces(&s->lk, CM33(o->R), zero3, zero6, g, Fg, &TAg, &TBg);
-            for (int i = 0; i < 6; i++) r->leg_force_coupling_N[i] -= Fg[i];
+            r->leg_force_coupling_N[i] = s->coupling_gravity ? F[i] : F[i] - Fg[i];
         }
         /* feedback force: the SAS is the locked one at nominal, so it is zero */
     } else {
@@ -665,6 +670,9 @@ static int record(fss_sim *s, double t, const eval_out *o)
     return FSS_OK;
 }
 
+/* fmax without the library call; same results (a NaN candidate leaves the running value) */
+static inline double max_of(double acc, double x) { return x > acc ? x : acc; }
+
 static void accumulate(fss_sim *s)
 {
     const fss_sim_record *r = &s->rec;
@@ -675,19 +683,19 @@ static void accumulate(fss_sim *s)
     s->ns++;
     double e = r->terminal_error_norm_m;
     s->sum_e2 += e * e;
-    s->max_e = fmax(s->max_e, e);
+    s->max_e = max_of(s->max_e, e);
     double p = r->pointing_error_rad * (180.0 * 60.0 / M_PI);
     s->sum_p2 += p * p;
-    s->max_p = fmax(s->max_p, p);
-    s->max_off = fmax(s->max_off, v3_norm(v3_load(r->platform_offset_m)));
+    s->max_p = max_of(s->max_p, p);
+    s->max_off = max_of(s->max_off, v3_norm(v3_load(r->platform_offset_m)));
     for (int i = 0; i < 3; i++) {
         s->sum_exyz2[i] += r->terminal_error_m[i] * r->terminal_error_m[i];
-        s->max_off_xyz[i] = fmax(s->max_off_xyz[i], fabs(r->platform_offset_m[i]));
+        s->max_off_xyz[i] = max_of(s->max_off_xyz[i], fabs(r->platform_offset_m[i]));
     }
-    s->max_sas = fmax(s->max_sas, v3_norm(v3_load(r->sas_disp_m)));
+    s->max_sas = max_of(s->max_sas, v3_norm(v3_load(r->sas_disp_m)));
     for (int i = 0; i < 6; i++) {
-        s->max_F = fmax(s->max_F, fabs(r->leg_force_N[i]));
-        s->max_dF = fmax(s->max_dF, fabs(r->leg_force_N[i] - s->F0[i]));
+        s->max_F = max_of(s->max_F, fabs(r->leg_force_N[i]));
+        s->max_dF = max_of(s->max_dF, fabs(r->leg_force_N[i] - s->F0[i]));
     }
 }
 
@@ -715,11 +723,12 @@ int fss_sim_step(fss_sim *s)
     double h = m->def.sim.dt_s, t = (double)s->n * h;
     s->wind_force = wind_at(s, t); /* held over the step */
     rotator_at(s, t);
-    if (sense(s, t)) {
+    /* the built-in 'none' of a locked cabin reads no sensor and commands zero */
+    if (!s->locked && sense(s, t)) {
         stop_diverged(s, t);
         return 0;
     }
-    if (s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
+    if (!s->locked && s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
 
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
