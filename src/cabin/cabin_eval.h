@@ -7,6 +7,10 @@
 #include "fss/cabin.h"
 #include "math/lin6.h"
 
+/* fss_cabin_kinematics with the end effector's orientation given as B R_P (in->angP_rad is not
+ * read): no round trip through the Z-Y-X angles. */
+int cabin_kinematics_rp(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k);
+
 /* How cabin_dynamics_ex reads the bodies' motion from the kinematics k. */
 typedef struct {
     int statics;           /* 1: every body at rest (only gravity acts: a = w = eps = 0) */
@@ -26,6 +30,26 @@ typedef struct {
  * the shifted motion, up to the rounding of the shift's sums. */
 int cabin_dynamics_ex(const fss_model *m, const fss_cabin_kin *k, const cabin_motion_shift *sh, cabin_hcache *hc,
                       fss_cabin_forces *out);
+
+/* Each body's load, as the inverse dynamics uses it: f = m (g - a) and M = -(I eps + w x I w)
+ * about its mass centre (gravity and d'Alembert terms). */
+typedef struct {
+    double f_N[FSS_CABIN_NBODIES][3];
+    double M_Nm[FSS_CABIN_NBODIES][3];
+} cabin_loads;
+/* The loads of the kinematics k (statics: the bodies at rest, weights only). */
+void cabin_kin_loads(const fss_model *m, const fss_cabin_kin *k, int statics, cabin_loads *L);
+/* L0 with the platform acceleration {aC; eC} added (cabin_motion_shift); L may be L0. */
+void cabin_loads_shift(const fss_cabin_kin *k, const cabin_loads *L0, const double aC_mps2[3], const double eC_radps2[3],
+                       cabin_loads *L);
+/* Eqs. (26)-(36) from the loads: joint forces, leg forces, drive torques, the wrench on the platform. */
+int cabin_dynamics_loads(const fss_cabin_kin *k, const cabin_loads *L, cabin_hcache *hc, fss_cabin_forces *out);
+
+/* The platform's view of the cabin from one kinematics and its loads: its reaction inertia A (as
+ * fss_cabin_kin_reaction_inertia) and its wrench on the platform w0 (force; moment about O_C),
+ * the sum of the bodies' loads: the cab_force_N, cab_moment_Nm of cabin_dynamics_loads without
+ * the joint-by-joint chain. */
+void cabin_kin_platform_terms(const fss_cabin_kin *k, const cabin_loads *L, double A[6][6], double w0[6]);
 
 /* ---- the locked cabin (src/cabin/locked.c) ----
  * With the SAS and the A-B rotator fixed relative to the cable platform the 15 moving bodies

@@ -28,7 +28,8 @@ static inline v3 cabin_point_acc(v3 a, v3 w, v3 e, v3 r)
 
 /* A-B rotator: M, framework, SAS base (src/cabin/rotator.c). */
 void cabin_rotator_kinematics(const fss_model *m, const fss_cabin_motion *in, fss_cabin_kin *k);
-/* SAS: end effector, legs, leg parts (src/cabin/sas_kinematics.c); needs the rotator part of k. */
-int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, fss_cabin_kin *k);
+/* SAS: end effector, legs, leg parts (src/cabin/sas_kinematics.c); needs the rotator part of k.
+ * BRP = B R_P (in->angP_rad is not read). */
+int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, m3 BRP, fss_cabin_kin *k);
 
 #endif

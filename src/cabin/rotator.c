@@ -7,6 +7,7 @@
  * about the A axis. All vectors are global. */
 #include <string.h>
 
+#include "cabin/cabin_eval.h"
 #include "cabin/cabin_internal.h"
 #include "math/rotation.h"
 
@@ -104,5 +105,12 @@ int fss_cabin_kinematics(const fss_model *m, const fss_cabin_motion *in, fss_cab
     /* fss_cabin_motion holds only doubles */
     if (!all_finite((const double *)in, sizeof *in / sizeof(double))) return FSS_ERR_INVALID;
     cabin_rotator_kinematics(m, in, k);
-    return cabin_sas_kinematics(m, in, k);
+    return cabin_sas_kinematics(m, in, rot_zyx(in->angP_rad[0], in->angP_rad[1], in->angP_rad[2]), k);
+}
+
+int cabin_kinematics_rp(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k)
+{
+    if (!all_finite((const double *)in, sizeof *in / sizeof(double)) || !all_finite(&BRP[0][0], 9)) return FSS_ERR_INVALID;
+    cabin_rotator_kinematics(m, in, k);
+    return cabin_sas_kinematics(m, in, m3_load(BRP), k);
 }

@@ -21,7 +21,7 @@ static m3 leg_frame(v3 s, v3 bi)
     return m3_cols(s, y, v3_cross(s, y));
 }
 
-int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, fss_cabin_kin *k)
+int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, m3 BRP, fss_cabin_kin *k)
 {
     const fss_sas_def *sd = &m->def.sas;
     const fss_cabin_kin *kr = k; /* the rotator part, read-only */
@@ -30,7 +30,6 @@ int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, fss_cab
     v3 tB = v3_load(k->tB_m), vB = v3_load(k->vB_mps), aB = v3_load(k->aB_mps2);
 
     /* end effector relative to the base, in {B} */
-    m3 BRP = rot_zyx(in->angP_rad[0], in->angP_rad[1], in->angP_rad[2]);
     v3 btP = v3_load(in->tP_m), bvP = v3_load(in->vP_mps), baP = v3_load(in->aP_mps2);
     v3 bwP = v3_load(in->wP_radps), beP = v3_load(in->eP_radps2);
     m3 RP = m3_mul(RB, BRP);

@@ -8,17 +8,20 @@
 static inline double max_of(double acc, double x) { return x > acc ? x : acc; }
 static inline double min_of(double acc, double x) { return x < acc ? x : acc; }
 
+/* LU with partial pivoting in place (row k swapped with piv[k]); the pivots' smallest and
+ * largest magnitudes. Locals for everything the loops update, so nothing aliases a. */
 static int lu6(double a[6][6], int piv[6], double *minpiv, double *maxpiv)
 {
-    *minpiv = INFINITY;
-    *maxpiv = 0.0;
-    double scale = 0.0;
+    double mn = INFINITY, mx = 0.0, scale = 0.0;
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) scale = max_of(scale, fabs(a[i][j]));
-    for (int k = 0; k < 6; k++) {
+    const double tiny = 1e-14 * scale;
+    int st = 0;
+    _Pragma("GCC unroll 6") for (int k = 0; k < 6; k++) {
         int p = k;
+        double big = fabs(a[k][k]);
         for (int i = k + 1; i < 6; i++)
-            if (fabs(a[i][k]) > fabs(a[p][k])) p = i;
+            if (fabs(a[i][k]) > big) p = i, big = fabs(a[i][k]);
         piv[k] = p;
         if (p != k)
             for (int j = 0; j < 6; j++) {
@@ -27,20 +30,27 @@ static int lu6(double a[6][6], int piv[6], double *minpiv, double *maxpiv)
                 a[p][j] = t;
             }
         double d = a[k][k];
-        *minpiv = min_of(*minpiv, fabs(d));
-        *maxpiv = max_of(*maxpiv, fabs(d));
-        if (!(fabs(d) > 1e-14 * scale)) return -1;
-        for (int i = k + 1; i < 6; i++) {
+        mn = min_of(mn, fabs(d));
+        mx = max_of(mx, fabs(d));
+        if (!(fabs(d) > tiny)) {
+            st = -1;
+            break;
+        }
+        _Pragma("GCC unroll 6") for (int i = k + 1; i < 6; i++) {
             double f = a[i][k] / d;
             a[i][k] = f;
-            for (int j = k + 1; j < 6; j++) a[i][j] -= f * a[k][j];
+            _Pragma("GCC unroll 6") for (int j = k + 1; j < 6; j++) a[i][j] -= f * a[k][j];
         }
     }
-    return 0;
+    *minpiv = mn;
+    *maxpiv = mx;
+    return st;
 }
 
-static void lu6_solve(const double (*a)[6], const int piv[6], double x[6])
+static void lu6_solve(const double (*a)[6], const int piv[6], double x_[6])
 {
+    double x[6];
+    for (int i = 0; i < 6; i++) x[i] = x_[i];
     for (int k = 0; k < 6; k++) {
         double t = x[k];
         x[k] = x[piv[k]];
@@ -52,6 +62,7 @@ static void lu6_solve(const double (*a)[6], const int piv[6], double x[6])
         for (int j = i + 1; j < 6; j++) x[i] -= a[i][j] * x[j];
         x[i] /= a[i][i];
     }
+    for (int i = 0; i < 6; i++) x_[i] = x[i];
 }
 
 int mat6_solve(const mat6 *A, const double b[6], double x[6])

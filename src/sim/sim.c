@@ -23,11 +23,13 @@ typedef struct {
     double R[3][3];
     double Jinv[3][3];      /* rot_left_jacobian_inv of the platform's rotation vector */
     fss_cable_forces cable;
-    fss_cabin_motion mo;
+    fss_cabin_motion mo;    /* angP_rad only with the continuous compensation */
+    double BRP[3][3];       /* B R_P of the SAS state */
     fss_cabin_kin kin;
     fss_cabin_forces cab;   /* with the platform acceleration set to zero */
     fss_cabin_forces cabf;  /* at the solved platform acceleration (leg forces, joint forces, torques) */
     cabin_hcache hc;        /* H of Eq. (29) for kin */
+    cabin_loads loads;      /* the bodies' loads at zero platform acceleration (coupling model) */
     double power[4];        /* wind, SAS actuators (sum F_i Ldot_i), cable damping loss, A-B drives (W) */
     double wind_wrench[6];
     double acc[6];          /* platform {a; eps} */
@@ -90,7 +92,7 @@ static void platform_of(const double y[NY], fss_platform_state *p) { fss_platfor
 /* The cabin motion for platform state p (zero platform acceleration), SAS state y[12..23] and
  * the SAS's relative acceleration sas_acc. */
 static void fill_motion(const fss_sim *s, const fss_platform_state *p, const double R[3][3], const double *sy,
-                        const double sas_acc[6], fss_cabin_motion *mo)
+                        const double sas_acc[6], fss_cabin_motion *mo, double BRP[3][3])
 {
     const fss_model *m = s->m;
     memset(mo, 0, sizeof *mo);
@@ -107,7 +109,8 @@ static void fill_motion(const fss_sim *s, const fss_platform_state *p, const dou
     mo->thB_radps2 = s->ab_now[5];
     memcpy(mo->tP_m, sy, 3 * sizeof(double));
     m3 Rrel = m3_mul(rot_exp(v3_make(sy[3], sy[4], sy[5])), s->comp.RP0);
-    rot_zyx_angles(Rrel, mo->angP_rad);
+    m3_store(Rrel, BRP);
+    if (s->continuous) rot_zyx_angles(Rrel, mo->angP_rad); /* the full inverse dynamics reads the angles */
     memcpy(mo->vP_mps, sy + 6, 3 * sizeof(double));
     memcpy(mo->wP_radps, sy + 9, 3 * sizeof(double));
     memcpy(mo->aP_mps2, sas_acc, 3 * sizeof(double));
@@ -220,13 +223,21 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         memcpy(o->sas_acc, cmd->a_mps2, 3 * sizeof(double));
         memcpy(o->sas_acc + 3, cmd->e_radps2, 3 * sizeof(double));
     }
-    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo);
+    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo, o->BRP);
     o->hc.have = 0;
-    int st = fss_cabin_kinematics(&s->mc, &o->mo, &o->kin);
-    if (!st) st = cabin_dynamics_ex(&s->mc, &o->kin, NULL, &o->hc, &o->cab);
+    int st = cabin_kinematics_rp(&s->mc, &o->mo, CM33(o->BRP), &o->kin);
     if (st) return st;
     mat6 A;
-    if (s->continuous) {
+    if (!s->continuous) {
+        /* the reaction inertia and the cabin's wrench at zero platform acceleration, both sums over its bodies */
+        double w0[6];
+        cabin_kin_loads(&s->mc, &o->kin, 0, &o->loads);
+        cabin_kin_platform_terms(&o->kin, &o->loads, A.a, w0);
+        memcpy(o->cab.cab_force_N, w0, 3 * sizeof(double));
+        memcpy(o->cab.cab_moment_Nm, w0 + 3, 3 * sizeof(double));
+    } else {
+        st = cabin_dynamics_ex(&s->mc, &o->kin, NULL, &o->hc, &o->cab);
+        if (st) return st;
         /* the SAS's relative acceleration depends on the platform's: the cabin reaction is still
          * affine in {a; eps}; its columns by six exact evaluations */
         for (int k = 0; k < 6; k++) {
@@ -246,8 +257,6 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
                 A.a[i + 3][k] = o->cab.cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
             }
         }
-    } else {
-        fss_cabin_kin_reaction_inertia(&o->kin, A.a);
     }
     /* (M_platform + A_cabin) [a; eps] = W_cables + W_wind + W_gravity + W_cabin(0) - bias */
     double rhs[6];
@@ -274,10 +283,9 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     } else {
         /* the cabin's forces at the solved platform acceleration: the same kinematics with the
          * platform's rigid acceleration field added (the SAS's relative motion is the command) */
-        cabin_motion_shift sh = {0};
-        memcpy(sh.aC_mps2, o->acc, 3 * sizeof(double));
-        memcpy(sh.eC_radps2, o->acc + 3, 3 * sizeof(double));
-        st = cabin_dynamics_ex(&s->mc, &o->kin, &sh, &o->hc, &o->cabf);
+        cabin_loads L;
+        cabin_loads_shift(&o->kin, &o->loads, o->acc, o->acc + 3, &L);
+        st = cabin_dynamics_loads(&o->kin, &L, &o->hc, &o->cabf);
     }
     if (st) return st;
     /* power flows: wind at its point, the SAS actuators, the cable dampers */
@@ -354,7 +362,9 @@ static int locked_init(fss_sim *s)
     memset(&p0, 0, sizeof p0);
     double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, zero6[6] = {0};
     fss_cabin_motion rel;
-    fill_motion(s, &p0, CM33(I3), s->y + 12, zero6, &rel);
+    double BRP[3][3];
+    fill_motion(s, &p0, CM33(I3), s->y + 12, zero6, &rel, BRP);
+    rot_zyx_angles(m3_load(CM33(BRP)), rel.angP_rad);
     int st = cabin_locked_init(m, &rel, &s->lk);
     if (st) return st;
     mat6 M;
@@ -562,8 +572,7 @@ static int sense(fss_sim *s, double t)
 /* The SAS's rotation vector relative to nominal as the cabin sees it (through its Z-Y-X angles). */
 static v3 sas_rotation(const fss_sim *s, const eval_out *o)
 {
-    m3 Rrel = m3_mul(rot_zyx(o->mo.angP_rad[0], o->mo.angP_rad[1], o->mo.angP_rad[2]), m3_transpose(s->comp.RP0));
-    return rot_log(Rrel);
+    return rot_log(m3_mul(m3_load(CM33(o->BRP)), m3_transpose(s->comp.RP0)));
 }
 
 /* Fill the record of time t from the evaluation at the step's start. */
