@@ -1,13 +1,32 @@
 /* fss sweep: terminal RMS error against the dynamic controller's gain over wind seeds (Fig. 20). */
+#include <fcntl.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "cli.h"
 #include "cli_sim_opts.h"
 #include "cli_wind_opts.h"
 #include "fss/sweep.h"
+#include "sweep_par.h"
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* one streamed line per finished run */
+static void stream_run(int i, const fss_sweep_run *r, void *user)
+{
+    int fd = *(const int *)user;
+    char *line = sweep_stream_line(i, r);
+    if (!line || sweep_stream_append(fd, line)) fprintf(stderr, "fss sweep: warning: cannot stream run %d\n", i);
+    free(line);
+}
 
 static void progress(int done, int total, void *user)
 {
@@ -16,10 +35,22 @@ static void progress(int done, int total, void *user)
     if (done == total) fprintf(stderr, "\n");
 }
 
+static int sweep_main(const sweep_mpi *mp, int argc, char **argv);
+
 int cmd_sweep(int argc, char **argv)
 {
+    sweep_mpi mp;
+    sweep_mpi_start(&mp);
+    int r = sweep_main(&mp, argc, argv);
+    sweep_mpi_stop(&mp);
+    return r;
+}
+
+static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
+{
+    double t_start = wall_now();
     double from = 0, to = 4, step = 0.1;
-    const char *gain_rot = NULL, *csv = NULL;
+    const char *gain_rot = NULL, *csv = NULL, *stream = NULL, *resume = NULL;
     int seeds = 1, jobs = 0, as_json = 0;
     const cli_opt opts[] = {
         CLI_WIND_OPTIONS,
@@ -33,11 +64,15 @@ int cmd_sweep(int argc, char **argv)
         {"--jobs", OPT_INT, &jobs, NULL, "J", "threads (results are identical for any J) [number of CPUs]"},
         {"--csv", OPT_STRING, &csv, NULL, "FILE", "write one row per run: gain, gain_rot, seed, summary columns"},
         {"--json", OPT_FLAG, &as_json, NULL, NULL, "print the sweep as JSON"},
+        {"--stream", OPT_STRING, &stream, NULL, "FILE", "write one JSON line per finished run to FILE (first line: the sweep), as runs finish"},
+        {"--resume", OPT_STRING, &resume, NULL, "FILE", "continue the sweep streamed to FILE: its finished runs are read, not redone; new ones are appended"},
         {NULL, 0, NULL, NULL, NULL, NULL}};
     cli_model_opts mo;
     int r = cli_parse("sweep",
                       "Sweep the dynamic controller's gain lambda (Fig. 20): one coupled simulation per gain and seed;\n"
-                      "a diverged run counts in diverged_count and makes its gain ineligible for best_gain.",
+                      "a diverged run counts in diverged_count and makes its gain ineligible for best_gain.\n"
+                      "Threads (--jobs) and MPI ranks (mpirun -np N fss sweep ..., when built with MPI) split the runs;\n"
+                      "the results are identical for any split.",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
     if (!(step > 0) || !(to >= from)) {
@@ -92,7 +127,59 @@ int cmd_sweep(int argc, char **argv)
         return 2;
     }
     for (int i = 0; i < ng; i++) gains[i] = from + i * step;
-    fss_sweep_gains(&def, gains, ng, seeds, fixed_rot, jobs, runs, isatty(2) ? progress : NULL, NULL);
+    if (stream && resume && strcmp(stream, resume)) {
+        fprintf(stderr, "fss sweep: --stream %s and --resume %s: one file (--resume continues the stream it names)\n", stream, resume);
+        free(gains);
+        free(runs);
+        free(m);
+        return 2;
+    }
+    /* the stream: read what finished before (rank 0), then every rank appends */
+    int n = ng * seeds, fd = -1, found = 0;
+    const char *spath = resume ? resume : stream;
+    unsigned char *skip = calloc((size_t)n, 1);
+    char *header = sweep_stream_header(gains, ng, seeds, fixed_rot, (unsigned long long)def.sim.seed,
+                                       (unsigned long long)m->hash);
+    int bad = !skip || !header;
+    if (!bad && mp->rank == 0 && spath) {
+        long good = 0;
+        if (resume) bad = sweep_stream_read(resume, header, n, runs, skip, &found, &good);
+        if (!bad) {
+            fd = open(spath, O_WRONLY | O_CREAT | O_APPEND | (resume ? 0 : O_TRUNC), 0644);
+            if (fd < 0 || (resume && ftruncate(fd, good))) {
+                fprintf(stderr, "fss sweep: %s %s: cannot write\n", resume ? "--resume" : "--stream", spath);
+                bad = 1;
+            } else if (good == 0 && sweep_stream_append(fd, header)) {
+                bad = 1;
+            }
+        }
+        if (resume && !bad) fprintf(stderr, "fss sweep: %s: %d of %d runs finished before\n", resume, found, n);
+    }
+    bad = sweep_mpi_bcast_int(mp, bad);
+    if (bad) { /* rank 0 said why */
+        if (fd >= 0) close(fd);
+        free(skip);
+        free(header);
+        free(gains);
+        free(runs);
+        free(m);
+        return 2;
+    }
+    sweep_mpi_bcast_bytes(mp, skip, (size_t)n);
+    if (spath && mp->rank != 0 && (fd = open(spath, O_WRONLY | O_APPEND)) < 0)
+        fprintf(stderr, "fss sweep: warning: rank %d: cannot append to %s; its runs are still gathered\n", mp->rank, spath);
+    fss_sweep_opts so = {mp->rank, mp->size, skip, fd >= 0 ? stream_run : NULL, &fd};
+    fss_sweep_gains_ex(&def, gains, ng, seeds, fixed_rot, jobs, &so, runs, isatty(2) && mp->rank == 0 ? progress : NULL, NULL);
+    if (fd >= 0) close(fd);
+    sweep_mpi_gather(mp, runs, n, skip);
+    free(skip);
+    free(header);
+    if (mp->rank != 0) { /* rank 0 reports */
+        free(gains);
+        free(runs);
+        free(m);
+        return 0;
+    }
 
     json_t *jg = json_array(), *jmean = json_array(), *jstd = json_array(), *jdiv = json_array(), *jsas = json_array();
     double best_rms = INFINITY, best_gain = NAN;
@@ -155,6 +242,9 @@ int cmd_sweep(int argc, char **argv)
     json_object_set_new(o, "best_gain", isfinite(best_gain) ? json_real(best_gain) : json_null());
     json_object_set_new(o, "best_rms_m", isfinite(best_gain) ? json_real(best_rms) : json_null());
     json_object_set_new(o, "provenance", cli_provenance(m));
+    json_object_set_new(o, "jobs", json_integer(jobs));
+    json_object_set_new(o, "ranks", json_integer(mp->size));
+    json_object_set_new(o, "wall_s", json_real(wall_now() - t_start));
     if (as_json) {
         cli_print_json(o);
     } else {

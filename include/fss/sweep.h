@@ -26,6 +26,23 @@ typedef struct {
 int fss_sweep_gains(const fss_model_def *base, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
                     int jobs, fss_sweep_run *runs, void (*progress)(int done, int total, void *user), void *user);
 
+/* What a part of a sweep runs and reports (fss_sweep_gains_ex). */
+typedef struct {
+    int rank, nranks;           /* run only the indices i with i % nranks == rank (nranks <= 1: all) */
+    const unsigned char *skip;  /* skip[i] != 0: run i finished before, runs[i] is left as it is (may be NULL) */
+    /* called after each finished run, serialised (one at a time, from the worker threads), in
+     * completion order: the way to stream results (may be NULL) */
+    void (*on_run)(int i, const fss_sweep_run *run, void *user);
+    void *user;
+} fss_sweep_opts;
+
+/* fss_sweep_gains for part of the runs: those of this rank and not skipped. Every other slot of
+ * runs is zeroed, except the skipped ones. Results are those of fss_sweep_gains, slot by slot, for
+ * any jobs, ranks and skip mask. */
+int fss_sweep_gains_ex(const fss_model_def *base, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
+                       int jobs, const fss_sweep_opts *opts, fss_sweep_run *runs,
+                       void (*progress)(int done, int total, void *user), void *user);
+
 /* Generic parallel map: run(i, user) for i in [0, n) on jobs threads. */
 int fss_parallel_for(int n, int jobs, void (*run)(int i, void *user), void *user,
                      void (*progress)(int done, int total, void *user), void *puser);

@@ -55,11 +55,15 @@ typedef struct {
     int nseeds;
     double fixed_gain_rot;
     fss_sweep_run *runs;
+    const int *todo; /* the run indices of this call */
+    const fss_sweep_opts *opts;
+    pthread_mutex_t lock;
 } sweep_ctx;
 
-static void sweep_one(int i, void *user)
+static void sweep_one(int k, void *user)
 {
     sweep_ctx *c = user;
+    int i = c->todo[k];
     fss_sweep_run *r = &c->runs[i];
     fss_model_def d = *c->base;
     d.control.gain = c->gains[i / c->nseeds];
@@ -72,24 +76,51 @@ static void sweep_one(int i, void *user)
     fss_sim *s = NULL;
     if (!m) {
         r->status = FSS_ERR_NOMEM;
-        return;
-    }
-    r->status = fss_model_init(m, &d, NULL, 0);
-    if (!r->status) r->status = fss_sim_create(m, NULL, &s, NULL, 0);
-    if (!r->status) {
-        fss_sim_set_detail(s, 0);
-        while (fss_sim_step(s)) {
+    } else {
+        r->status = fss_model_init(m, &d, NULL, 0);
+        if (!r->status) r->status = fss_sim_create(m, NULL, &s, NULL, 0);
+        if (!r->status) {
+            fss_sim_set_detail(s, 0);
+            while (fss_sim_step(s)) {
+            }
+            fss_sim_get_summary(s, &r->summary);
         }
-        fss_sim_get_summary(s, &r->summary);
+        fss_sim_free(s);
+        free(m);
     }
-    fss_sim_free(s);
-    free(m);
+    if (c->opts && c->opts->on_run) {
+        pthread_mutex_lock(&c->lock);
+        c->opts->on_run(i, r, c->opts->user);
+        pthread_mutex_unlock(&c->lock);
+    }
+}
+
+int fss_sweep_gains_ex(const fss_model_def *base, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
+                       int jobs, const fss_sweep_opts *opts, fss_sweep_run *runs,
+                       void (*progress)(int done, int total, void *user), void *user)
+{
+    int n = ngains * nseeds, rank = 0, nranks = 1;
+    if (opts && opts->nranks > 1) {
+        rank = opts->rank;
+        nranks = opts->nranks;
+    }
+    int *todo = malloc((size_t)(n > 0 ? n : 1) * sizeof *todo);
+    if (!todo) return FSS_ERR_NOMEM;
+    int nt = 0;
+    for (int i = 0; i < n; i++) {
+        if (opts && opts->skip && opts->skip[i]) continue; /* finished before: runs[i] is the caller's */
+        memset(&runs[i], 0, sizeof runs[i]);
+        if (i % nranks == rank) todo[nt++] = i;
+    }
+    sweep_ctx c = {base, gains, nseeds, fixed_gain_rot, runs, todo, opts, PTHREAD_MUTEX_INITIALIZER};
+    int st = fss_parallel_for(nt, jobs, sweep_one, &c, progress, user);
+    pthread_mutex_destroy(&c.lock);
+    free(todo);
+    return st;
 }
 
 int fss_sweep_gains(const fss_model_def *base, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
                     int jobs, fss_sweep_run *runs, void (*progress)(int done, int total, void *user), void *user)
 {
-    sweep_ctx c = {base, gains, nseeds, fixed_gain_rot, runs};
-    memset(runs, 0, (size_t)ngains * (size_t)nseeds * sizeof *runs);
-    return fss_parallel_for(ngains * nseeds, jobs, sweep_one, &c, progress, user);
+    return fss_sweep_gains_ex(base, gains, ngains, nseeds, fixed_gain_rot, jobs, NULL, runs, progress, user);
 }
