@@ -5,7 +5,7 @@ set(CMAKE_C_STANDARD 17)
 set(CMAKE_C_STANDARD_REQUIRED ON)
 set(CMAKE_C_EXTENSIONS OFF)
 if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+  set(CMAKE_BUILD_TYPE Release) # -O3: the simulation runs 1.6x faster than at RelWithDebInfo's -O2 (docs/performance.md)
 endif()
 
 option(FSS_WERROR "Treat warnings as errors" OFF)
@@ -19,6 +19,11 @@ pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
 find_package(Threads REQUIRED)
+# MPI (Debian's OpenMPI): fss sweep splits its runs over the ranks of mpirun when found
+option(FSS_MPI "Use MPI in fss sweep when it is found" ON)
+if(FSS_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
@@ -79,6 +84,10 @@ add_executable(fss_cli ${FSS_CLI_SOURCES})
 set_target_properties(fss_cli PROPERTIES OUTPUT_NAME fss)
 target_include_directories(fss_cli PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/cli ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(fss_cli PRIVATE fss_report fss PkgConfig::GSL PkgConfig::JANSSON Threads::Threads m)
+if(MPI_C_FOUND)
+  target_link_libraries(fss_cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(fss_cli PRIVATE FSS_HAVE_MPI=1)
+endif()
 set_target_properties(fss_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # tests: one executable per tests/test_*.c, all run through CTest
@@ -98,7 +107,7 @@ foreach(src ${FSS_SH_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_test(NAME ${name} COMMAND bash ${src})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
-    "FSS_BIN=$<TARGET_FILE:fss_cli>;FSS_SOURCE_DIR=${CMAKE_SOURCE_DIR};FSS_BUILD_DIR=${CMAKE_BINARY_DIR}")
+    "FSS_BIN=$<TARGET_FILE:fss_cli>;FSS_SOURCE_DIR=${CMAKE_SOURCE_DIR};FSS_BUILD_DIR=${CMAKE_BINARY_DIR};FSS_MPI=$<BOOL:${MPI_C_FOUND}>;FSS_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endforeach()
 
 # benchmarks are built but never run as tests
