@@ -23,7 +23,8 @@ typedef struct {
     double length0_m[6];      /* L_Cj0: cable lengths at the nominal pose (Eq. 7) */
     double stiffness_npm[6];  /* K_j = A E / L (Eq. 11; L = unstretched length) */
     double unstretched_m[6];  /* zero-force lengths: L_Cj0 (perturbation) or L_Cj0 - T0/K (pretensioned) */
-    double tension0_n[6];     /* static tensions at the nominal pose (0 in the perturbation convention) */
+    double tension0_n[6];     /* static tensions at the nominal pose (0 in the perturbation convention);
+                                 catenary: at the platform end */
 } fss_cable_model;
 
 /* Derive fss_cable_model for m (called by fss_model_init after the cabin). In the

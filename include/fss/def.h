@@ -32,6 +32,7 @@ typedef enum { FSS_FILTER_SCALING_SIMILARITY = 0, FSS_FILTER_SCALING_NONE } fss_
 typedef enum { FSS_FILTER_START_STATIONARY = 0, FSS_FILTER_START_ZERO } fss_filter_start;
 typedef enum { FSS_CABLE_PERTURBATION = 0, FSS_CABLE_PRETENSIONED } fss_cable_convention;
 typedef enum { FSS_EQ_COMPLETE = 0, FSS_EQ_PRINTED } fss_platform_equation;
+typedef enum { FSS_CABLE_STRAIGHT = 0, FSS_CABLE_CATENARY, FSS_CABLE_LUMPED } fss_cable_kind;
 typedef enum { FSS_START_REST = 0, FSS_START_EQUILIBRIUM } fss_start_kind;
 typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER } fss_control_kind;
 typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS, FSS_KIN_REST } fss_kinematic_mode;
@@ -90,6 +91,10 @@ typedef struct {
                                        its value at the static initial state (minus-static) */
     double nominal_position_m[3];   /* G t_C at the initial state, [0, 0, 150.3] m (Sect. 2) */
     double nominal_rotation_rad[3]; /* G R_C at the initial state as a rotation vector, 0 (Sect. 2) */
+    int model;                      /* fss_cable_kind: straight massless spring (Eq. 11, the paper) | catenary
+                                       (Irvine's elastic catenary, quasi-static) | lumped (point masses) */
+    double density_kgpm3;           /* cable material density, assumed steel 7850 kg/m^3: mass per unstretched
+                                       metre = density x area (catenary, lumped) */
 } fss_cable_def;
 
 /* Feed cabin: cable platform, A-B rotator, SAS base (Sect. 5.1, App. B). */

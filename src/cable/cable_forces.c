@@ -2,16 +2,95 @@
  * platform (cables, gravity, a force at a point). Global frame throughout. */
 #include <string.h>
 
-#include "fss/cable.h"
-#include "fss/model.h"
+#include "cable/cable_internal.h"
 #include "math/rotation.h"
+
+v3 fss_cable_up(const fss_model *m)
+{
+    v3 g = v3_load(m->def.gravity_mps2);
+    double n = v3_norm(g);
+    return n > 0 ? v3_scale(g, -1.0 / n) : v3_make(0, 0, 1);
+}
+
+double fss_cable_weight_npm(const fss_model *m)
+{
+    const fss_cable_def *c = &m->def.cable;
+    if (c->model == FSS_CABLE_STRAIGHT) return 0.0;
+    return c->density_kgpm3 * c->area_m2 * v3_norm(v3_load(m->def.gravity_mps2));
+}
+
+void fss_cable_catenary_end(const fss_model *m, v3 S, double L0, int want_K, fss_cable_end *e)
+{
+    const fss_cable_def *c = &m->def.cable;
+    v3 up = fss_cable_up(m);
+    double h = v3_dot(S, up);
+    v3 Sh = v3_axpy(-h, up, S); /* horizontal part of the chord */
+    double l = v3_norm(Sh);
+    v3 eh = l > 0 ? v3_scale(Sh, 1.0 / l) : v3_zero();
+    e->slack = fss_catenary_solve(l, h, L0, fss_cable_weight_npm(m), c->area_m2 * c->modulus_pa, &e->cat) != 0;
+    if (e->slack) {
+        e->F = 0;
+        e->f = v3_zero();
+        if (want_K) e->Kc = m3_zero();
+        return;
+    }
+    const fss_catenary *k = &e->cat;
+    e->F = k->tension_B_N;
+    e->f = v3_neg(v3_add(v3_scale(eh, k->H_N), v3_scale(up, k->V_N))); /* the cable pulls D_j with -(H e_h + V e_z) */
+    if (!want_K) return;
+    /* -df = K11 dl e_h + K12 (dh e_h + dl e_z) + K22 dh e_z + H de_h, dl = e_h.dS, dh = e_z.dS,
+     * de_h = (1 - e_h e_h^T - e_z e_z^T) dS / l  (the horizontal turn of the cable's plane) */
+    m3 hh = m3_outer(eh, eh), zz = m3_outer(up, up), hz = m3_add(m3_outer(eh, up), m3_outer(up, eh));
+    m3 perp = m3_sub(m3_sub(m3_identity(), hh), zz);
+    e->Kc = m3_add(m3_add(m3_scale(hh, k->stiff[0][0]), m3_scale(hz, k->stiff[0][1])),
+                   m3_add(m3_scale(zz, k->stiff[1][1]), m3_scale(perp, k->H_N / l)));
+}
+
+void fss_cable_end_eval(const fss_model *m, int j, v3 S, v3 Sdot, int want_K, fss_cable_end *e)
+{
+    const fss_cable_def *c = &m->def.cable;
+    const fss_cable_model *k = &m->cable;
+    const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
+    e->L = v3_norm(S);                   /* Eq. (7) */
+    e->s = v3_scale(S, 1.0 / e->L);      /* Eq. (8) */
+    e->Ldot = v3_dot(e->s, Sdot);        /* Eq. (10) */
+    if (c->model == FSS_CABLE_STRAIGHT) {
+        double Fj = k->stiffness_npm[j] * (e->L - k->unstretched_m[j]) + c->damping_nspm * e->Ldot; /* Eq. (11) */
+        e->slack = 0;
+        if (pretensioned && Fj < 0) { /* a cable cannot push */
+            Fj = 0;
+            e->slack = 1;
+        }
+        e->F = Fj;
+        e->f = v3_scale(e->s, -Fj); /* the cable pulls D_j towards c_j */
+        if (want_K) {
+            m3 ss = m3_outer(e->s, e->s);
+            e->Kc = Fj > 0 || !pretensioned
+                        ? m3_add(m3_scale(ss, k->stiffness_npm[j]), m3_scale(m3_sub(m3_identity(), ss), Fj / e->L))
+                        : m3_zero();
+        }
+        return;
+    }
+    /* catenary (and the quasi-static form of the lumped cable): Irvine's end force, plus the
+     * damper zeta dL/dt along the chord (the axial damping of Eq. 11) */
+    fss_cable_catenary_end(m, S, k->unstretched_m[j], want_K, e);
+    if (e->slack) return;
+    double Fd = c->damping_nspm * e->Ldot;
+    if (e->F + Fd <= 0) { /* the damper would make it push: slack */
+        e->slack = 1;
+        e->F = 0;
+        e->f = v3_zero();
+        if (want_K) e->Kc = m3_zero();
+        return;
+    }
+    e->F += Fd;
+    e->f = v3_axpy(-Fd, e->s, e->f);
+}
 
 void fss_cable_wrench(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
                       const double w_radps[3], fss_cable_forces *out)
 {
     const fss_cable_def *c = &m->def.cable;
-    const fss_cable_model *k = &m->cable;
-    const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
     m3 R = m3_load(R_);
     v3 t = v3_load(t_m), v = v3_load(v_mps), w = v3_load(w_radps);
     v3 F = v3_zero(), N = v3_zero();
@@ -19,22 +98,16 @@ void fss_cable_wrench(const fss_model *m, const double t_m[3], const double R_[3
     for (int j = 0; j < 6; j++) {
         v3 r = m3_mulv(R, v3_load(c->platform_points_m[j]));       /* G R_C d_j */
         v3 S = v3_sub(v3_add(t, r), v3_load(c->base_points_m[j])); /* Eq. (6) */
-        double L = v3_norm(S);                                     /* Eq. (7) */
-        v3 s = v3_scale(S, 1.0 / L);                               /* Eq. (8) */
         v3 Sdot = v3_add(v, v3_cross(w, r));                       /* Eq. (9), with G R_C */
-        double Ldot = v3_dot(s, Sdot);                             /* Eq. (10) */
-        double Fj = k->stiffness_npm[j] * (L - k->unstretched_m[j]) + c->damping_nspm * Ldot; /* Eq. (11) */
-        if (pretensioned && Fj < 0) { /* a cable cannot push */
-            Fj = 0;
-            out->slack_count++;
-        }
-        v3 f = v3_scale(s, -Fj); /* the cable pulls D_j towards c_j */
-        F = v3_add(F, f);
-        N = v3_add(N, v3_cross(r, f));
-        out->length_m[j] = L;
-        out->rate_mps[j] = Ldot;
-        out->tension_N[j] = Fj;
-        v3_store(s, out->unit[j]);
+        fss_cable_end e;
+        fss_cable_end_eval(m, j, S, Sdot, 0, &e);
+        out->slack_count += e.slack;
+        F = v3_add(F, e.f);
+        N = v3_add(N, v3_cross(r, e.f));
+        out->length_m[j] = e.L;
+        out->rate_mps[j] = e.Ldot;
+        out->tension_N[j] = e.F;
+        v3_store(e.s, out->unit[j]);
     }
     v3_store(F, out->force_N);
     v3_store(N, out->moment_Nm);

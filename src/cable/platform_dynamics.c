@@ -5,8 +5,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include <string.h>
 
-#include "fss/cable.h"
-#include "fss/model.h"
+#include "cable/cable_internal.h"
 #include "math/lin6.h"
 #include "math/rotation.h"
 
@@ -161,6 +160,17 @@ double fss_platform_energy(const fss_model *m, const fss_rigid_body *b, const fs
     const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
     for (int j = 0; j < 6; j++) {
         v3 S = v3_sub(v3_add(v3_load(s->t_m), m3_mulv(Rm, v3_load(c->platform_points_m[j]))), v3_load(c->base_points_m[j]));
+        if (c->model != FSS_CABLE_STRAIGHT) { /* elastic + gravitational energy of the catenary */
+            fss_cable_end e;
+            fss_cable_catenary_end(m, S, m->cable.unstretched_m[j], 0, &e);
+            if (!e.slack) {
+                v3 up = fss_cable_up(m);
+                double h = v3_dot(S, up), l = v3_norm(v3_axpy(-h, up, S));
+                E += fss_catenary_energy(&e.cat, l, h, m->cable.unstretched_m[j], fss_cable_weight_npm(m),
+                                         c->area_m2 * c->modulus_pa);
+            }
+            continue;
+        }
         double e = v3_norm(S) - m->cable.unstretched_m[j];
         if (!pretensioned || e > 0) E += 0.5 * m->cable.stiffness_npm[j] * e * e;
     }

@@ -6,9 +6,12 @@
  *   df = -Kc dS with Kc = K s s^T + F/L (1 - s s^T)      (elastic + geometric),
  *   dn = dr x f + r x df = -[r]x Kc dx + ([r]x Kc [r]x + [f]x [r]x) dtheta,
  * so with K = -dW/dq:  K_xx = Kc, K_xt = -Kc [r]x, K_tx = [r]x Kc, K_tt = -[r]x Kc [r]x - [f]x [r]x.
- * Gravity m g at c = R com adds K_tt = -m [g]x [c]x (the pendulum term). */
+ * Gravity m g at c = R com adds K_tt = -m [g]x [c]x (the pendulum term).
+ * Catenary cables: Kc = -df/dS from the catenary's analytic stiffness d(H, V)/d(l, h) in the
+ * cable's vertical plane plus H/l across it (cable_forces.c); the blocks are the same. */
 #include <string.h>
 
+#include "cable/cable_internal.h"
 #include "fss/cable_analysis.h"
 #include "math/lin6.h"
 #include "math/rotation.h"
@@ -33,22 +36,18 @@ static void add_block(double A[6][6], int br, int bc, m3 blk)
 void fss_cable_stiffness(const fss_model *m, const fss_rigid_body *b, const double t_m[3], const double R_[3][3],
                          double K[6][6])
 {
-    static const double zero[3] = {0, 0, 0};
     const fss_cable_def *c = &m->def.cable;
-    fss_cable_forces cf;
-    fss_cable_wrench(m, t_m, R_, zero, zero, &cf); /* static tensions at this pose */
     m3 R = m3_load(R_);
+    v3 t = v3_load(t_m);
     memset(K, 0, 36 * sizeof(double));
-    const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
     for (int j = 0; j < 6; j++) {
-        double F = cf.tension_N[j];
-        if (pretensioned && !(F > 0)) continue; /* slack: no force nearby, no stiffness */
         v3 r = m3_mulv(R, v3_load(c->platform_points_m[j]));
-        v3 s = v3_load(cf.unit[j]);
-        m3 ss = m3_outer(s, s);
-        m3 Kc = m3_add(m3_scale(ss, m->cable.stiffness_npm[j]), m3_scale(m3_sub(m3_identity(), ss), F / cf.length_m[j]));
-        add_point_spring(K, Kc, r);
-        add_block(K, 1, 1, m3_scale(m3_mul(m3_skew(v3_scale(s, -F)), m3_skew(r)), -1.0)); /* -[f]x [r]x */
+        v3 S = v3_sub(v3_add(t, r), v3_load(c->base_points_m[j])); /* Eq. (6) */
+        fss_cable_end e; /* static tension and its 3x3 stiffness Kc (straight or catenary) */
+        fss_cable_end_eval(m, j, S, v3_zero(), 1, &e);
+        if (e.slack) continue; /* slack: no force nearby, no stiffness */
+        add_point_spring(K, e.Kc, r);
+        add_block(K, 1, 1, m3_scale(m3_mul(m3_skew(e.f), m3_skew(r)), -1.0)); /* -[f]x [r]x */
     }
     if (fss_cable_gravity_acts(m)) {
         v3 cg = m3_mulv(R, v3_load(b->com_m));

@@ -39,6 +39,7 @@ static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL}
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
 static const char *const reaction_names[] = {"inertial", "minus-static", NULL};
+static const char *const cable_model_names[] = {"straight", "catenary", "lumped", NULL};
 
 const model_field model_fields[] = {
     ENUM("preset", preset, preset_names, "the preset this model started from"),
@@ -82,6 +83,9 @@ const model_field model_fields[] = {
          "assumed: inertial (gravity wholly implicit in the perturbation model, docs/sim.md)"),
     VEC("cable.nominal_position_m", cable.nominal_position_m, RG_ANY, 0, 0, "m", "Sect. 2: G t_C at the initial state"),
     VEC("cable.nominal_rotation_rad", cable.nominal_rotation_rad, RG_ANY, 0, 0, "rad", "Sect. 2: rotation vector of G R_C"),
+    ENUM("cable.model", cable.model, cable_model_names,
+         "Sect. 4: straight massless springs | catenary (Irvine, quasi-static; assumed) | lumped masses (assumed)"),
+    NUM("cable.density_kgpm3", cable.density_kgpm3, NONNEG, 0, 0, "kg/m^3", "assumed: steel; mass per unstretched metre = density x area"),
 
     BODY("cabin.platform", cabin.platform, "App. B: m_C", "assumed: geometric centre, in {C}",
          "assumed: uniform disc of radius 6.5 m, about its com, in {C}"),

@@ -91,6 +91,8 @@ static fss_cable_def default_cable(void)
     k.platform_equation = FSS_EQ_COMPLETE;
     set3(k.nominal_position_m, 0, 0, 150.3); /* Sect. 2 */
     set3(k.nominal_rotation_rad, 0, 0, 0);
+    k.model = FSS_CABLE_STRAIGHT; /* the paper's massless cables, both presets */
+    k.density_kgpm3 = 7850;       /* assumed: steel */
     return k;
 }
 
