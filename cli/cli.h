@@ -74,5 +74,6 @@ int cmd_id(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_report(int argc, char **argv);
+int cmd_cables(int argc, char **argv);
 
 #endif

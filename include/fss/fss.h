@@ -13,6 +13,8 @@
 #include "fss/cable.h"
 #include "fss/cabin.h"
 #include "fss/cable_analysis.h"
+#include "fss/cable_statics.h"
+#include "fss/catenary.h"
 #include "fss/control.h"
 #include "fss/sim.h"
 #include "fss/sweep.h"

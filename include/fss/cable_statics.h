@@ -1,0 +1,53 @@
+/* fss — the cables at a static equilibrium: tensions at both ends, sag, shapes
+ * (fss cables), for every cable model. See docs/cable.md. */
+#ifndef FSS_CABLE_STATICS_H
+#define FSS_CABLE_STATICS_H
+
+#include <stddef.h>
+
+#include "fss/cable.h"
+#include "fss/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One cable at rest. The cable's vertical plane: horizontal from the anchor towards the
+ * cabin, vertical against gravity. Straight cables: the chord, equal end tensions, sag 0. */
+typedef struct {
+    double anchor_m[3];                /* c_j, global */
+    double attach_m[3];                /* D_j at the equilibrium, global */
+    double unstretched_length_m;
+    double chord_length_m;
+    double horizontal_tension_N;       /* H */
+    double vertical_tension_anchor_N;  /* vertical tension component at the anchor, > 0 when rising towards the cabin */
+    double tension_anchor_N;
+    double tension_attach_N;
+    double sag_m;                      /* largest distance below the chord, perpendicular to it */
+    int slack;                         /* 1 when the cable carries nothing */
+} fss_cable_static;
+
+typedef struct {
+    double weight_npm;       /* cable weight per unstretched metre used by the model (0: straight, massless) */
+    double axial_stiffness_N; /* EA */
+    fss_platform_state pose;  /* the equilibrium */
+    int iterations;           /* Newton iterations of the equilibrium */
+    fss_cable_static cable[6];
+} fss_cable_statics;
+
+/* The static equilibrium of the cabin under gravity alone (no wind) and every cable there.
+ * In the perturbation convention the tensions are changes about the loaded state (zero).
+ * Returns FSS_OK or the status of fss_cable_equilibrium (message in err). */
+int fss_cable_statics_compute(const fss_model *m, fss_cable_statics *out, char *err, size_t errlen);
+
+/* The same for a given pose (no equilibrium solve). */
+void fss_cable_statics_at(const fss_model *m, const fss_platform_state *pose, fss_cable_statics *out);
+
+/* n >= 2 points (global, m) along cable j at the pose, from the anchor (point 0) to the
+ * attachment (point n-1), equally spaced in unstretched length. */
+void fss_cable_shape(const fss_model *m, const fss_platform_state *pose, int j, int n, double (*points_m)[3]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
