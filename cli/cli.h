@@ -75,5 +75,6 @@ int cmd_simulate(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_cables(int argc, char **argv);
+int cmd_map(int argc, char **argv);
 
 #endif

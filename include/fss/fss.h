@@ -15,6 +15,7 @@
 #include "fss/cable_analysis.h"
 #include "fss/cable_statics.h"
 #include "fss/catenary.h"
+#include "fss/workspace.h"
 #include "fss/control.h"
 #include "fss/sim.h"
 #include "fss/sweep.h"
