@@ -30,9 +30,11 @@ static json_t *vector_json(const double *v, int n)
 
 int cmd_modes(int argc, char **argv)
 {
-    int as_json = 0;
+    int as_json = 0, ncoupled = 24;
     const cli_opt opts[] = {
         {"--json", OPT_FLAG, &as_json, NULL, NULL, "print modes and matrices as JSON"},
+        {"--coupled-modes", OPT_INT, &ncoupled, NULL, "N",
+         "cable.model=lumped: the N lowest modes of platform + cables, labelled, 1..1000 [24]"},
         CABLE_MODEL_OPTS,
         {NULL, 0, NULL, NULL, NULL, NULL}};
     cli_model_opts mo;
@@ -43,13 +45,32 @@ int cmd_modes(int argc, char **argv)
                       "cable-platform centre (coordinates x, y, z, rotations a, b, c about X, Y, Z; SI units).",
                       opts, argc, argv, &mo);
     if (r) return r == 1 ? 0 : 2;
+    if (ncoupled < 1 || ncoupled > 1000) {
+        fprintf(stderr, "fss modes: --coupled-modes %d: must be in 1..1000\n", ncoupled);
+        return 2;
+    }
     fss_model m;
     if (cli_resolve_model(&mo, &m)) return 2;
+    /* lumped cables: the coupled modes of platform + chains (the six rigid-body modes below are
+     * those of the quasi-static catenary the chains converge to) */
+    fss_lumped_mode *lm = NULL;
+    int nlm = 0;
+    if (m.def.cable.model == FSS_CABLE_LUMPED) {
+        char e2[512];
+        if (!(lm = malloc(sizeof *lm * (size_t)ncoupled))) return 1;
+        nlm = fss_lumped_modes_about(&m, NULL, ncoupled, lm, e2, sizeof e2);
+        if (nlm < 0) {
+            fprintf(stderr, "fss modes: lumped cables: %s\n", e2);
+            free(lm);
+            return 1;
+        }
+    }
     fss_modes md;
     char err[512];
     int st = fss_cable_modes(&m, NULL, &md, err, sizeof err);
     if (st) {
         fprintf(stderr, "fss modes: %s\n", err);
+        free(lm);
         return 1;
     }
     /* stiffness along each axis as a step response sees it: 1 / (K^-1)_ii */
@@ -71,6 +92,14 @@ int cmd_modes(int argc, char **argv)
         }
         printf("# axis stiffness 1/(K^-1)_ii: x %.5g y %.5g z %.5g N/m, a %.5g b %.5g c %.5g N m/rad\n", axis_k[0],
                axis_k[1], axis_k[2], axis_k[3], axis_k[4], axis_k[5]);
+        if (lm) {
+            printf("# the six above: quasi-static catenary; coupled modes of the platform and the lumped cables "
+                   "(%d elements each), undamped:\n", m.def.cable.lumped_elements);
+            printf("%4s %14s %16s  %s\n", "mode", "frequency_hz", "platform_share", "label");
+            for (int k = 0; k < nlm; k++)
+                printf("%4d %14.6f %16.3f  %s\n", k + 1, lm[k].frequency_hz, lm[k].platform_share, lm[k].label);
+        }
+        free(lm);
         return 0;
     }
     json_t *root = json_object(), *modes = json_array(), *coords = json_array();
@@ -102,6 +131,15 @@ int cmd_modes(int argc, char **argv)
     json_object_set_new(root, "platform_equation",
                         json_string(m.def.cable.platform_equation == FSS_EQ_PRINTED ? "printed" : "complete"));
     json_object_set_new(root, "reference_point", json_string("cable-platform centre O_C, global axes"));
+    if (lm) {
+        json_t *cm = json_array();
+        for (int k = 0; k < nlm; k++)
+            json_array_append_new(cm, json_pack("{s:f,s:f,s:i,s:s}", "frequency_hz", lm[k].frequency_hz, "platform_share",
+                                                lm[k].platform_share, "cable", lm[k].cable, "label", lm[k].label));
+        json_object_set_new(root, "coupled_modes", cm);
+        json_object_set_new(root, "lumped_elements", json_integer(m.def.cable.lumped_elements));
+        free(lm);
+    }
     json_object_set_new(root, "provenance", cli_provenance(&m));
     cli_print_json(root);
     json_decref(root);

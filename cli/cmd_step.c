@@ -23,6 +23,13 @@ static double nearest_mode(const fss_model *m, int axis, double magnitude, doubl
     ext[axis] = magnitude;
     fss_modes md;
     char err[256];
+    if (m->def.cable.model == FSS_CABLE_LUMPED) { /* the coupled platform + cable modes */
+        fss_lumped_mode lm[60];
+        int n = fss_lumped_modes_about(m, ext, 60, lm, err, sizeof err);
+        for (int k = 0; k < n; k++)
+            if (isnan(best) || fabs(lm[k].frequency_hz - f) < fabs(best - f)) best = lm[k].frequency_hz;
+        return best;
+    }
     if (fss_cable_modes(m, ext, &md, err, sizeof err)) return NAN;
     for (int k = 0; k < 6; k++)
         if (isnan(best) || fabs(md.frequency_hz[k] - f) < fabs(best - f)) best = md.frequency_hz[k];

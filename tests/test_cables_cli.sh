@@ -61,6 +61,24 @@ assert fz(c) < 0.9 * fz(s), (fz(c), fz(s))
 assert abs(st["frequency_hz"] - fz(c)) < 1e-3 * fz(c)
 assert c["axis_stiffness"][2] < 0.8 * s["axis_stiffness"][2]
 PY
+# lumped: labelled coupled modes (cable modes below the platform's), the step rings at one of them
+"$FSS_BIN" modes --preset physical --cable-model lumped --coupled-modes 60 --json >"$tmp/modes_lumped.json" && ok || bad "modes (lumped)"
+"$FSS_BIN" step --preset physical --cable-model lumped --axis b --json >"$tmp/step_lumped.json" && ok || bad "step (lumped)"
+$PY - "$tmp/modes_lumped.json" "$tmp/step_lumped.json" "$tmp/modes_straight.json" <<'PY' && ok || bad "lumped modes"
+import json, sys
+md, st, ms = (json.load(open(f)) for f in sys.argv[1:4])
+cm = md["coupled_modes"]
+assert len(cm) == 60 and md["lumped_elements"] == 8
+f = [m["frequency_hz"] for m in cm]
+assert f == sorted(f)
+labels = [m["label"] for m in cm]
+assert all(l.startswith("platform ") or l.startswith("cable ") for l in labels)
+plat = [m for m in cm if m["cable"] == 0]
+assert {m["label"] for m in plat} >= {"platform a", "platform b", "platform z"}, labels
+assert cm[0]["cable"] > 0  # the lowest mode is a cable's
+assert min(abs(x - st["frequency_hz"]) for x in f) < 1e-3 * st["frequency_hz"]
+assert abs(st["modal_frequency_hz"] - st["frequency_hz"]) < 1e-3 * st["frequency_hz"]
+PY
 # the paper preset: perturbation tensions are zero at the equilibrium
 "$FSS_BIN" cables --json >"$tmp/paper.json" && ok || bad "cables (paper)"
 $PY -c "import json,sys; d=json.load(open(sys.argv[1])); assert all(c['tension_attach_N']==0 for c in d['cables'])" "$tmp/paper.json" \

@@ -95,6 +95,8 @@ typedef struct {
                                        (Irvine's elastic catenary, quasi-static) | lumped (point masses) */
     double density_kgpm3;           /* cable material density, assumed steel 7850 kg/m^3: mass per unstretched
                                        metre = density x area (catenary, lumped) */
+    int lumped_elements;            /* lumped: elements per cable (point masses between them: elements - 1),
+                                       assumed 8: static tensions within 0.3 % of the catenary's */
 } fss_cable_def;
 
 /* Feed cabin: cable platform, A-B rotator, SAS base (Sect. 5.1, App. B). */

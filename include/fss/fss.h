@@ -16,6 +16,7 @@
 #include "fss/cable_statics.h"
 #include "fss/catenary.h"
 #include "fss/workspace.h"
+#include "fss/lumped.h"
 #include "fss/control.h"
 #include "fss/sim.h"
 #include "fss/sweep.h"

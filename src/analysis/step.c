@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "fss/cable_analysis.h"
+#include "fss/lumped.h"
 #include "math/lin6.h"
 
 static double hann(size_t i, size_t n) { return 0.5 * (1.0 - cos(2.0 * M_PI * (double)i / (double)(n - 1))); }
@@ -124,17 +125,32 @@ int fss_step_response(const fss_model *m, int axis, double magnitude, double dur
     double ext[6] = {0};
     ext[axis] = magnitude;
     int st = FSS_OK;
+    /* lumped cables: platform and chains in one RK4 from their joint unloaded equilibrium, the
+     * offsets measured from it (it differs from the nominal pose by the discretisation) */
+    fss_lumped *L = NULL;
+    double *yc = NULL, t_ref[3], phi_ref[3] = {0, 0, 0};
+    memcpy(t_ref, m->def.cable.nominal_position_m, sizeof t_ref);
+    if (m->def.cable.model == FSS_CABLE_LUMPED) {
+        if ((st = fss_lumped_create(m, &L, err, errlen))) goto done;
+        if (!(yc = calloc(fss_lumped_state_size(L), sizeof *yc))) {
+            st = FSS_ERR_NOMEM;
+            goto done;
+        }
+        if ((st = fss_lumped_equilibrium(L, &b, NULL, &s, yc, err, errlen))) goto done;
+        memcpy(t_ref, s.t_m, sizeof t_ref);
+        memcpy(phi_ref, s.phi_rad, sizeof phi_ref);
+    }
     for (size_t i = 0; i < n; i++) {
         double *row = rec + 7 * i;
         row[0] = (double)i * dt;
         for (int k = 0; k < 3; k++) {
-            row[1 + k] = s.t_m[k] - m->def.cable.nominal_position_m[k];
-            row[4 + k] = s.phi_rad[k];
+            row[1 + k] = s.t_m[k] - t_ref[k];
+            row[4 + k] = s.phi_rad[k] - phi_ref[k];
         }
         for (int k = 0; k < 6; k++) res->max_abs_offset[k] = fmax(res->max_abs_offset[k], fabs(row[1 + k]));
         if (i + 1 == n) break;
         int slack = 0;
-        if ((st = fss_platform_rk4_step(m, &b, ext, dt, &s, &slack))) {
+        if ((st = L ? fss_lumped_rk4_step(L, &b, ext, dt, &s, yc, &slack) : fss_platform_rk4_step(m, &b, ext, dt, &s, &slack))) {
             if (err) snprintf(err, errlen, "step: singular mass matrix at t = %g s", row[0]);
             goto done;
         }
@@ -169,5 +185,7 @@ int fss_step_response(const fss_model *m, int axis, double magnitude, double dur
     }
 done:
     if (rec != record) free(rec);
+    free(yc);
+    fss_lumped_free(L);
     return st;
 }

@@ -85,6 +85,7 @@ const model_field model_fields[] = {
     VEC("cable.nominal_rotation_rad", cable.nominal_rotation_rad, RG_ANY, 0, 0, "rad", "Sect. 2: rotation vector of G R_C"),
     ENUM("cable.model", cable.model, cable_model_names,
          "Sect. 4: straight massless springs | catenary (Irvine, quasi-static; assumed) | lumped masses (assumed)"),
+    INT("cable.lumped_elements", cable.lumped_elements, 2, 200, "1", "assumed: elements per lumped cable (masses = elements - 1)"),
     NUM("cable.density_kgpm3", cable.density_kgpm3, NONNEG, 0, 0, "kg/m^3", "assumed: steel; mass per unstretched metre = density x area"),
 
     BODY("cabin.platform", cabin.platform, "App. B: m_C", "assumed: geometric centre, in {C}",

@@ -1,0 +1,86 @@
+/* fss — lumped-mass cables (cable.model = lumped): each cable a chain of cable.lumped_elements
+ * axial spring-dampers with point masses between them, coupled to the rigid platform.
+ *
+ * Cable j: unstretched length L0_j (the catenary's, fss_cable_init), n elements of ell = L0_j/n,
+ * nodes i = 0..n at s = i ell from the anchor; node 0 is the anchor (fixed), node n the
+ * attachment D_j (moves with the platform), nodes 1..n-1 carry m_e = mu ell (mu = density A).
+ * Element force T = EA/ell (|d| - ell) + n zeta d|d|/dt (the n dampers in series give the
+ * cable's zeta of Eq. 11), zero when it would push. The half element at D_j hangs on the
+ * platform (its weight, not its inertia); the half at the anchor on the tower.
+ *
+ * Cable state (fss_lumped_state_size doubles): positions of the 6 (n-1) interior nodes, then
+ * their velocities, global, node (j, i) at 3 (j (n-1) + i - 1). See docs/cable.md. */
+#ifndef FSS_LUMPED_H
+#define FSS_LUMPED_H
+
+#include <stddef.h>
+
+#include "fss/cable.h"
+#include "fss/model.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct fss_lumped fss_lumped; /* layout and all scratch of the coupled integrator */
+
+/* Allocate for model m (any cable.model; the layout follows cable.lumped_elements). */
+int fss_lumped_create(const fss_model *m, fss_lumped **out, char *err, size_t errlen);
+void fss_lumped_free(fss_lumped *L);
+/* Interior nodes per cable (cable.lumped_elements - 1) and the cable-state length (doubles). */
+int fss_lumped_nodes(const fss_lumped *L);
+size_t fss_lumped_state_size(const fss_lumped *L);
+
+/* The cables with the platform at pose p, node state yc: the cable forces on the platform
+ * (out: tension_N = tension at D_j incl. the half element's weight, unit = chord unit,
+ * length/rate = chord, force_N / moment_Nm summed, slack_count = slack elements) and, when
+ * dyc != NULL, the node state derivative. No allocation. */
+void fss_lumped_forces(const fss_lumped *L, const fss_platform_state *p, const double *yc, double *dyc,
+                       fss_cable_forces *out);
+
+/* Static equilibrium of the nodes with the platform held at pose p (Newton on each chain,
+ * dense LU, started from the catenary's shape); velocities set to zero. */
+int fss_lumped_static(fss_lumped *L, const fss_platform_state *p, double *yc, char *err, size_t errlen);
+
+/* Static equilibrium of platform and cables together under gravity and ext (NULL = none):
+ * outer Newton on the platform pose with the catenary's stiffness as the Jacobian, the chains
+ * in equilibrium at each pose. Residual wrench below 1e-9 (m g + |ext|). */
+int fss_lumped_equilibrium(fss_lumped *L, const fss_rigid_body *b, const double ext[6], fss_platform_state *s,
+                           double *yc, char *err, size_t errlen);
+
+/* One step h of classical RK4 on platform + nodes together, split into equal substeps so that
+ * h_sub omega_max <= 0.5 (omega_max = 2 sqrt(EA/(ell m_e)), the chain's highest axial mode).
+ * slack (may be NULL): most slack elements seen. No allocation. */
+int fss_lumped_rk4_step(fss_lumped *L, const fss_rigid_body *b, const double ext[6], double h, fss_platform_state *s,
+                        double *yc, int *slack);
+int fss_lumped_substeps(const fss_lumped *L, double h);
+
+/* Total mechanical energy (J): platform kinetic + node kinetic + element elastic + gravity of
+ * the cabin, the nodes and the half elements at D_j. */
+double fss_lumped_energy(const fss_lumped *L, const fss_rigid_body *b, const fss_platform_state *s, const double *yc);
+
+/* Undamped modes of platform + cables about an equilibrium (s, yc): K by central differences of
+ * the forces (symmetrised), M = the platform's mass matrix and the node masses, K u = w^2 M u
+ * (GSL gensymmv). Each mode is labelled by its kinetic-energy share: "platform <axis>" when the
+ * platform has most of it, else "cable <j> <in-plane|out-of-plane|axial>" by the direction of the
+ * node motion relative to cable j's vertical plane (several cables: the largest share).
+ * Allocates (not a step function). Returns the number of modes (<= max) or a negative status. */
+typedef struct {
+    double frequency_hz;
+    double platform_share;   /* platform's share of the kinetic energy */
+    int cable;               /* 0: platform mode; else 1..6 the cable with the largest share */
+    int dominant_axis;       /* platform modes: 0..5 (x, y, z, a, b, c) */
+    char label[40];
+} fss_lumped_mode;
+int fss_lumped_modes(fss_lumped *L, const fss_rigid_body *b, const fss_platform_state *s, const double *yc, int max,
+                     fss_lumped_mode *modes, char *err, size_t errlen);
+
+/* The same about the joint equilibrium under ext (NULL = none) of model m: create, equilibrium,
+ * modes, free. Returns the number of modes or a negative status. */
+int fss_lumped_modes_about(const fss_model *m, const double ext[6], int max, fss_lumped_mode *modes, char *err,
+                           size_t errlen);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,528 @@
+/* Lumped-mass cables (include/fss/lumped.h): chains of point masses and axial
+ * spring-dampers between the anchors and the platform, their statics, the coupled RK4
+ * of platform + nodes, the energy and the coupled modes. */
+#include "fss/lumped.h"
+
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_linalg.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cable/cable_internal.h"
+#include "fss/cable_analysis.h"
+#include "math/lin6.h"
+#include "math/rotation.h"
+
+struct fss_lumped {
+    const fss_model *m;
+    int n;           /* elements per cable */
+    int nn;          /* interior nodes per cable, n - 1 */
+    size_t size;     /* cable-state doubles: 2 * 6 * nn * 3 */
+    double ell[6];   /* element unstretched length L0_j / n */
+    double k_el[6];  /* EA / ell */
+    double c_el;     /* n zeta */
+    double m_node;   /* mu ell (mean over the cables; ell differs by < 1e-4) */
+    double m_nodej[6];
+    v3 g;            /* gravity */
+    /* RK4 scratch: platform (12) + cables (size) per stage */
+    double *y0, *yt, *k[4];
+};
+
+int fss_lumped_nodes(const fss_lumped *L) { return L->nn; }
+size_t fss_lumped_state_size(const fss_lumped *L) { return L->size; }
+
+int fss_lumped_create(const fss_model *m, fss_lumped **out, char *err, size_t errlen)
+{
+    const fss_cable_def *c = &m->def.cable;
+    *out = NULL;
+    if (c->lumped_elements < 2) {
+        if (err) snprintf(err, errlen, "cable.lumped_elements=%d: must be >= 2", c->lumped_elements);
+        return FSS_ERR_INVALID;
+    }
+    fss_lumped *L = calloc(1, sizeof *L);
+    if (!L) return FSS_ERR_NOMEM;
+    L->m = m;
+    L->n = c->lumped_elements;
+    L->nn = L->n - 1;
+    L->size = (size_t)36 * L->nn;
+    double EA = c->area_m2 * c->modulus_pa, mu = c->density_kgpm3 * c->area_m2;
+    for (int j = 0; j < 6; j++) {
+        L->ell[j] = m->cable.unstretched_m[j] / L->n;
+        L->k_el[j] = EA / L->ell[j];
+        L->m_nodej[j] = mu * L->ell[j];
+    }
+    L->m_node = mu * m->cable.unstretched_m[0] / L->n;
+    L->c_el = L->n * c->damping_nspm;
+    L->g = v3_load(m->def.gravity_mps2);
+    size_t N = 12 + L->size;
+    double *buf = malloc(6 * N * sizeof(double));
+    if (!buf) {
+        free(L);
+        return FSS_ERR_NOMEM;
+    }
+    L->y0 = buf, L->yt = buf + N;
+    for (int i = 0; i < 4; i++) L->k[i] = buf + (2 + i) * N;
+    *out = L;
+    return FSS_OK;
+}
+
+void fss_lumped_free(fss_lumped *L)
+{
+    if (!L) return;
+    free(L->y0);
+    free(L);
+}
+
+static inline v3 node_x(const fss_lumped *L, const double *yc, int j, int i) { return v3_load(yc + 3 * (j * L->nn + i - 1)); }
+static inline v3 node_v(const fss_lumped *L, const double *yc, int j, int i)
+{
+    return v3_load(yc + L->size / 2 + 3 * (j * L->nn + i - 1));
+}
+
+/* the attachment D_j and its velocity at platform state p */
+static void attach(const fss_lumped *L, const fss_platform_state *p, const double R[3][3], int j, v3 *D, v3 *Dv, v3 *r)
+{
+    *r = m3_mulv(m3_load(R), v3_load(L->m->def.cable.platform_points_m[j]));
+    *D = v3_add(v3_load(p->t_m), *r);
+    *Dv = v3_add(v3_load(p->v_mps), v3_cross(v3_load(p->w_radps), *r));
+}
+
+/* element from a to b: the tension (>= 0) and its unit vector a -> b */
+static double element(const fss_lumped *L, int j, v3 xa, v3 xb, v3 va, v3 vb, v3 *u, int *slack)
+{
+    v3 d = v3_sub(xb, xa);
+    double len = v3_norm(d);
+    *u = v3_scale(d, 1.0 / len);
+    double T = L->k_el[j] * (len - L->ell[j]) + L->c_el * v3_dot(*u, v3_sub(vb, va));
+    if (T < 0) {
+        (*slack)++;
+        return 0;
+    }
+    return T;
+}
+
+void fss_lumped_forces(const fss_lumped *L, const fss_platform_state *p, const double *yc, double *dyc,
+                       fss_cable_forces *out)
+{
+    const fss_cable_def *c = &L->m->def.cable;
+    const int nn = L->nn;
+    const size_t half = L->size / 2;
+    double R[3][3];
+    fss_platform_rotation(L->m, p->phi_rad, R);
+    v3 F = v3_zero(), N = v3_zero();
+    out->slack_count = 0;
+    for (int j = 0; j < 6; j++) {
+        v3 D, Dv, r, A = v3_load(c->base_points_m[j]);
+        attach(L, p, CM33(R), j, &D, &Dv, &r);
+        double mj = L->m_nodej[j];
+        v3 xa = A, va = v3_zero(), prev = v3_zero(); /* prev: force of the element below node i on it */
+        for (int i = 1; i <= L->n; i++) {
+            v3 xb = i < L->n ? node_x(L, yc, j, i) : D, vb = i < L->n ? node_v(L, yc, j, i) : Dv, u;
+            double T = element(L, j, xa, xb, va, vb, &u, &out->slack_count);
+            v3 fb = v3_scale(u, -T); /* on the upper-s node b; +T u on a */
+            if (dyc && i > 1) {      /* node a = i - 1 is complete: lower element prev, upper +T u, weight */
+                v3 fa = v3_add(v3_add(prev, v3_scale(u, T)), v3_scale(L->g, mj));
+                size_t o = 3 * ((size_t)j * nn + i - 2);
+                v3_store(v3_load(yc + half + o), dyc + o);
+                v3_store(v3_scale(fa, 1.0 / mj), dyc + half + o);
+            }
+            prev = fb;
+            xa = xb, va = vb;
+        }
+        /* prev: the last element's force on D_j; plus the half element's weight */
+        v3 f = v3_add(prev, v3_scale(L->g, 0.5 * mj));
+        F = v3_add(F, f);
+        N = v3_add(N, v3_cross(r, f));
+        v3 S = v3_sub(D, A);
+        out->length_m[j] = v3_norm(S);
+        v3 s = v3_scale(S, 1.0 / out->length_m[j]);
+        v3_store(s, out->unit[j]);
+        out->rate_mps[j] = v3_dot(s, Dv);
+        out->tension_N[j] = v3_norm(f);
+    }
+    v3_store(F, out->force_N);
+    v3_store(N, out->moment_Nm);
+}
+
+int fss_lumped_static(fss_lumped *L, const fss_platform_state *p, double *yc, char *err, size_t errlen)
+{
+    const fss_model *m = L->m;
+    const fss_cable_def *c = &m->def.cable;
+    const int nn = L->nn, nu = 3 * nn;
+    double R[3][3], EA = c->area_m2 * c->modulus_pa, w = fss_cable_weight_npm(m);
+    fss_platform_rotation(m, p->phi_rad, R);
+    memset(yc, 0, L->size * sizeof *yc);
+    gsl_matrix *J = gsl_matrix_alloc(nu, nu);
+    gsl_vector *r = gsl_vector_alloc(nu), *dx = gsl_vector_alloc(nu);
+    gsl_permutation *perm = gsl_permutation_alloc(nu);
+    int st = (J && r && dx && perm) ? FSS_OK : FSS_ERR_NOMEM;
+    v3 up = fss_cable_up(m);
+    for (int j = 0; j < 6 && !st; j++) {
+        v3 D, Dv, rr, A = v3_load(c->base_points_m[j]);
+        attach(L, p, CM33(R), j, &D, &Dv, &rr);
+        double *x = yc + 3 * (size_t)j * nn;
+        /* start: the catenary's points at s = i ell (the straight chord if it has none) */
+        fss_cable_end e;
+        v3 S = v3_sub(D, A);
+        fss_cable_catenary_end(m, S, m->cable.unstretched_m[j], 0, &e);
+        double h = v3_dot(S, up);
+        v3 eh = v3_unit(v3_axpy(-h, up, S));
+        for (int i = 1; i <= nn; i++) {
+            v3 q;
+            if (e.slack || w == 0) {
+                q = v3_axpy((double)i / L->n, S, A);
+            } else {
+                double xs, zs;
+                fss_catenary_point(&e.cat, m->cable.unstretched_m[j], w, EA, i * L->ell[j], &xs, &zs);
+                q = v3_add(A, v3_add(v3_scale(eh, xs), v3_scale(up, zs)));
+            }
+            v3_store(q, x + 3 * (i - 1));
+        }
+        /* forces to balance: the node weight and the tension (rounding level ~1e-16 T per node) */
+        double scale = L->m_nodej[j] * v3_norm(L->g) + 1e-3 * (e.slack ? 0.0 : e.F) + 1.0, res = INFINITY;
+        for (int it = 0; it < 50; it++) {
+            gsl_matrix_set_zero(J);
+            for (int i = 0; i < nn; i++)
+                for (int k = 0; k < 3; k++) gsl_vector_set(r, 3 * i + k, L->m_nodej[j] * v3_get(L->g, k));
+            v3 xa = A;
+            for (int i = 1; i <= L->n; i++) {
+                v3 xb = i < L->n ? v3_load(x + 3 * (i - 1)) : D, d = v3_sub(xb, xa), u;
+                double len = v3_norm(d);
+                u = v3_scale(d, 1.0 / len);
+                double T = L->k_el[j] * (len - L->ell[j]);
+                m3 Ke;
+                if (T > 0) {
+                    m3 uu = m3_outer(u, u);
+                    Ke = m3_add(m3_scale(uu, L->k_el[j]), m3_scale(m3_sub(m3_identity(), uu), T / len));
+                } else { /* slack element: a small stiffness keeps Newton regular */
+                    T = 0;
+                    Ke = m3_scale(m3_identity(), 1e-6 * L->k_el[j]);
+                }
+                int ia = i - 2, ib = i - 1; /* unknown indices of nodes a (i-1) and b (i); -1 / nn = fixed */
+                for (int k = 0; k < 3; k++) {
+                    if (ia >= 0) *gsl_vector_ptr(r, 3 * ia + k) += T * v3_get(u, k);
+                    if (ib < nn) *gsl_vector_ptr(r, 3 * ib + k) -= T * v3_get(u, k);
+                }
+                /* J = -dr/dx: the stiffness */
+                for (int a = 0; a < 3; a++)
+                    for (int bq = 0; bq < 3; bq++) {
+                        double kv = Ke.m[a][bq];
+                        if (ia >= 0) *gsl_matrix_ptr(J, 3 * ia + a, 3 * ia + bq) += kv;
+                        if (ib < nn) *gsl_matrix_ptr(J, 3 * ib + a, 3 * ib + bq) += kv;
+                        if (ia >= 0 && ib < nn) {
+                            *gsl_matrix_ptr(J, 3 * ia + a, 3 * ib + bq) -= kv;
+                            *gsl_matrix_ptr(J, 3 * ib + a, 3 * ia + bq) -= kv;
+                        }
+                    }
+                xa = xb;
+            }
+            res = 0;
+            for (int k = 0; k < nu; k++) res = fmax(res, fabs(gsl_vector_get(r, k)));
+            if (res <= 1e-10 * scale) break;
+            int sg;
+            if (gsl_linalg_LU_decomp(J, perm, &sg) || gsl_linalg_LU_solve(J, perm, r, dx)) {
+                st = FSS_ERR_SINGULAR;
+                break;
+            }
+            /* K dx = r: the displacement that cancels the residual force */
+            for (int k = 0; k < nu; k++) x[k] += gsl_vector_get(dx, k);
+        }
+        if (!st && !(res <= 1e-8 * scale)) st = FSS_ERR_NOCONV;
+        if (st && err) snprintf(err, errlen, "lumped cable %d: static equilibrium of the chain failed (residual %g N)", j + 1, res);
+    }
+    gsl_matrix_free(J);
+    gsl_vector_free(r);
+    gsl_vector_free(dx);
+    gsl_permutation_free(perm);
+    return st;
+}
+
+int fss_lumped_equilibrium(fss_lumped *L, const fss_rigid_body *b, const double ext[6], fss_platform_state *s,
+                           double *yc, char *err, size_t errlen)
+{
+    const fss_model *m = L->m;
+    *s = fss_platform_nominal(m);
+    double scale = b->mass_kg * 10.0;
+    if (ext) scale += fabs(ext[0]) + fabs(ext[1]) + fabs(ext[2]) + 0.1 * (fabs(ext[3]) + fabs(ext[4]) + fabs(ext[5]));
+    int st = fss_cable_equilibrium(m, b, ext, s, NULL, NULL, err, errlen); /* the catenary's: a close start */
+    if (st) return st;
+    for (int it = 0; it < 40; it++) {
+        if ((st = fss_lumped_static(L, s, yc, err, errlen))) return st;
+        fss_cable_forces cf;
+        double R[3][3], wg[6], W[6], K[6][6], dq[6];
+        fss_lumped_forces(L, s, yc, NULL, &cf);
+        fss_platform_rotation(m, s->phi_rad, R);
+        fss_platform_gravity_wrench(m, b, CM33(R), wg);
+        double res = 0;
+        for (int i = 0; i < 3; i++) {
+            W[i] = cf.force_N[i] + wg[i] + (ext ? ext[i] : 0);
+            W[3 + i] = cf.moment_Nm[i] + wg[3 + i] + (ext ? ext[3 + i] : 0);
+            res += fabs(W[i]) + 0.1 * fabs(W[3 + i]);
+        }
+        if (res <= 1e-9 * scale) return FSS_OK;
+        fss_cable_stiffness(m, b, s->t_m, CM33(R), K); /* catenary K: within 1 % of the chains' */
+        mat6 A;
+        memcpy(A.a, K, sizeof A.a);
+        if (mat6_solve(&A, W, dq)) return FSS_ERR_SINGULAR;
+        for (int i = 0; i < 3; i++) s->t_m[i] += dq[i];
+        m3 Rn = m3_mul(rot_exp(v3_make(dq[3], dq[4], dq[5])), m3_load(CM33(R)));
+        m3 Rnom = rot_exp(v3_load(m->def.cable.nominal_rotation_rad));
+        v3_store(rot_log(m3_mul(Rn, m3_transpose(Rnom))), s->phi_rad);
+    }
+    if (err) snprintf(err, errlen, "lumped cables: the platform equilibrium did not converge");
+    return FSS_ERR_NOCONV;
+}
+
+/* derivative of the packed state {platform 12; cables}; returns the status */
+static int deriv(fss_lumped *L, const fss_rigid_body *b, const double ext[6], const double *y, double *dy, int *slack)
+{
+    const fss_model *m = L->m;
+    fss_platform_state p, dp;
+    fss_platform_state_unpack(y, &p);
+    fss_cable_forces cf;
+    fss_lumped_forces(L, &p, y + 12, dy + 12, &cf);
+    if (cf.slack_count > *slack) *slack = cf.slack_count;
+    double R[3][3], wg[6], wr[6], acc[6];
+    fss_platform_rotation(m, p.phi_rad, R);
+    fss_platform_gravity_wrench(m, b, CM33(R), wg);
+    for (int i = 0; i < 3; i++) {
+        wr[i] = cf.force_N[i] + wg[i] + (ext ? ext[i] : 0.0);
+        wr[3 + i] = cf.moment_Nm[i] + wg[3 + i] + (ext ? ext[3 + i] : 0.0);
+    }
+    int st = fss_platform_accel(m, b, CM33(R), p.w_radps, wr, acc);
+    if (st) return st;
+    v3 phidot = m3_mulv(rot_left_jacobian_inv(v3_load(p.phi_rad)), v3_load(p.w_radps));
+    memcpy(dp.t_m, p.v_mps, sizeof dp.t_m);
+    v3_store(phidot, dp.phi_rad);
+    memcpy(dp.v_mps, acc, 3 * sizeof(double));
+    memcpy(dp.w_radps, acc + 3, 3 * sizeof(double));
+    fss_platform_state_pack(&dp, dy);
+    return FSS_OK;
+}
+
+int fss_lumped_substeps(const fss_lumped *L, double h)
+{
+    double kmax = 0, mmin = INFINITY;
+    for (int j = 0; j < 6; j++) kmax = fmax(kmax, L->k_el[j]), mmin = fmin(mmin, L->m_nodej[j]);
+    double wmax = 2.0 * sqrt(kmax / mmin); /* the chain's highest axial mode */
+    int n = (int)ceil(h * wmax / 0.5);
+    return n < 1 ? 1 : n;
+}
+
+int fss_lumped_rk4_step(fss_lumped *L, const fss_rigid_body *b, const double ext[6], double h, fss_platform_state *s,
+                        double *yc, int *slack)
+{
+    const size_t N = 12 + L->size;
+    int ns = fss_lumped_substeps(L, h), sl = 0, st = FSS_OK;
+    double hs = h / ns;
+    double *y = L->y0, *yt = L->yt, **k = L->k;
+    fss_platform_state_pack(s, y);
+    memcpy(y + 12, yc, L->size * sizeof *yc);
+    for (int q = 0; q < ns && !st; q++) {
+        if ((st = deriv(L, b, ext, y, k[0], &sl))) break;
+        for (size_t i = 0; i < N; i++) yt[i] = y[i] + 0.5 * hs * k[0][i];
+        if ((st = deriv(L, b, ext, yt, k[1], &sl))) break;
+        for (size_t i = 0; i < N; i++) yt[i] = y[i] + 0.5 * hs * k[1][i];
+        if ((st = deriv(L, b, ext, yt, k[2], &sl))) break;
+        for (size_t i = 0; i < N; i++) yt[i] = y[i] + hs * k[2][i];
+        if ((st = deriv(L, b, ext, yt, k[3], &sl))) break;
+        for (size_t i = 0; i < N; i++) y[i] += hs / 6.0 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] + k[3][i]);
+    }
+    fss_platform_state_unpack(y, s);
+    memcpy(yc, y + 12, L->size * sizeof *yc);
+    if (slack) *slack = sl;
+    return st;
+}
+
+double fss_lumped_energy(const fss_lumped *L, const fss_rigid_body *b, const fss_platform_state *s, const double *yc)
+{
+    const fss_model *m = L->m;
+    const fss_cable_def *c = &m->def.cable;
+    fss_platform_state s0 = *s;
+    double E = fss_platform_energy(m, b, &s0);
+    /* fss_platform_energy adds the cables' energy of the quasi-static model: take it out again */
+    {
+        fss_platform_state rest = s0;
+        memset(rest.v_mps, 0, sizeof rest.v_mps);
+        memset(rest.w_radps, 0, sizeof rest.w_radps);
+        double Ep = fss_platform_energy(m, b, &rest), R[3][3];
+        fss_platform_rotation(m, s->phi_rad, R);
+        v3 pos = v3_add(v3_load(s->t_m), m3_mulv(m3_load(CM33(R)), v3_load(b->com_m)));
+        double Eg = -b->mass_kg * v3_dot(L->g, pos);
+        E -= Ep - Eg; /* keep kinetic + the cabin's gravity */
+    }
+    double R[3][3];
+    fss_platform_rotation(m, s->phi_rad, R);
+    for (int j = 0; j < 6; j++) {
+        v3 D, Dv, r, A = v3_load(c->base_points_m[j]);
+        attach(L, s, CM33(R), j, &D, &Dv, &r);
+        double mj = L->m_nodej[j];
+        E -= 0.5 * mj * v3_dot(L->g, D); /* the half element hanging on D_j */
+        v3 xa = A;
+        for (int i = 1; i <= L->n; i++) {
+            v3 xb = i < L->n ? node_x(L, yc, j, i) : D;
+            double e = v3_norm(v3_sub(xb, xa)) - L->ell[j];
+            if (e > 0) E += 0.5 * L->k_el[j] * e * e;
+            if (i < L->n) {
+                v3 vb = node_v(L, yc, j, i);
+                E += 0.5 * mj * v3_dot(vb, vb) - mj * v3_dot(L->g, xb);
+            }
+            xa = xb;
+        }
+    }
+    return E;
+}
+
+/* generalised static force on q = {platform (dx, dtheta); node positions}: cables + gravity */
+static void gen_force(fss_lumped *L, const fss_rigid_body *b, const fss_platform_state *s0, const double *yc0,
+                      const double *q, double *f, double *ycw)
+{
+    const fss_model *m = L->m;
+    const size_t half = L->size / 2;
+    fss_platform_state p = *s0;
+    memset(p.v_mps, 0, sizeof p.v_mps);
+    memset(p.w_radps, 0, sizeof p.w_radps);
+    double R0[3][3];
+    fss_platform_rotation(m, s0->phi_rad, R0);
+    for (int i = 0; i < 3; i++) p.t_m[i] += q[i];
+    m3 R = m3_mul(rot_exp(v3_make(q[3], q[4], q[5])), m3_load(CM33(R0)));
+    m3 Rnom = rot_exp(v3_load(m->def.cable.nominal_rotation_rad));
+    v3_store(rot_log(m3_mul(R, m3_transpose(Rnom))), p.phi_rad);
+    memcpy(ycw, yc0, L->size * sizeof *ycw);
+    for (size_t i = 0; i < half; i++) ycw[i] += q[6 + i];
+    memset(ycw + half, 0, half * sizeof *ycw);
+    fss_cable_forces cf;
+    double *dyc = f + 6 + half; /* scratch beyond the force vector */
+    fss_lumped_forces(L, &p, ycw, dyc, &cf);
+    double Rd[3][3], wg[6];
+    m3_store(R, Rd);
+    fss_platform_gravity_wrench(m, b, CM33(Rd), wg);
+    for (int i = 0; i < 3; i++) f[i] = cf.force_N[i] + wg[i], f[3 + i] = cf.moment_Nm[i] + wg[3 + i];
+    for (int j = 0; j < 6; j++)
+        for (int i = 0; i < L->nn; i++)
+            for (int k = 0; k < 3; k++) {
+                size_t o = 3 * ((size_t)j * L->nn + i) + k;
+                f[6 + o] = L->m_nodej[j] * dyc[half + o];
+            }
+}
+
+int fss_lumped_modes(fss_lumped *L, const fss_rigid_body *b, const fss_platform_state *s, const double *yc, int max,
+                     fss_lumped_mode *modes, char *err, size_t errlen)
+{
+    const fss_model *m = L->m;
+    const size_t half = L->size / 2, N = 6 + half;
+    gsl_matrix *K = gsl_matrix_calloc(N, N), *M = gsl_matrix_calloc(N, N), *V = gsl_matrix_alloc(N, N);
+    gsl_vector *ev = gsl_vector_alloc(N);
+    gsl_eigen_gensymmv_workspace *ws = gsl_eigen_gensymmv_alloc(N);
+    double *q = calloc(N, sizeof *q), *fp = malloc((N + L->size) * sizeof *fp), *fm = malloc((N + L->size) * sizeof *fm);
+    double *ycw = malloc(L->size * sizeof *ycw);
+    int count = -FSS_ERR_NOMEM;
+    if (!(K && M && V && ev && ws && q && fp && fm && ycw)) goto done;
+    for (size_t c = 0; c < N; c++) {
+        double h = c < 3 ? 1e-5 : c < 6 ? 1e-7 : 1e-5;
+        q[c] = h;
+        gen_force(L, b, s, yc, q, fp, ycw);
+        q[c] = -h;
+        gen_force(L, b, s, yc, q, fm, ycw);
+        q[c] = 0;
+        for (size_t r = 0; r < N; r++) gsl_matrix_set(K, r, c, -(fp[r] - fm[r]) / (2 * h));
+    }
+    for (size_t r = 0; r < N; r++) /* symmetrise (the platform block is symmetric at an equilibrium) */
+        for (size_t c = r + 1; c < N; c++) {
+            double a = 0.5 * (gsl_matrix_get(K, r, c) + gsl_matrix_get(K, c, r));
+            gsl_matrix_set(K, r, c, a), gsl_matrix_set(K, c, r, a);
+        }
+    double R[3][3], Mp[6][6];
+    fss_platform_rotation(m, s->phi_rad, R);
+    fss_platform_mass_matrix(m, b, CM33(R), Mp);
+    for (int r = 0; r < 6; r++)
+        for (int c = 0; c < 6; c++) gsl_matrix_set(M, r, c, 0.5 * (Mp[r][c] + Mp[c][r]));
+    for (int j = 0; j < 6; j++)
+        for (int i = 0; i < 3 * L->nn; i++) gsl_matrix_set(M, 6 + 3 * (size_t)j * L->nn + i, 6 + 3 * (size_t)j * L->nn + i, L->m_nodej[j]);
+    gsl_matrix *Mc = gsl_matrix_alloc(N, N);
+    if (!Mc) goto done;
+    gsl_matrix_memcpy(Mc, M);
+    if (gsl_eigen_gensymmv(K, Mc, ev, V, ws)) {
+        gsl_matrix_free(Mc);
+        if (err) snprintf(err, errlen, "lumped modes: the eigenproblem failed");
+        count = -FSS_ERR_NOCONV;
+        goto done;
+    }
+    gsl_matrix_free(Mc);
+    gsl_eigen_gensymmv_sort(ev, V, GSL_EIGEN_SORT_VAL_ASC);
+    const fss_cable_def *cd = &m->def.cable;
+    v3 up = fss_cable_up(m);
+    count = 0;
+    for (size_t k = 0; k < N && count < max; k++) {
+        double lam = gsl_vector_get(ev, k);
+        fss_lumped_mode *o = &modes[count++];
+        memset(o, 0, sizeof *o);
+        o->frequency_hz = lam > 0 ? sqrt(lam) / (2 * M_PI) : -sqrt(-lam) / (2 * M_PI);
+        /* kinetic-energy shares: the platform block, each cable's nodes */
+        double Ep = 0, Ec[6] = {0}, dir[6][3] = {{0}}, Et;
+        for (int r = 0; r < 6; r++)
+            for (int c = 0; c < 6; c++) Ep += gsl_matrix_get(V, r, k) * gsl_matrix_get(M, r, c) * gsl_matrix_get(V, c, k);
+        for (int j = 0; j < 6; j++) {
+            v3 S = v3_sub(v3_add(v3_load(s->t_m), m3_mulv(m3_load(CM33(R)), v3_load(cd->platform_points_m[j]))),
+                          v3_load(cd->base_points_m[j]));
+            v3 ax = v3_unit(S), oop = v3_unit(v3_cross(up, S)), inp = v3_cross(oop, ax);
+            for (int i = 0; i < L->nn; i++) {
+                size_t o3 = 6 + 3 * ((size_t)j * L->nn + i);
+                v3 u = v3_make(gsl_matrix_get(V, o3, k), gsl_matrix_get(V, o3 + 1, k), gsl_matrix_get(V, o3 + 2, k));
+                Ec[j] += L->m_nodej[j] * v3_dot(u, u);
+                dir[j][0] += pow(v3_dot(u, inp), 2), dir[j][1] += pow(v3_dot(u, oop), 2), dir[j][2] += pow(v3_dot(u, ax), 2);
+            }
+        }
+        Et = Ep;
+        for (int j = 0; j < 6; j++) Et += Ec[j];
+        o->platform_share = Ep / Et;
+        if (o->platform_share >= 0.5) {
+            double best = -1;
+            for (int a = 0; a < 6; a++) {
+                double e = gsl_matrix_get(M, a, a) * pow(gsl_matrix_get(V, a, k), 2);
+                if (e > best) best = e, o->dominant_axis = a;
+            }
+            snprintf(o->label, sizeof o->label, "platform %s", fss_axis_name(o->dominant_axis));
+        } else {
+            int jb = 0;
+            for (int j = 1; j < 6; j++)
+                if (Ec[j] > Ec[jb]) jb = j;
+            int kind = dir[jb][0] >= dir[jb][1] && dir[jb][0] >= dir[jb][2] ? 0 : dir[jb][1] >= dir[jb][2] ? 1 : 2;
+            static const char *const kinds[] = {"in-plane", "out-of-plane", "axial"};
+            o->cable = jb + 1;
+            snprintf(o->label, sizeof o->label, "cable %d %s", jb + 1, kinds[kind]);
+        }
+    }
+done:
+    gsl_matrix_free(K);
+    gsl_matrix_free(M);
+    gsl_matrix_free(V);
+    gsl_vector_free(ev);
+    if (ws) gsl_eigen_gensymmv_free(ws);
+    free(q);
+    free(fp);
+    free(fm);
+    free(ycw);
+    return count;
+}
+
+int fss_lumped_modes_about(const fss_model *m, const double ext[6], int max, fss_lumped_mode *modes, char *err,
+                           size_t errlen)
+{
+    fss_lumped *L;
+    int st = fss_lumped_create(m, &L, err, errlen);
+    if (st) return -st;
+    fss_rigid_body b = fss_cabin_rigid_body(m);
+    fss_platform_state s;
+    double *yc = calloc(fss_lumped_state_size(L), sizeof *yc);
+    int n = -FSS_ERR_NOMEM;
+    if (yc) {
+        st = fss_lumped_equilibrium(L, &b, ext, &s, yc, err, errlen);
+        n = st ? -st : fss_lumped_modes(L, &b, &s, yc, max, modes, err, errlen);
+    }
+    free(yc);
+    fss_lumped_free(L);
+    return n;
+}

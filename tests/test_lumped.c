@@ -1,0 +1,148 @@
+/* Lumped-mass cables: the chains' statics converge to the elastic catenary as elements are
+ * added (second order), the default element count is within 1 % (measured 0.3 %), the coupled
+ * platform + chain equilibrium carries the cabin, RK4 conserves the energy without damping, the
+ * chains' first transverse modes against the taut string, and the platform modes against the
+ * quasi-static catenary's. */
+#include <string.h>
+
+#include "cable/cable_internal.h"
+#include "fss/fss.h"
+#include "test.h"
+
+static fss_model lumped_model(int n, double damping)
+{
+    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    d.cable.model = FSS_CABLE_LUMPED;
+    d.cable.lumped_elements = n;
+    if (damping >= 0) d.cable.damping_nspm = damping;
+    fss_model m;
+    char err[512];
+    int st = fss_model_init(&m, &d, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    return m;
+}
+
+/* largest relative difference of the cabin-end tensions from the catenary's, platform at nominal */
+static double tension_error(int n)
+{
+    fss_model m = lumped_model(n, -1);
+    fss_lumped *L;
+    char err[256];
+    CHECK(fss_lumped_create(&m, &L, err, sizeof err) == FSS_OK);
+    double *yc = calloc(fss_lumped_state_size(L), sizeof *yc);
+    fss_platform_state s = fss_platform_nominal(&m);
+    CHECK_MSG(fss_lumped_static(L, &s, yc, err, sizeof err) == FSS_OK, "%s", err);
+    fss_cable_forces cf;
+    fss_lumped_forces(L, &s, yc, NULL, &cf);
+    double e = 0;
+    for (int j = 0; j < 6; j++) e = fmax(e, fabs(cf.tension_N[j] / m.cable.tension0_n[j] - 1));
+    free(yc);
+    fss_lumped_free(L);
+    return e;
+}
+
+static void test_convergence(void)
+{
+    double prev = 0;
+    int ns[] = {2, 4, 8, 16, 32};
+    for (int k = 0; k < 5; k++) {
+        double e = tension_error(ns[k]);
+        printf("lumped statics: %2d elements, largest cabin-end tension error %.3e\n", ns[k], e);
+        if (k > 0) CHECK_MSG(prev / e > 3.5 && prev / e < 4.5, "order: %g / %g = %g (expected 4)", prev, e, prev / e);
+        prev = e;
+    }
+    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    double e = tension_error(d.cable.lumped_elements);
+    CHECK_MSG(e < 0.01, "default %d elements: %g", d.cable.lumped_elements, e);
+}
+
+static void test_equilibrium_energy_modes(void)
+{
+    fss_model m = lumped_model(8, 0);
+    fss_rigid_body b = fss_cabin_rigid_body(&m);
+    fss_lumped *L;
+    char err[256];
+    CHECK(fss_lumped_create(&m, &L, err, sizeof err) == FSS_OK);
+    size_t n = fss_lumped_state_size(L);
+    double *yc = calloc(n, sizeof *yc);
+    fss_platform_state s;
+    CHECK_MSG(fss_lumped_equilibrium(L, &b, NULL, &s, yc, err, sizeof err) == FSS_OK, "%s", err);
+    /* the platform barely moves from the catenary's equilibrium (the discretisation) */
+    NEAR(s.t_m[2], m.def.cable.nominal_position_m[2], 1e-2);
+    /* at rest it stays at rest */
+    fss_platform_state s1 = s;
+    double *y1 = malloc(n * sizeof *y1);
+    memcpy(y1, yc, n * sizeof *y1);
+    for (int k = 0; k < 100; k++) CHECK(fss_lumped_rk4_step(L, &b, NULL, 0.01, &s1, y1, NULL) == FSS_OK);
+    NEAR(s1.t_m[2], s.t_m[2], 1e-8);
+    /* energy: kick the platform, no damping */
+    s1 = s;
+    memcpy(y1, yc, n * sizeof *y1);
+    s1.v_mps[0] = 0.05, s1.v_mps[2] = -0.03;
+    double E0 = fss_lumped_energy(L, &b, &s1, y1), Ek = 0.5 * b.mass_kg * (0.05 * 0.05 + 0.03 * 0.03), emax = 0;
+    int steps = getenv("FSS_SANITIZED") ? 500 : 3000;
+    for (int k = 0; k < steps; k++) {
+        CHECK(fss_lumped_rk4_step(L, &b, NULL, 0.01, &s1, y1, NULL) == FSS_OK);
+        emax = fmax(emax, fabs(fss_lumped_energy(L, &b, &s1, y1) - E0));
+    }
+    printf("lumped energy: %d s, drift %.3g of the oscillation energy, %d substeps\n", steps / 100, emax / Ek,
+           fss_lumped_substeps(L, 0.01));
+    CHECK_MSG(emax < 2e-3 * Ek, "drift %g of %g J", emax, Ek); /* RK4's error on the stiff axial modes, O(h^4) */
+    /* modes: platform modes near the quasi-static catenary's; the first cable modes near the
+     * taut string's sqrt(T/mu)/(2 L) */
+    fss_lumped_mode md[60];
+    int nm = fss_lumped_modes(L, &b, &s, yc, 60, md, err, sizeof err);
+    CHECK(nm == 60);
+    double mu = m.def.cable.density_kgpm3 * m.def.cable.area_m2, fstring = sqrt(m.cable.tension0_n[0] / mu) / (2 * 317.79);
+    int np = 0, first_cable = -1;
+    for (int k = 0; k < nm; k++) {
+        if (md[k].cable == 0) np++;
+        else if (first_cable < 0) first_cable = k;
+        if (k < 24) printf("  mode %2d %8.4f Hz  %-24s platform share %.3f\n", k + 1, md[k].frequency_hz, md[k].label, md[k].platform_share);
+    }
+    CHECK_MSG(np >= 6, "%d platform modes", np);
+    CHECK(first_cable >= 0 && fabs(md[first_cable].frequency_hz / fstring - 1) < 0.1);
+    printf("taut string estimate %.4f Hz, first cable mode %.4f Hz (%s)\n", fstring, md[first_cable].frequency_hz,
+           md[first_cable].label);
+    free(yc);
+    free(y1);
+    fss_lumped_free(L);
+}
+
+/* platform modes of the chains: as the cable mass goes to zero they become the straight model's
+ * (the sag vanishes and the cable modes move far up) */
+static void test_massless_limit(void)
+{
+    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    fss_model ms;
+    char err[256];
+    CHECK(fss_model_init(&ms, &d, err, sizeof err) == FSS_OK);
+    fss_modes sm;
+    CHECK_MSG(fss_cable_modes(&ms, NULL, &sm, err, sizeof err) == FSS_OK, "%s", err);
+    d.cable.model = FSS_CABLE_LUMPED;
+    d.cable.density_kgpm3 = 7850 * 1e-4;
+    fss_model m;
+    CHECK_MSG(fss_model_init(&m, &d, err, sizeof err) == FSS_OK, "%s", err);
+    fss_rigid_body b = fss_cabin_rigid_body(&m);
+    fss_lumped *L;
+    CHECK(fss_lumped_create(&m, &L, err, sizeof err) == FSS_OK);
+    double *yc = calloc(fss_lumped_state_size(L), sizeof *yc);
+    fss_platform_state s;
+    CHECK_MSG(fss_lumped_equilibrium(L, &b, NULL, &s, yc, err, sizeof err) == FSS_OK, "%s", err);
+    fss_lumped_mode md[6];
+    CHECK(fss_lumped_modes(L, &b, &s, yc, 6, md, err, sizeof err) == 6);
+    for (int k = 0; k < 6; k++) {
+        CHECK_MSG(md[k].cable == 0, "mode %d: %s", k + 1, md[k].label);
+        NEAR_REL(md[k].frequency_hz, sm.natural_hz[k], 2e-3);
+    }
+    free(yc);
+    fss_lumped_free(L);
+}
+
+int main(void)
+{
+    test_massless_limit();
+    test_convergence();
+    test_equilibrium_energy_modes();
+    return test_report("test_lumped");
+}
