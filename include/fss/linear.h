@@ -82,7 +82,7 @@ typedef struct {
 
 /* The stability of m's sampled closed loop (control.kind none | kinematic | dynamic) about the
  * unloaded equilibrium. Allocates out->modes (free with fss_stability_free). Returns FSS_OK,
- * FSS_ERR_INVALID (e.g. sampling rates without a common period within 1e5 steps), or an error. */
+ * FSS_ERR_INVALID (e.g. sampling rates without a common period within 1e4 steps), or an error. */
 int fss_closed_loop_stability(const fss_model *m, fss_stability *out, char *err, size_t errlen);
 void fss_stability_free(fss_stability *st);
 

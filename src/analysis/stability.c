@@ -14,11 +14,11 @@
 static int base_steps(const fss_model *m)
 {
     double dt = m->def.sim.dt_s, fp = m->def.sensors.pose_rate_hz, fa = m->def.sensors.accel_rate_hz;
-    for (int k = 1; k <= 100000; k++) {
+    for (int k = 1; k <= 10000; k++) {
         double a = k * dt * fp, b = k * dt * fa;
         /* a sensor faster than the step samples every step */
-        int ok_a = fp * dt >= 1.0 - 1e-9 || fabs(a - floor(a + 0.5)) < 1e-6 * fmax(1.0, a);
-        int ok_b = fa * dt >= 1.0 - 1e-9 || fabs(b - floor(b + 0.5)) < 1e-6 * fmax(1.0, b);
+        int ok_a = fp * dt >= 1.0 - 1e-9 || fabs(a - floor(a + 0.5)) < 1e-9 * k;
+        int ok_b = fa * dt >= 1.0 - 1e-9 || fabs(b - floor(b + 0.5)) < 1e-9 * k;
         if (ok_a && ok_b) return k;
     }
     return -1;
@@ -96,7 +96,7 @@ int fss_closed_loop_stability(const fss_model *m0, fss_stability *out, char *err
     int P = base_steps(m0);
     if (P < 0) {
         if (err)
-            snprintf(err, errlen, "sensors.pose_rate_hz=%g, sensors.accel_rate_hz=%g: no common sampling period within 1e5 "
+            snprintf(err, errlen, "sensors.pose_rate_hz=%g, sensors.accel_rate_hz=%g: no common sampling period within 1e4 "
                                   "steps of sim.dt_s=%g", m0->def.sensors.pose_rate_hz, m0->def.sensors.accel_rate_hz,
                      m0->def.sim.dt_s);
         return FSS_ERR_INVALID;
