@@ -54,5 +54,6 @@ expect_fail "use --control dynamic" "$FSS_BIN" sweep --control none --duration 1
 py 'import json,sys; a,b=(json.load(open(p)) for p in sys.argv[1:3])
 for k in "gains terminal_error_rms_m_mean terminal_error_rms_m_std diverged_count best_gain best_rms_m".split(): assert k in a, k
 assert a["gains"] == [0.0, 1.5, 3.0], a["gains"]
-a.pop("provenance"); b.pop("provenance"); assert a == b' "$tmp/s1.json" "$tmp/s2.json" && ok || bad "sweep keys / determinism"
+drop=lambda d: {k: v for k, v in d.items() if k != "provenance" and not any(w in k for w in ("wall", "elapsed", "jobs", "ranks", "host"))}
+assert drop(a) == drop(b)' "$tmp/s1.json" "$tmp/s2.json" && ok || bad "sweep keys / determinism"
 cli_test_done test_sim_cli
