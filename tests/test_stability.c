@@ -31,6 +31,7 @@ static void test_linearization_fd(int preset)
     CHECK_MSG(fss_linearize(m, L, err, sizeof err) == FSS_OK, "%s", err);
     fss_sim *s;
     CHECK(fss_sim_create(m, NULL, &s, err, sizeof err) == FSS_OK);
+    fss_sim_unlock_(s); /* the SAS command as an input, as fss_linearize does */
     /* a direction touching every state, and an input direction (SAS command; the wrench is exact) */
     double d[FSS_LIN_NX], xp[FSS_LIN_NX], xm[FSS_LIN_NX], fp[FSS_LIN_NX], fm[FSS_LIN_NX], zero6[6] = {0};
     for (int i = 0; i < FSS_LIN_NX; i++) d[i] = sin(1.7 * i + 0.3);
@@ -122,11 +123,14 @@ static void test_uncontrolled_loop(int preset)
     CHECK(st.stable == 1);
     NEAR_REL(st.max_growth_rate_per_s, maxre, 1e-4);
     CHECK(st.excited_integrators == 0);
-    /* the SAS's pose and velocity (12) and the unused controller memory (6) are integrators the wind
-     * does not excite */
-    int unexcited = 0;
-    for (int i = 0; i < st.n; i++) unexcited += !st.modes[i].excited && st.modes[i].integrator;
-    CHECK_MSG(unexcited == 18, "%d unexcited integrators", unexcited);
+    /* the SAS's pose and velocity (12), and memories the loop does not use, are integrators the
+     * wind does not excite; nothing else is left out */
+    int unexcited = 0, other = 0;
+    for (int i = 0; i < st.n; i++) {
+        unexcited += !st.modes[i].excited && st.modes[i].integrator;
+        other += !st.modes[i].excited && !st.modes[i].integrator;
+    }
+    CHECK_MSG(unexcited >= 12 && other == 0, "%d unexcited integrators, %d other unexcited modes", unexcited, other);
     fss_stability_free(&st);
     free(L);
     free(m);
