@@ -54,5 +54,5 @@ expect_fail "use --control dynamic" "$FSS_BIN" sweep --control none --duration 1
 py 'import json,sys; a,b=(json.load(open(p)) for p in sys.argv[1:3])
 for k in "gains terminal_error_rms_m_mean terminal_error_rms_m_std diverged_count best_gain best_rms_m".split(): assert k in a, k
 assert a["gains"] == [0.0, 1.5, 3.0], a["gains"]
-a.pop("provenance"); b.pop("provenance"); assert a == b' "$tmp/s1.json" "$tmp/s2.json" && ok || bad "sweep keys / determinism"
+[d.pop(k) for d in (a, b) for k in ("provenance", "jobs", "ranks", "wall_s")]; assert a == b' "$tmp/s1.json" "$tmp/s2.json" && ok || bad "sweep keys / determinism"
 cli_test_done test_sim_cli
