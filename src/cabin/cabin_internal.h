@@ -5,8 +5,8 @@
 #include "fss/model.h"
 #include "math/vec3.h"
 
-/* Fill one body's kinematic record. */
-static inline void cabin_body_set(fss_cabin_body *b, double mass, v3 com, v3 v, v3 a, m3 R, v3 w, v3 e, m3 Ibody)
+/* Fill one body's kinematic record; I is its inertia about its mass centre in global axes. */
+static inline void cabin_body_set_global(fss_cabin_body *b, double mass, v3 com, v3 v, v3 a, m3 R, v3 w, v3 e, m3 I)
 {
     b->mass_kg = mass;
     v3_store(com, b->com_m);
@@ -15,7 +15,26 @@ static inline void cabin_body_set(fss_cabin_body *b, double mass, v3 com, v3 v, 
     m3_store(R, b->R);
     v3_store(w, b->w_radps);
     v3_store(e, b->e_radps2);
-    m3_store(m3_rotate_tensor(R, Ibody), b->inertia_kgm2);
+    m3_store(I, b->inertia_kgm2);
+}
+
+/* The same with the inertia Ibody in the body's axes: R Ibody R^T (Eqs. 17, 25, A.29-A.31). */
+static inline void cabin_body_set(fss_cabin_body *b, double mass, v3 com, v3 v, v3 a, m3 R, v3 w, v3 e, m3 Ibody)
+{
+    cabin_body_set_global(b, mass, com, v, a, R, w, e, m3_rotate_tensor(R, Ibody));
+}
+
+/* R Ibody R^T for a body symmetric about the first axis of R (Ibody = diag(a, b, b), as a leg
+ * part usually is): b 1 + (a - b) x x^T with x = R's first column, whatever the other two are;
+ * otherwise the full product. */
+static inline m3 cabin_axial_inertia(m3 R, m3 Ibody)
+{
+    double (*J)[3] = Ibody.m;
+    if (J[0][1] != 0 || J[0][2] != 0 || J[1][0] != 0 || J[1][2] != 0 || J[2][0] != 0 || J[2][1] != 0 ||
+        J[1][1] != J[2][2])
+        return m3_rotate_tensor(R, Ibody);
+    v3 x = m3_col(R, 0);
+    return m3_add(m3_scale(m3_identity(), J[1][1]), m3_scale(m3_outer(x, x), J[0][0] - J[1][1]));
 }
 
 /* Velocity and acceleration of a point at r from a reference point (velocity v, acceleration a)

@@ -78,6 +78,8 @@ int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, m3 BRP,
         A = v3_add(A, v3_add(v3_scale(s, v3_dot(eB, s) + v3_dot(wB, sdot)), v3_scale(sdot, spin)));
 
         m3 T = leg_frame(s, bi);                                  /* (A.18) */
+        m3 Ilb = cabin_axial_inertia(T, m3_load(lb->inertia_kgm2)); /* (A.29), (A.30) */
+        m3 Ilp = cabin_axial_inertia(T, m3_load(lp->inertia_kgm2));
         v3 vBi = cabin_point_vel(vB, wB, bi);
         v3 aBi = cabin_point_acc(aB, wB, eB, bi);                 /* (A.23): a_Lri */
 
@@ -97,14 +99,13 @@ int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, m3 BRP,
 
         /* base-side part: r_L = T r_o (A.19), a = a_Lri + A x r + W x (W x r) (A.21); I (A.29) */
         v3 rL = m3_mulv(T, v3_load(lb->com_m));
-        cabin_body_set(&k->body[FSS_BODY_LEG + 2 * i], lb->mass_kg, v3_add(Bi, rL), cabin_point_vel(vBi, W, rL),
-                       cabin_point_acc(aBi, W, A, rL), T, W, A, m3_load(lb->inertia_kgm2));
+        cabin_body_set_global(&k->body[FSS_BODY_LEG + 2 * i], lb->mass_kg, v3_add(Bi, rL), cabin_point_vel(vBi, W, rL),
+                              cabin_point_acc(aBi, W, A, rL), T, W, A, Ilb);
         /* platform-side part: r_U = S + T r_o (A.20), slides at L' along s (A.22); I (A.30) */
         v3 rU = v3_add(S, m3_mulv(T, v3_load(lp->com_m)));
         v3 vU = v3_axpy(Ld, s, cabin_point_vel(vBi, W, rU));
         v3 aU = v3_add(cabin_point_acc(aBi, W, A, rU), v3_add(v3_scale(s, Ldd), v3_scale(v3_cross(W, s), 2.0 * Ld)));
-        cabin_body_set(&k->body[FSS_BODY_LEG + 2 * i + 1], lp->mass_kg, v3_add(Bi, rU), vU, aU, T, W, A,
-                       m3_load(lp->inertia_kgm2));
+        cabin_body_set_global(&k->body[FSS_BODY_LEG + 2 * i + 1], lp->mass_kg, v3_add(Bi, rU), vU, aU, T, W, A, Ilp);
     }
 
     /* end effector: G e_P = G R_P e_Po (A.24), a = a_Pr + a_P (A.27, A.28), I_P (A.31) */
