@@ -168,6 +168,7 @@ static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o
     v3 pw = m3_mulv(R, v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
     v3_store(v3_load(Fv), o->wind_wrench);
     v3_store(v3_cross(pw, v3_load(Fv)), o->wind_wrench + 3);
+    for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
     double wg[6];
     fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     /* external wrench: cables + wind + platform gravity - the static reaction subtracted */
@@ -917,9 +918,13 @@ int fss_sim_run(const fss_model *m, const fss_controller *controller, fss_sim_su
 
 /* ---- hooks for the linear analysis (sim_internal.h) ---- */
 
+/* The linear analysis moves the SAS away from its locked state: the full cabin from then on. */
+static void unlock(fss_sim *s) { s->locked = 0; }
+
 int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double sas_acc[6], const double W[6],
                         double dy[FSS_SIM_NPLANT], double *out)
 {
+    unlock(s);
     double yy[NY] = {0}, d[NY];
     memcpy(yy, y, FSS_SIM_NPLANT * sizeof(double));
     fss_sas_command c;
@@ -961,6 +966,7 @@ void fss_sim_loop_get_(const fss_sim *s, double *x)
 
 void fss_sim_loop_set_(fss_sim *s, const double *x)
 {
+    unlock(s);
     memcpy(s->y, x, FSS_SIM_NPLANT * sizeof(double));
     memcpy(s->cmd.a_mps2, x + FSS_SIM_NPLANT, 3 * sizeof(double));
     memcpy(s->cmd.e_radps2, x + FSS_SIM_NPLANT + 3, 3 * sizeof(double));
