@@ -50,6 +50,7 @@ struct fss_sim {
     fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
     /* locked cabin (control none, constant rotator): platform + cabin is one rigid body */
     int locked;
+    double lock_sas[12];     /* the SAS state it is locked in (y[12..23] at the start) */
     cabin_locked lk;
     mat6 lk_Minv;            /* inverse of its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
     double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
@@ -448,6 +449,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     /* the built-in 'none' controller never moves the SAS and the rotator stays put (until a
      * trajectory is set): the cabin is locked, one rigid body with the platform */
     s->locked = !controller && m->def.control.kind == FSS_CONTROL_NONE && !s->continuous;
+    memcpy(s->lock_sas, s->y + 12, sizeof s->lock_sas);
     if (s->locked && (st = locked_init(s))) {
         if (err) snprintf(err, errlen, "the locked cabin: %s", fss_status_string(st));
         fss_sim_free(s);
@@ -775,12 +777,11 @@ int fss_sim_step(fss_sim *s)
     double h = m->def.sim.dt_s, t = (double)s->n * h;
     s->wind_force = wind_at(s, t); /* held over the step */
     rotator_at(s, t);
-    /* the built-in 'none' of a locked cabin reads no sensor and commands zero */
-    if (!s->locked && sense(s, t)) {
+    if (sense(s, t)) {
         stop_diverged(s, t, FSS_DIVERGED_SINGULAR);
         return 0;
     }
-    if (!s->locked && s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
+    if (s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd); /* a locked cabin's 'none': zero */
 
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
@@ -918,13 +919,12 @@ int fss_sim_run(const fss_model *m, const fss_controller *controller, fss_sim_su
 
 /* ---- hooks for the linear analysis (sim_internal.h) ---- */
 
-/* The linear analysis moves the SAS away from its locked state: the full cabin from then on. */
-static void unlock(fss_sim *s) { s->locked = 0; }
-
 int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double sas_acc[6], const double W[6],
                         double dy[FSS_SIM_NPLANT], double *out)
 {
-    unlock(s);
+    /* any SAS state and acceleration: the full cabin (its kinematics are read below too) */
+    int locked = s->locked;
+    s->locked = 0;
     double yy[NY] = {0}, d[NY];
     memcpy(yy, y, FSS_SIM_NPLANT * sizeof(double));
     fss_sas_command c;
@@ -935,6 +935,7 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
     memcpy(s->ext_wrench, W, sizeof keep);
     int st = evaluate(s, fss_sim_time(s), yy, &c, 0.0, &s->ev2);
     memcpy(s->ext_wrench, keep, sizeof keep);
+    s->locked = locked;
     if (st) return st;
     derivative(s, yy, &s->ev2, d);
     memcpy(dy, d, FSS_SIM_NPLANT * sizeof(double));
@@ -966,7 +967,9 @@ void fss_sim_loop_get_(const fss_sim *s, double *x)
 
 void fss_sim_loop_set_(fss_sim *s, const double *x)
 {
-    unlock(s);
+    /* a state that moves the SAS from where it is locked (or commands it): the full cabin from now on */
+    static const double zero6[6] = {0};
+    if (memcmp(x + 12, s->lock_sas, sizeof s->lock_sas) || memcmp(x + FSS_SIM_NPLANT, zero6, sizeof zero6)) s->locked = 0;
     memcpy(s->y, x, FSS_SIM_NPLANT * sizeof(double));
     memcpy(s->cmd.a_mps2, x + FSS_SIM_NPLANT, 3 * sizeof(double));
     memcpy(s->cmd.e_radps2, x + FSS_SIM_NPLANT + 3, 3 * sizeof(double));
