@@ -145,3 +145,31 @@ m3 mat6_get_block(const mat6 *A, int r, int c)
         for (int j = 0; j < 3; j++) b.m[i][j] = A->a[3 * r + i][3 * c + j];
     return b;
 }
+
+int mat6_spd_solve(const mat6 *A, const double b[6], double x[6])
+{
+    /* A = L D L^T from the lower triangle (no pivoting: A symmetric positive definite) */
+    double L[6][6], d[6], y[6];
+    for (int j = 0; j < 6; j++) {
+        double djj = A->a[j][j];
+        for (int k = 0; k < j; k++) djj -= L[j][k] * L[j][k] * d[k];
+        if (!(djj > 0)) return -1;
+        d[j] = djj;
+        for (int i = j + 1; i < 6; i++) {
+            double v = A->a[i][j];
+            for (int k = 0; k < j; k++) v -= L[i][k] * L[j][k] * d[k];
+            L[i][j] = v / djj;
+        }
+    }
+    for (int i = 0; i < 6; i++) {
+        double v = b[i];
+        for (int k = 0; k < i; k++) v -= L[i][k] * y[k];
+        y[i] = v;
+    }
+    for (int i = 5; i >= 0; i--) {
+        double v = y[i] / d[i];
+        for (int k = i + 1; k < 6; k++) v -= L[k][i] * x[k];
+        x[i] = v;
+    }
+    return 0;
+}

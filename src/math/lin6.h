@@ -9,6 +9,9 @@ typedef struct { double a[6][6]; } mat6; /* row-major */
 /* Solve A x = b by LU with partial pivoting; A and b untouched. Returns 0, or -1 if
  * A is singular to working precision (then x is left unchanged). */
 int mat6_solve(const mat6 *A, const double b[6], double x[6]);
+/* Solve A x = b for a symmetric positive definite A (its lower triangle is read) by L D L^T;
+ * returns 0, or -1 if a pivot is not positive (then x is unspecified). */
+int mat6_spd_solve(const mat6 *A, const double b[6], double x[6]);
 /* Inverse of A; returns 0 or -1 (singular). */
 int mat6_inverse(const mat6 *A, mat6 *inv);
 /* y = A x (y may alias x) */

@@ -273,7 +273,10 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     }
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) A.a[i][j] += Mp[i][j];
-    if (mat6_solve(&A, rhs, o->acc)) return FSS_ERR_SINGULAR;
+    /* symmetric positive definite unless the platform's printed equation drops its moment coupling */
+    if ((s->m->def.cable.platform_equation == FSS_EQ_PRINTED || mat6_spd_solve(&A, rhs, o->acc)) &&
+        mat6_solve(&A, rhs, o->acc))
+        return FSS_ERR_SINGULAR;
     if (s->continuous) {
         double d3[3], ap[3], ep[3];
         fss_compensation_motion(&s->comp, m, &p, o->acc, d3, d3, ap, d3, d3, ep);
