@@ -49,6 +49,7 @@ struct fss_sim {
     fss_comp_frame comp;
     fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
     /* locked cabin (control none, constant rotator): platform + cabin is one rigid body */
+    int platform_gravity;    /* gravity acts on the platform (fss_cable_gravity_acts) */
     int locked;
     double lock_sas[12];     /* the SAS state it is locked in (y[12..23] at the start) */
     cabin_locked lk;
@@ -170,8 +171,8 @@ static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o
     v3_store(v3_load(Fv), o->wind_wrench);
     v3_store(v3_cross(pw, v3_load(Fv)), o->wind_wrench + 3);
     for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
-    double wg[6];
-    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    double wg[6] = {0};
+    if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     /* external wrench: cables + wind + platform gravity - the static reaction subtracted */
     const double *cf = o->cable.force_N, *cm = o->cable.moment_Nm, *ww = o->wind_wrench, *ws = s->w_static;
     v3 fext = v3_make(cf[0] + ww[0] + wg[0] - ws[0], cf[1] + ww[1] + wg[1] - ws[1], cf[2] + ww[2] + wg[2] - ws[2]);
@@ -213,8 +214,8 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
     for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
-    double wg[6];
-    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    double wg[6] = {0};
+    if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     double Mp[6][6], bias[6];
     platform_terms(s, CM33(o->R), p.w_radps, Mp, bias);
 
@@ -427,6 +428,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     } else {
         s->ctrl = fss_builtin_controller(m, &s->bctx);
     }
+    s->platform_gravity = fss_cable_gravity_acts(m);
     m3_store(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), s->Rnom);
     s->Rnom_identity = 1;
     for (int i = 0; i < 3; i++)
