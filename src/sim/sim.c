@@ -49,7 +49,9 @@ struct fss_sim {
     fss_comp_frame comp;
     fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
     /* locked cabin (control none, constant rotator): platform + cabin is one rigid body */
+    int platform_gravity;    /* gravity acts on the platform (fss_cable_gravity_acts) */
     int locked;
+    double lock_sas[12];     /* the SAS state it is locked in (y[12..23] at the start) */
     cabin_locked lk;
     mat6 lk_Minv;            /* inverse of its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
     double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
@@ -168,8 +170,9 @@ static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o
     v3 pw = m3_mulv(R, v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
     v3_store(v3_load(Fv), o->wind_wrench);
     v3_store(v3_cross(pw, v3_load(Fv)), o->wind_wrench + 3);
-    double wg[6];
-    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
+    double wg[6] = {0};
+    if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     /* external wrench: cables + wind + platform gravity - the static reaction subtracted */
     const double *cf = o->cable.force_N, *cm = o->cable.moment_Nm, *ww = o->wind_wrench, *ws = s->w_static;
     v3 fext = v3_make(cf[0] + ww[0] + wg[0] - ws[0], cf[1] + ww[1] + wg[1] - ws[1], cf[2] + ww[2] + wg[2] - ws[2]);
@@ -211,8 +214,8 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
     for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
-    double wg[6];
-    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    double wg[6] = {0};
+    if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     double Mp[6][6], bias[6];
     platform_terms(s, CM33(o->R), p.w_radps, Mp, bias);
 
@@ -271,7 +274,10 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     }
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) A.a[i][j] += Mp[i][j];
-    if (mat6_solve(&A, rhs, o->acc)) return FSS_ERR_SINGULAR;
+    /* symmetric positive definite unless the platform's printed equation drops its moment coupling */
+    if ((s->m->def.cable.platform_equation == FSS_EQ_PRINTED || mat6_spd_solve(&A, rhs, o->acc)) &&
+        mat6_solve(&A, rhs, o->acc))
+        return FSS_ERR_SINGULAR;
     if (s->continuous) {
         double d3[3], ap[3], ep[3];
         fss_compensation_motion(&s->comp, m, &p, o->acc, d3, d3, ap, d3, d3, ep);
@@ -422,6 +428,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     } else {
         s->ctrl = fss_builtin_controller(m, &s->bctx);
     }
+    s->platform_gravity = fss_cable_gravity_acts(m);
     m3_store(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), s->Rnom);
     s->Rnom_identity = 1;
     for (int i = 0; i < 3; i++)
@@ -447,6 +454,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     /* the built-in 'none' controller never moves the SAS and the rotator stays put (until a
      * trajectory is set): the cabin is locked, one rigid body with the platform */
     s->locked = !controller && m->def.control.kind == FSS_CONTROL_NONE && !s->continuous;
+    memcpy(s->lock_sas, s->y + 12, sizeof s->lock_sas);
     if (s->locked && (st = locked_init(s))) {
         if (err) snprintf(err, errlen, "the locked cabin: %s", fss_status_string(st));
         fss_sim_free(s);
@@ -774,12 +782,11 @@ int fss_sim_step(fss_sim *s)
     double h = m->def.sim.dt_s, t = (double)s->n * h;
     s->wind_force = wind_at(s, t); /* held over the step */
     rotator_at(s, t);
-    /* the built-in 'none' of a locked cabin reads no sensor and commands zero */
-    if (!s->locked && sense(s, t)) {
+    if (sense(s, t)) {
         stop_diverged(s, t, FSS_DIVERGED_SINGULAR);
         return 0;
     }
-    if (!s->locked && s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
+    if (s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd); /* a locked cabin's 'none': zero */
 
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
@@ -920,6 +927,9 @@ int fss_sim_run(const fss_model *m, const fss_controller *controller, fss_sim_su
 int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double sas_acc[6], const double W[6],
                         double dy[FSS_SIM_NPLANT], double *out)
 {
+    /* any SAS state and acceleration: the full cabin (its kinematics are read below too) */
+    int locked = s->locked;
+    s->locked = 0;
     double yy[NY] = {0}, d[NY];
     memcpy(yy, y, FSS_SIM_NPLANT * sizeof(double));
     fss_sas_command c;
@@ -930,6 +940,7 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
     memcpy(s->ext_wrench, W, sizeof keep);
     int st = evaluate(s, fss_sim_time(s), yy, &c, 0.0, &s->ev2);
     memcpy(s->ext_wrench, keep, sizeof keep);
+    s->locked = locked;
     if (st) return st;
     derivative(s, yy, &s->ev2, d);
     memcpy(dy, d, FSS_SIM_NPLANT * sizeof(double));
@@ -963,6 +974,9 @@ void fss_sim_loop_get_(const fss_sim *s, double *x)
 
 void fss_sim_loop_set_(fss_sim *s, const double *x)
 {
+    /* a state that moves the SAS from where it is locked (or commands it): the full cabin from now on */
+    static const double zero6[6] = {0};
+    if (memcmp(x + 12, s->lock_sas, sizeof s->lock_sas) || memcmp(x + FSS_SIM_NPLANT, zero6, sizeof zero6)) s->locked = 0;
     memcpy(s->y, x, FSS_SIM_NPLANT * sizeof(double));
     memcpy(s->cmd.a_mps2, x + FSS_SIM_NPLANT, 3 * sizeof(double));
     memcpy(s->cmd.e_radps2, x + FSS_SIM_NPLANT + 3, 3 * sizeof(double));
