@@ -22,13 +22,20 @@ static fss_model lumped_model(int n, double damping)
     return m;
 }
 
-/* largest relative difference of the cabin-end tensions from the catenary's, platform at nominal */
-static double tension_error(int n)
+/* largest relative difference of the cabin-end tensions from the catenary's, platform at nominal,
+ * at the catenary's unstretched lengths; *dlen: largest relative difference of the chains' own
+ * lengths (those that carry the cabin at the nominal pose) from the catenary's */
+static double tension_error(int n, double *dlen)
 {
     fss_model m = lumped_model(n, -1);
     fss_lumped *L;
     char err[256];
     CHECK(fss_lumped_create(&m, &L, err, sizeof err) == FSS_OK);
+    double L0[6];
+    fss_lumped_lengths(L, L0);
+    *dlen = 0;
+    for (int j = 0; j < 6; j++) *dlen = fmax(*dlen, fabs(L0[j] / m.cable.unstretched_m[j] - 1));
+    fss_lumped_set_lengths(L, m.cable.unstretched_m);
     double *yc = calloc(fss_lumped_state_size(L), sizeof *yc);
     fss_platform_state s = fss_platform_nominal(&m);
     CHECK_MSG(fss_lumped_static(L, &s, yc, err, sizeof err) == FSS_OK, "%s", err);
@@ -43,16 +50,18 @@ static double tension_error(int n)
 
 static void test_convergence(void)
 {
-    double prev = 0;
+    double prev = 0, prevl = 0, dl;
     int ns[] = {2, 4, 8, 16, 32};
     for (int k = 0; k < 5; k++) {
-        double e = tension_error(ns[k]);
-        printf("lumped statics: %2d elements, largest cabin-end tension error %.3e\n", ns[k], e);
+        double e = tension_error(ns[k], &dl);
+        printf("lumped statics: %2d elements, largest cabin-end tension error %.3e at the catenary's lengths; "
+               "own lengths differ by %.3e\n", ns[k], e, dl);
         if (k > 0) CHECK_MSG(prev / e > 3.5 && prev / e < 4.5, "order: %g / %g = %g (expected 4)", prev, e, prev / e);
-        prev = e;
+        if (k > 0) CHECK_MSG(prevl / dl > 3.5 && prevl / dl < 4.5, "length order: %g / %g", prevl, dl);
+        prev = e, prevl = dl;
     }
     fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
-    double e = tension_error(d.cable.lumped_elements);
+    double e = tension_error(d.cable.lumped_elements, &dl);
     CHECK_MSG(e < 0.01, "default %d elements: %g", d.cable.lumped_elements, e);
 }
 
@@ -67,8 +76,8 @@ static void test_equilibrium_energy_modes(void)
     double *yc = calloc(n, sizeof *yc);
     fss_platform_state s;
     CHECK_MSG(fss_lumped_equilibrium(L, &b, NULL, &s, yc, err, sizeof err) == FSS_OK, "%s", err);
-    /* the platform barely moves from the catenary's equilibrium (the discretisation) */
-    NEAR(s.t_m[2], m.def.cable.nominal_position_m[2], 1e-2);
+    /* with the chains' own lengths the joint equilibrium is the nominal pose */
+    for (int i = 0; i < 3; i++) NEAR(s.t_m[i], m.def.cable.nominal_position_m[i], 1e-9);
     /* at rest it stays at rest */
     fss_platform_state s1 = s;
     double *y1 = malloc(n * sizeof *y1);
@@ -139,8 +148,44 @@ static void test_massless_limit(void)
     fss_lumped_free(L);
 }
 
+/* the coupled simulation with lumped cables: no wind stays at rest; a copy mid-run continues
+ * identically (the chains' state is copied); a step too long for the chains is rejected */
+static void test_simulation(void)
+{
+    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    d.cable.model = FSS_CABLE_LUMPED;
+    d.wind.v10_mps = 0;
+    d.sim.duration_s = 20;
+    fss_model m;
+    char err[512];
+    CHECK_MSG(fss_model_init(&m, &d, err, sizeof err) == FSS_OK, "%s", err);
+    fss_sim_summary sum;
+    CHECK_MSG(fss_sim_run(&m, NULL, &sum, NULL, NULL, err, sizeof err) == FSS_OK, "%s", err);
+    CHECK_MSG(sum.terminal_error_max_m < 1e-9 && sum.cable_slack_steps == 0, "at rest: %g m", sum.terminal_error_max_m);
+    d.wind.v10_mps = 8;
+    fss_model mw;
+    CHECK(fss_model_init(&mw, &d, err, sizeof err) == FSS_OK);
+    fss_sim *a, *b;
+    CHECK(fss_sim_create(&mw, NULL, &a, err, sizeof err) == FSS_OK && fss_sim_create(&mw, NULL, &b, err, sizeof err) == FSS_OK);
+    for (int k = 0; k < 500; k++) fss_sim_step(a);
+    CHECK(fss_sim_copy(b, a) == FSS_OK);
+    for (int k = 0; k < 500; k++) fss_sim_step(a), fss_sim_step(b);
+    fss_platform_state pa, pb;
+    fss_sim_platform(a, &pa);
+    fss_sim_platform(b, &pb);
+    CHECK(memcmp(&pa, &pb, sizeof pa) == 0);
+    CHECK(fabs(pa.t_m[0] - m.def.cable.nominal_position_m[0]) > 1e-4); /* the wind moved it */
+    fss_sim_free(a);
+    fss_sim_free(b);
+    d.cable.lumped_elements = 16;
+    CHECK(fss_model_init(&mw, &d, err, sizeof err) == FSS_OK);
+    CHECK(fss_sim_create(&mw, NULL, &a, err, sizeof err) == FSS_ERR_INVALID);
+    CHECK_MSG(strstr(err, "cable.lumped_elements=16") && strstr(err, "sim.dt_s"), "%s", err);
+}
+
 int main(void)
 {
+    test_simulation();
     test_massless_limit();
     test_convergence();
     test_equilibrium_energy_modes();

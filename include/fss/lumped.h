@@ -24,8 +24,13 @@ extern "C" {
 
 typedef struct fss_lumped fss_lumped; /* layout and all scratch of the coupled integrator */
 
-/* Allocate for model m (any cable.model; the layout follows cable.lumped_elements). */
+/* Allocate for model m (any cable.model; the layout follows cable.lumped_elements). In the
+ * pretensioned convention the chains' unstretched lengths are solved so that they carry the
+ * cabin at the nominal pose (as the catenary's do; they differ from those by O(1/n^2)). */
 int fss_lumped_create(const fss_model *m, fss_lumped **out, char *err, size_t errlen);
+/* The chains' unstretched lengths (m): read, or set (e.g. to the catenary's, for comparison). */
+void fss_lumped_lengths(const fss_lumped *L, double L0_m[6]);
+void fss_lumped_set_lengths(fss_lumped *L, const double L0_m[6]);
 void fss_lumped_free(fss_lumped *L);
 /* Interior nodes per cable (cable.lumped_elements - 1) and the cable-state length (doubles). */
 int fss_lumped_nodes(const fss_lumped *L);

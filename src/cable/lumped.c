@@ -31,7 +31,62 @@ struct fss_lumped {
 };
 
 int fss_lumped_nodes(const fss_lumped *L) { return L->nn; }
+static int lumped_lengths(fss_lumped *L, char *err, size_t errlen);
 size_t fss_lumped_state_size(const fss_lumped *L) { return L->size; }
+
+/* the platform wrench residual (chains + gravity) at the nominal pose with the chains static */
+static int nominal_residual(fss_lumped *L, double *yc, double W[6], char *err, size_t errlen)
+{
+    const fss_model *m = L->m;
+    fss_platform_state s = fss_platform_nominal(m);
+    int st = fss_lumped_static(L, &s, yc, err, errlen);
+    if (st) return st;
+    fss_cable_forces cf;
+    fss_lumped_forces(L, &s, yc, NULL, &cf);
+    fss_rigid_body b = fss_cabin_rigid_body(m);
+    double R[3][3], wg[6];
+    fss_platform_rotation(m, s.phi_rad, R);
+    fss_platform_gravity_wrench(m, &b, CM33(R), wg);
+    for (int i = 0; i < 3; i++) W[i] = cf.force_N[i] + wg[i], W[3 + i] = cf.moment_Nm[i] + wg[3 + i];
+    return FSS_OK;
+}
+
+/* The chains' own unstretched lengths: those for which they carry the cabin at the nominal pose
+ * (as the catenary's do), by Newton from the catenary's with a finite-difference Jacobian.
+ * They differ from the catenary's by O(1/n^2). */
+static int lumped_lengths(fss_lumped *L, char *err, size_t errlen)
+{
+    const fss_model *m = L->m;
+    double *yc = calloc(L->size, sizeof *yc), L0[6], W[6], res = INFINITY;
+    if (!yc) return FSS_ERR_NOMEM;
+    double scale = m->cabin.mass_kg * 10.0;
+    int st = FSS_OK;
+    for (int j = 0; j < 6; j++) L0[j] = m->cable.unstretched_m[j];
+    for (int it = 0; it < 20 && !st; it++) {
+        fss_lumped_set_lengths(L, L0);
+        if ((st = nominal_residual(L, yc, W, err, errlen))) break;
+        res = fabs(W[0]) + fabs(W[1]) + fabs(W[2]) + 0.1 * (fabs(W[3]) + fabs(W[4]) + fabs(W[5]));
+        if (res <= 1e-10 * scale) break;
+        mat6 J;
+        for (int j = 0; j < 6 && !st; j++) {
+            double Lp[6], Wp[6], dl = 1e-6;
+            memcpy(Lp, L0, sizeof Lp);
+            Lp[j] += dl;
+            fss_lumped_set_lengths(L, Lp);
+            st = nominal_residual(L, yc, Wp, err, errlen);
+            for (int i = 0; i < 6; i++) J.a[i][j] = (Wp[i] - W[i]) / dl;
+        }
+        double d[6];
+        if (!st && mat6_solve(&J, W, d)) st = FSS_ERR_SINGULAR;
+        for (int j = 0; j < 6 && !st; j++) L0[j] -= d[j];
+    }
+    fss_lumped_set_lengths(L, L0);
+    free(yc);
+    if (!st && !(res <= 1e-8 * scale)) st = FSS_ERR_NOCONV;
+    if (st && err) snprintf(err, errlen, "cable.model=lumped: the chains cannot carry the cabin at the nominal pose (%s)",
+                            fss_status_string(st));
+    return st;
+}
 
 int fss_lumped_create(const fss_model *m, fss_lumped **out, char *err, size_t errlen)
 {
@@ -65,7 +120,28 @@ int fss_lumped_create(const fss_model *m, fss_lumped **out, char *err, size_t er
     L->y0 = buf, L->yt = buf + N;
     for (int i = 0; i < 4; i++) L->k[i] = buf + (2 + i) * N;
     *out = L;
-    return FSS_OK;
+    if (c->convention != FSS_CABLE_PRETENSIONED) return FSS_OK;
+    int st = lumped_lengths(L, err, errlen);
+    if (st) {
+        fss_lumped_free(L);
+        *out = NULL;
+    }
+    return st;
+}
+
+void fss_lumped_set_lengths(fss_lumped *L, const double L0_m[6])
+{
+    const fss_cable_def *c = &L->m->def.cable;
+    for (int j = 0; j < 6; j++) {
+        L->ell[j] = L0_m[j] / L->n;
+        L->k_el[j] = c->area_m2 * c->modulus_pa / L->ell[j];
+        L->m_nodej[j] = c->density_kgpm3 * c->area_m2 * L->ell[j];
+    }
+}
+
+void fss_lumped_lengths(const fss_lumped *L, double L0_m[6])
+{
+    for (int j = 0; j < 6; j++) L0_m[j] = L->ell[j] * L->n;
 }
 
 void fss_lumped_free(fss_lumped *L)

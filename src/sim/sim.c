@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "fss/cable_analysis.h"
+#include "fss/lumped.h"
 #include "fss/wind.h"
 #include "math/lin6.h"
 #include "math/rotation.h"
@@ -75,6 +76,13 @@ struct fss_sim {
     double diverged_at;
     int detail; /* 1: compute the feedback force for every record */
     double ext_wrench[6]; /* an external wrench added to the wind's (linear analysis, sim_internal.h) */
+    /* lumped cables (cable.model = lumped; physics in src/cable/lumped.c): the chains' node state yc,
+     * advanced by the same RK4 stages as y. An evaluation reads the cable state yc_stage and writes
+     * the chains' derivative to dyc_stage (set by lumped_stage before each stage). NULL otherwise. */
+    fss_lumped *lumped;
+    double *yc, *yct, *kc[4];
+    const double *yc_stage;
+    double *dyc_stage;
 };
 
 static void platform_of(const double y[NY], fss_platform_state *p) { fss_platform_state_unpack(y, p); }
@@ -139,7 +147,10 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     fss_platform_state p;
     platform_of(y, &p);
     fss_platform_rotation(m, p.phi_rad, o->R);
-    fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
+    if (s->lumped) /* the chains' forces at their present node state (and their derivative) */
+        fss_lumped_forces(s->lumped, &p, s->yc_stage, s->dyc_stage, &o->cable);
+    else
+        fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
     for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
@@ -273,6 +284,61 @@ static void set_initial_state(fss_sim *s)
     memcpy(s->y + 12, m->def.sas.nominal_position_m, 3 * sizeof(double));
 }
 
+/* lumped cables: allocate the chains' state and scratch, and start them in static equilibrium
+ * with the platform's initial pose. The chains' stiff axial modes are integrated by the same
+ * RK4 step h as the platform: stable while h omega_max <= 2.5 (RK4's limit is 2.8). */
+static int lumped_init(fss_sim *s, char *err, size_t errlen)
+{
+    const fss_model *m = s->m;
+    if (m->def.cable.model != FSS_CABLE_LUMPED) return FSS_OK;
+    int st = fss_lumped_create(m, &s->lumped, err, errlen);
+    if (st) return st;
+    double h = m->def.sim.dt_s, hw = 0.5 * h * fss_lumped_substeps(s->lumped, 1.0); /* h omega_max */
+    if (hw > 2.5) {
+        if (err)
+            snprintf(err, errlen, "cable.lumped_elements=%d with sim.dt_s=%g: the chains' axial modes need h omega_max <= 2.5 "
+                     "in the simulation's RK4 (here about %.2g); use fewer elements or sim.dt_s <= %.3g s",
+                     m->def.cable.lumped_elements, h, hw, h * 2.5 / hw);
+        return FSS_ERR_INVALID;
+    }
+    size_t n = fss_lumped_state_size(s->lumped);
+    if (!(s->yc = calloc(6 * n, sizeof *s->yc))) return FSS_ERR_NOMEM;
+    s->yct = s->yc + n;
+    for (int k = 0; k < 4; k++) s->kc[k] = s->yc + (2 + k) * n;
+    s->yc_stage = s->yc;
+    s->dyc_stage = s->kc[0];
+    fss_platform_state p;
+    platform_of(s->y, &p);
+    return fss_lumped_static(s->lumped, &p, s->yc, err, errlen);
+}
+
+/* lumped cables, RK4 stage k (0..3): the evaluation sees yc + c h kc[k-1] (k = 0: yc) and
+ * writes its derivative to kc[k] */
+static void lumped_stage(fss_sim *s, int k, double c, double h)
+{
+    if (!s->lumped) return;
+    size_t n = fss_lumped_state_size(s->lumped);
+    if (k == 0) {
+        s->yc_stage = s->yc;
+    } else {
+        for (size_t i = 0; i < n; i++) s->yct[i] = s->yc[i] + c * h * s->kc[k - 1][i];
+        s->yc_stage = s->yct;
+    }
+    s->dyc_stage = s->kc[k];
+}
+
+/* lumped cables: the RK4 update of the chains, and back to the state itself for evaluations
+ * outside a step (records, linear analysis: the chains are then held, not part of the plant) */
+static void lumped_update(fss_sim *s, double h)
+{
+    if (!s->lumped) return;
+    size_t n = fss_lumped_state_size(s->lumped);
+    double **k = s->kc;
+    for (size_t i = 0; i < n; i++) s->yc[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+    s->yc_stage = s->yc;
+    s->dyc_stage = s->kc[0];
+}
+
 int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim **out, char *err, size_t errlen)
 {
     *out = NULL;
@@ -345,6 +411,10 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
         }
         fss_platform_state_pack(&eq, s->y);
     }
+    if ((st = lumped_init(s, err, errlen))) {
+        fss_sim_free(s);
+        return st;
+    }
     for (int k = 0; k < s->hist_n; k++) {
         memcpy(s->hist[k], s->y, 3 * sizeof(double));
         memcpy(s->hist[k] + 3, s->y + 3, 3 * sizeof(double));
@@ -364,6 +434,8 @@ void fss_sim_free(fss_sim *s)
     free(s->hist);
     fss_series_free(&s->wind_series);
     fss_series_free(&s->ab);
+    fss_lumped_free(s->lumped);
+    free(s->yc);
     free(s);
 }
 
@@ -628,6 +700,7 @@ int fss_sim_step(fss_sim *s)
 
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
+    lumped_stage(s, 0, 0.0, h);
     if (evaluate(s, t, s->y, &s->cmd, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
         stop_diverged(s, t, all_finite(s->y, NY) ? FSS_DIVERGED_SINGULAR : FSS_DIVERGED_NON_FINITE);
         return 0;
@@ -641,15 +714,19 @@ int fss_sim_step(fss_sim *s)
     accumulate(s);
     derivative(s, s->y, &s->ev, k1);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k1[i];
+    lumped_stage(s, 1, 0.5, h);
     int st = evaluate(s, t + 0.5 * h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k2);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k2[i];
+    lumped_stage(s, 2, 0.5, h);
     st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k3);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + h * k3[i];
+    lumped_stage(s, 3, 1.0, h);
     st = st ? st : evaluate(s, t + h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k4);
     for (int i = 0; i < NY; i++) s->y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    lumped_update(s, h);
     s->n++;
     if (s->continuous) { /* the SAS pose follows the platform exactly */
         fss_platform_state p;
@@ -737,7 +814,16 @@ int fss_sim_copy(fss_sim *dst, const fss_sim *src)
     gsl_rng *rng = dst->rng;
     double(*hist)[6] = dst->hist;
     int own_ctx = src->ctrl.ctx == &src->bctx;
+    fss_lumped *lumped = dst->lumped;
+    double *yc = dst->yc;
+    if (yc) memcpy(yc, src->yc, 6 * fss_lumped_state_size(lumped) * sizeof *yc); /* chains + scratch */
     *dst = *src;
+    if (yc) { /* dst keeps its own chain buffers (same layout) */
+        size_t n = fss_lumped_state_size(lumped);
+        dst->lumped = lumped, dst->yc = yc, dst->yct = yc + n;
+        for (int k = 0; k < 4; k++) dst->kc[k] = yc + (2 + k) * n;
+        dst->yc_stage = yc, dst->dyc_stage = dst->kc[0];
+    }
     dst->wind = wind;
     dst->rng = rng;
     dst->hist = hist;
