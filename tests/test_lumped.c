@@ -14,7 +14,7 @@ static fss_model lumped_model(int n, double damping)
     fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
     d.cable.model = FSS_CABLE_LUMPED;
     d.cable.lumped_elements = n;
-    if (damping >= 0) d.cable.damping_nspm = damping;
+    if (damping >= 0) d.cable.damping_nspm = damping, d.cable.drag_coefficient = damping; /* 0: conservative */
     fss_model m;
     char err[512];
     int st = fss_model_init(&m, &d, err, sizeof err);
@@ -183,8 +183,70 @@ static void test_simulation(void)
     CHECK_MSG(strstr(err, "cable.lumped_elements=16") && strstr(err, "sim.dt_s"), "%s", err);
 }
 
+/* wind on the chains: in still air the drag only damps (the energy never rises); under a steady
+ * mean wind the platform's mean offset grows by the cables' share of the drag */
+static void test_drag(void)
+{
+    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    d.cable.model = FSS_CABLE_LUMPED;
+    d.cable.damping_nspm = 0;
+    fss_model m;
+    char err[512];
+    CHECK(fss_model_init(&m, &d, err, sizeof err) == FSS_OK);
+    fss_rigid_body b = fss_cabin_rigid_body(&m);
+    fss_lumped *L;
+    CHECK(fss_lumped_create(&m, &L, err, sizeof err) == FSS_OK);
+    size_t n = fss_lumped_state_size(L);
+    double *yc = calloc(n, sizeof *yc);
+    fss_platform_state s;
+    CHECK(fss_lumped_equilibrium(L, &b, NULL, &s, yc, err, sizeof err) == FSS_OK);
+    s.v_mps[1] = 0.1;
+    double E = fss_lumped_energy(L, &b, &s, yc), E0 = E;
+    int rises = 0;
+    for (int k = 0; k < 2000; k++) {
+        fss_lumped_rk4_step(L, &b, NULL, 0.01, &s, yc, NULL);
+        double En = fss_lumped_energy(L, &b, &s, yc);
+        rises += En > E + 1e-9 * fabs(E0);
+        E = En;
+    }
+    CHECK_MSG(rises == 0 && E < E0, "still air: energy rose %d times", rises);
+    printf("lumped drag: still air, 20 s: %.3g of the kinetic energy dissipated\n", (E0 - E) / (0.5 * b.mass_kg * 0.01));
+    free(yc);
+    fss_lumped_free(L);
+    /* mean x offset over 100..200 s at v10 = 8 m/s, the same gusts, with and without drag on the cables */
+    double off[2];
+    for (int k = 0; k < 2; k++) {
+        fss_model_def dw = d;
+        dw.wind.v10_mps = 8;
+        dw.wind.mean_ramp_s = 30;
+        dw.sim.duration_s = 200;
+        dw.sim.stats_from_s = 0;
+        dw.cable.damping_nspm = 200;
+        dw.cable.drag_coefficient = k ? 1.2 : 0.0;
+        fss_model mw;
+        CHECK(fss_model_init(&mw, &dw, err, sizeof err) == FSS_OK);
+        fss_sim *sm;
+        CHECK(fss_sim_create(&mw, NULL, &sm, err, sizeof err) == FSS_OK);
+        double sx = 0;
+        int cnt = 0;
+        while (fss_sim_step(sm)) {
+            if (fss_sim_time(sm) > 100) {
+                fss_platform_state p;
+                fss_sim_platform(sm, &p);
+                sx += p.t_m[0] - mw.def.cable.nominal_position_m[0], cnt++;
+            }
+        }
+        off[k] = sx / cnt;
+        fss_sim_free(sm);
+    }
+    printf("lumped drag: mean x offset at v10 = 8 m/s: %.4f m without, %.4f m with drag on the cables (+%.0f %%)\n",
+           off[0], off[1], 100 * (off[1] / off[0] - 1));
+    CHECK(off[1] / off[0] > 1.05 && off[1] / off[0] < 1.4);
+}
+
 int main(void)
 {
+    test_drag();
     test_simulation();
     test_massless_limit();
     test_convergence();

@@ -98,6 +98,9 @@ typedef struct {
                                        metre = density x area (catenary, lumped) */
     int lumped_elements;            /* lumped: elements per cable (point masses between them: elements - 1),
                                        assumed 8: static tensions within 0.3 % of the catenary's */
+    double drag_coefficient;        /* lumped: cross-flow drag coefficient of the cable, assumed 1.2 (circular
+                                       cylinder, subcritical Reynolds number); 0 = no wind on the cables */
+    double diameter_m;              /* lumped: aerodynamic diameter, assumed 0.032 m = sqrt(4 A / pi) (solid section) */
 } fss_cable_def;
 
 /* Feed cabin: cable platform, A-B rotator, SAS base (Sect. 5.1, App. B). */

@@ -36,6 +36,14 @@ void fss_lumped_free(fss_lumped *L);
 int fss_lumped_nodes(const fss_lumped *L);
 size_t fss_lumped_state_size(const fss_lumped *L);
 
+/* Wind on the chains from now on: at time t_s (the mean's switch-on ramp) with the gust speed
+ * gust_mps (Eq. 1: the gust of the cabin's wind model, fully correlated along the cables);
+ * local speed v_mean(z) (Eq. 2) + gust along wind.direction. Drag per node on its element length,
+ * 1/2 rho C_d d |v_n| v_n with v_n the relative wind normal to the cable (cable.drag_coefficient,
+ * cable.diameter_m); the node's own velocity enters (aerodynamic damping). Before the first call:
+ * no wind (still air: the damping remains). */
+void fss_lumped_set_wind(fss_lumped *L, double t_s, double gust_mps);
+
 /* The cables with the platform at pose p, node state yc: the cable forces on the platform
  * (out: tension_N = tension at D_j incl. the half element's weight, unit = chord unit,
  * length/rate = chord, force_N / moment_Nm summed, slack_count = slack elements) and, when

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "cable/cable_internal.h"
+#include "fss/wind.h"
 #include "fss/cable_analysis.h"
 #include "math/lin6.h"
 #include "math/rotation.h"
@@ -26,6 +27,10 @@ struct fss_lumped {
     double m_node;   /* mu ell (mean over the cables; ell differs by < 1e-4) */
     double m_nodej[6];
     v3 g;            /* gravity */
+    /* wind on the cables (fss_lumped_set_wind): speed v_mean(z) ramp + gust along dir */
+    double ramp, gust;
+    v3 wdir;
+    double drag_k;   /* 1/2 rho C_d d (N s^2/m^3) */
     /* RK4 scratch: platform (12) + cables (size) per stage */
     double *y0, *yt, *k[4];
 };
@@ -111,6 +116,9 @@ int fss_lumped_create(const fss_model *m, fss_lumped **out, char *err, size_t er
     L->m_node = mu * m->cable.unstretched_m[0] / L->n;
     L->c_el = L->n * c->damping_nspm;
     L->g = v3_load(m->def.gravity_mps2);
+    L->drag_k = 0.5 * m->def.wind.air_density_kgpm3 * c->drag_coefficient * c->diameter_m;
+    L->wdir = v3_load(m->wind.direction);
+    L->ramp = 0, L->gust = 0; /* no wind until set */
     size_t N = 12 + L->size;
     double *buf = malloc(6 * N * sizeof(double));
     if (!buf) {
@@ -157,6 +165,26 @@ static inline v3 node_v(const fss_lumped *L, const double *yc, int j, int i)
     return v3_load(yc + L->size / 2 + 3 * (j * L->nn + i - 1));
 }
 
+void fss_lumped_set_wind(fss_lumped *L, double t_s, double gust_mps)
+{
+    const fss_model *m = L->m;
+    L->ramp = m->wind.v_mean_mps > 0 ? fss_wind_mean_at(m, t_s) / m->wind.v_mean_mps : 0.0;
+    L->gust = gust_mps;
+}
+
+/* cross-flow drag (Morison / independence principle) on a cable stretch of unstretched length len
+ * with tangent u at point x moving with velocity v: q = 1/2 rho C_d d |v_n| v_n len, v_n the
+ * part of the relative wind (mean at the height of x + gust, minus v) normal to the cable */
+static v3 drag(const fss_lumped *L, v3 x, v3 v, v3 u, double len)
+{
+    if (!(L->drag_k > 0)) return v3_zero();
+    double z = v3_dot(x, fss_cable_up(L->m));
+    double sp = (z > 0 ? fss_wind_mean_speed(&L->m->def.wind, z) : 0.0) * L->ramp + L->gust;
+    v3 vr = v3_sub(v3_scale(L->wdir, sp), v);
+    v3 vn = v3_axpy(-v3_dot(vr, u), u, vr);
+    return v3_scale(vn, L->drag_k * v3_norm(vn) * len);
+}
+
 /* the attachment D_j and its velocity at platform state p */
 static void attach(const fss_lumped *L, const fss_platform_state *p, const double R[3][3], int j, v3 *D, v3 *Dv, v3 *r)
 {
@@ -193,22 +221,24 @@ void fss_lumped_forces(const fss_lumped *L, const fss_platform_state *p, const d
         v3 D, Dv, r, A = v3_load(c->base_points_m[j]);
         attach(L, p, CM33(R), j, &D, &Dv, &r);
         double mj = L->m_nodej[j];
-        v3 xa = A, va = v3_zero(), prev = v3_zero(); /* prev: force of the element below node i on it */
+        v3 xa = A, va = v3_zero(), prev = v3_zero(), ulow = v3_zero(); /* prev, ulow: the element below */
         for (int i = 1; i <= L->n; i++) {
             v3 xb = i < L->n ? node_x(L, yc, j, i) : D, vb = i < L->n ? node_v(L, yc, j, i) : Dv, u;
             double T = element(L, j, xa, xb, va, vb, &u, &out->slack_count);
             v3 fb = v3_scale(u, -T); /* on the upper-s node b; +T u on a */
-            if (dyc && i > 1) {      /* node a = i - 1 is complete: lower element prev, upper +T u, weight */
+            if (dyc && i > 1) {      /* node a = i - 1 is complete: lower element prev, upper +T u, weight, drag */
                 v3 fa = v3_add(v3_add(prev, v3_scale(u, T)), v3_scale(L->g, mj));
+                fa = v3_add(fa, drag(L, xa, va, v3_unit(v3_add(u, ulow)), L->ell[j]));
                 size_t o = 3 * ((size_t)j * nn + i - 2);
                 v3_store(v3_load(yc + half + o), dyc + o);
                 v3_store(v3_scale(fa, 1.0 / mj), dyc + half + o);
             }
             prev = fb;
+            ulow = u;
             xa = xb, va = vb;
         }
-        /* prev: the last element's force on D_j; plus the half element's weight */
-        v3 f = v3_add(prev, v3_scale(L->g, 0.5 * mj));
+        /* prev: the last element's force on D_j; plus the half element's weight and drag */
+        v3 f = v3_add(v3_add(prev, v3_scale(L->g, 0.5 * mj)), drag(L, D, Dv, ulow, 0.5 * L->ell[j]));
         F = v3_add(F, f);
         N = v3_add(N, v3_cross(r, f));
         v3 S = v3_sub(D, A);

@@ -87,6 +87,8 @@ const model_field model_fields[] = {
     ENUM("cable.model", cable.model, cable_model_names,
          "Sect. 4: straight massless springs | catenary (Irvine, quasi-static; assumed) | lumped masses (assumed)"),
     INT("cable.lumped_elements", cable.lumped_elements, 2, 200, "1", "assumed: elements per lumped cable (masses = elements - 1)"),
+    NUM("cable.drag_coefficient", cable.drag_coefficient, NONNEG, 0, 0, "1", "assumed: 1.2, circular cylinder (lumped cables; 0 = no drag)"),
+    NUM("cable.diameter_m", cable.diameter_m, POS, 0, 0, "m", "assumed: sqrt(4 A / pi) = 0.032 m (lumped cables' drag)"),
     NUM("cable.density_kgpm3", cable.density_kgpm3, NONNEG, 0, 0, "kg/m^3", "assumed: steel; mass per unstretched metre = density x area"),
 
     BODY("cabin.platform", cabin.platform, "App. B: m_C", "assumed: geometric centre, in {C}",

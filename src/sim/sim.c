@@ -57,6 +57,7 @@ struct fss_sim {
     double y[NY];
     fss_sas_command cmd;
     double wind_force;
+    double wind_gust; /* the gust speed of this step (m/s): the wind on lumped cables */
     long next_pose_k, next_accel_k;
     double v_prev[6]; /* platform {v; w} at the previous accelerometer sample (average sampling) */
     double t_prev;
@@ -147,9 +148,10 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     fss_platform_state p;
     platform_of(y, &p);
     fss_platform_rotation(m, p.phi_rad, o->R);
-    if (s->lumped) /* the chains' forces at their present node state (and their derivative) */
+    if (s->lumped) { /* the chains' forces at their present node state (and their derivative), wind on them */
+        fss_lumped_set_wind(s->lumped, t, s->wind_gust);
         fss_lumped_forces(s->lumped, &p, s->yc_stage, s->dyc_stage, &o->cable);
-    else
+    } else
         fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
@@ -267,11 +269,19 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
 static double wind_at(fss_sim *s, double t)
 {
     const fss_model *m = s->m;
-    if (!s->wind_series.n) return fss_wind_force(m, t, fss_wind_gen_next(s->wind));
+    if (!s->wind_series.n) {
+        s->wind_gust = fss_wind_gen_next(s->wind); /* kept for the wind on lumped cables */
+        return fss_wind_force(m, t, s->wind_gust);
+    }
     double v;
-    fss_series_at(&s->wind_series, t, &v);
-    if (!s->wind_is_speed) return v;
     const fss_wind_def *w = &m->def.wind;
+    fss_series_at(&s->wind_series, t, &v);
+    if (!s->wind_is_speed) { /* a measured force: the speed it implies by Eq. (5), for the cables */
+        double sp = sqrt(2.0 * fabs(v) / (w->air_density_kgpm3 * w->area_m2));
+        s->wind_gust = (v < 0 ? -sp : sp) - fss_wind_mean_at(m, t);
+        return v;
+    }
+    s->wind_gust = v - fss_wind_mean_at(m, t);
     return 0.5 * w->air_density_kgpm3 * fabs(v) * v * w->area_m2; /* Eq. (5) */
 }
 
