@@ -42,11 +42,12 @@ assert not missing, f"PNGs not referenced by report.html: {sorted(missing)}"
 for name in ("fig05_mean_wind fig06_spectrum fig08_wind_force fig13_step_responses fig14_platform_offsets "
              "fig15_terminal_offsets fig17_kinematic_error fig18_kinematic_feedback fig19_kinematic_leg1 "
              "fig20_gain_sweep fig21_feedback_force fig22_terminal_errors fig23_leg_forces fig24_sas_motion "
-             "seeds_spread presets_gain_sweep require_check").split():
+             "seeds_spread presets_gain_sweep cables_focal_cap require_check").split():
     assert name + ".png" in refs, f"{name}.png missing"
     assert name + ".svg" in refs, f"{name}.svg missing"
 assert "Not yet implemented" not in html and "Failed:" not in html, "an experiment did not run"
-for anchor in ("summary", "fig13", "fig14", "fig17", "fig20", "fig21", "seeds", "sensitivity", "presets", "require"):
+for anchor in ("summary", "fig13", "fig14", "fig17", "fig20", "fig21", "seeds", "sensitivity", "presets", "cables",
+               "require"):
     assert f'href="#{anchor}"' in html and (f'id="{anchor}"' in html or f"id={anchor}>" in html), anchor
 PY
 
