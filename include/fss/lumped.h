@@ -24,12 +24,25 @@ extern "C" {
 
 typedef struct fss_lumped fss_lumped; /* layout and all scratch of the coupled integrator */
 
-/* Allocate for model m (any cable.model; the layout follows cable.lumped_elements). */
+/* Allocate for model m (any cable.model; the layout follows cable.lumped_elements). In the
+ * pretensioned convention the chains' unstretched lengths are solved so that they carry the
+ * cabin at the nominal pose (as the catenary's do; they differ from those by O(1/n^2)). */
 int fss_lumped_create(const fss_model *m, fss_lumped **out, char *err, size_t errlen);
+/* The chains' unstretched lengths (m): read, or set (e.g. to the catenary's, for comparison). */
+void fss_lumped_lengths(const fss_lumped *L, double L0_m[6]);
+void fss_lumped_set_lengths(fss_lumped *L, const double L0_m[6]);
 void fss_lumped_free(fss_lumped *L);
 /* Interior nodes per cable (cable.lumped_elements - 1) and the cable-state length (doubles). */
 int fss_lumped_nodes(const fss_lumped *L);
 size_t fss_lumped_state_size(const fss_lumped *L);
+
+/* Wind on the chains from now on: at time t_s (the mean's switch-on ramp) with the gust speed
+ * gust_mps (Eq. 1: the gust of the cabin's wind model, fully correlated along the cables);
+ * local speed v_mean(z) (Eq. 2) + gust along wind.direction. Drag per node on its element length,
+ * 1/2 rho C_d d |v_n| v_n with v_n the relative wind normal to the cable (cable.drag_coefficient,
+ * cable.diameter_m); the node's own velocity enters (aerodynamic damping). Before the first call:
+ * no wind (still air: the damping remains). */
+void fss_lumped_set_wind(fss_lumped *L, double t_s, double gust_mps);
 
 /* The cables with the platform at pose p, node state yc: the cable forces on the platform
  * (out: tension_N = tension at D_j incl. the half element's weight, unit = chord unit,
