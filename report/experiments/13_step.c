@@ -136,25 +136,43 @@ int rs_do_step(report_ctx *ctx, const fss_model *m, int main)
         double *t_s = rf_alloc(&mem, n), *y = rf_alloc(&mem, n);
         if (!t_s || !y) break;
         const double *r = rec + (size_t)a * rows * 7;
+        /* mm and mrad; a small rotation (C) in microradians */
+        int micro = a >= 3 && fabs(res[a].static_offset) < 1e-4;
+        double sc = micro ? 1e6 : 1e3;
         for (int i = 0; i < n; i++) {
             t_s[i] = r[7 * i];
-            y[i] = 1e3 * r[7 * i + 1 + a];
+            y[i] = sc * r[7 * i + 1 + a];
         }
-        rp_panel *p = rp_add_panel(&f, rf_printf(&mem, "%s: %.3f Hz, paper %.2f Hz", names[a], res[a].frequency_hz,
+        const char *unit = a < 3 ? "N/m" : "N m/rad";
+        rp_panel *p = rp_add_panel(&f, rf_printf(&mem, "%s: %.3f Hz (paper %.2f Hz)", names[a], res[a].frequency_hz,
                                                  paper_freq_hz[a]),
-                                   "time t (s)", a < 3 ? "offset (mm)" : "rotation (mrad)");
-        rp_add_series(p, t_s, y, n, rf_printf(&mem, "K = %.3g %s", res[a].stiffness, a < 3 ? "N/m" : "N m/rad"));
-        double bound = 1e3 * step_load / (a < 3 ? paper_k_trans : paper_k_rot);
-        rp_add_marker(p, RP_MARK_HLINE, 0, bound, a < 3 ? "paper: K > 1e5 N/m" : "paper: K > 1e6 N m/rad");
+                                   "time t (s)", a < 3 ? "offset (mm)" : (micro ? "rotation (#gmrad)" : "rotation (mrad)"));
+        if (!p) break;
+        int ex = (int)floor(log10(res[a].stiffness));
+        p->subtitle = rf_printf(&mem, "stiffness %.2fe%d %s (paper: > 1e%d)", res[a].stiffness / pow(10, ex), ex, unit,
+                                a < 3 ? 5 : 6);
+        rp_add_series(p, t_s, y, n, NULL);
+        /* the static offset the response oscillates about: load / stiffness */
+        double *sx = rf_alloc(&mem, 2), *sy = rf_alloc(&mem, 2);
+        if (sx && sy) {
+            sx[0] = 0, sx[1] = T, sy[0] = sy[1] = sc * res[a].static_offset;
+            rp_series *g = rp_add_series(p, sx, sy, 2, NULL);
+            if (g) {
+                g->color = RP_GREY;
+                g->dashed = 1;
+                g->width = 1.6;
+            }
+        }
         p->xmin = 0;
         p->xmax = T;
-        p->legend = RP_LEGEND_BOTTOM_RIGHT;
+        p->legend = RP_LEGEND_NONE;
     }
     st = report_figure(ctx, "fig13_step_responses",
                        "Fig. 13: step responses of the cable platform (with the whole cabin) to 500 N along X, Y, Z "
-                       "and 500 N m about X, Y, Z; panel titles: fss's frequency and the paper's; red: the static offset "
-                       "the paper's stiffness bound allows (500 N / 1e5 N/m = 5 mm, 500 N m / 1e6 N m/rad = 0.5 mrad); "
-                       "the responses oscillate about their static offset.",
+                       "and 500 N m about X, Y, Z, each on its own scale; titles: fss's frequency and the paper's, "
+                       "and the stiffness (load / static offset) beside the paper's lower bound; grey dashed: the "
+                       "static offset the response oscillates about (the paper's bounds allow at most 5 mm and 0.5 "
+                       "mrad).",
                        &f);
     rf_mem_free(&mem);
     free(rec);

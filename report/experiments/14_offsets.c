@@ -11,29 +11,34 @@ static const double paper_platform_mm = 31.16, paper_terminal_mm = 82.14;
 
 static const char *noise_name(int noise) { return noise == FSS_NOISE_PSD ? "psd" : "unit-variance"; }
 
-/* The offsets of one run as three panels' worth of series (x, y, z in mm). */
-static void offsets_panel(rp_panel *p, rf_mem *mem, const rs_trace *t, int ch0, double paper_mm, int both_signs)
+/* Figs. 14 / 15: channels ch .. ch + 2 (x, y, z) of seed 1 with the preset's noise (runs[0], left)
+ * and the other (runs[N], right), each as its range in 10 s bins (600 s of 0.2 Hz motion are too
+ * dense for lines), each on its own symmetric scale; red: +/- the paper's maximum on the x row. */
+static int offsets_figure(report_ctx *ctx, rf_mem *mem, const char *name, const rs_run *runs, int N, int ch,
+                          double paper_mm, const char *nn, const char *on, const char *caption)
 {
     static const char *const lab[3] = {"x", "y", "z"};
-    double *tt = rf_col(mem, t, TR_T, 1, 1.0, 0, t->n);
-    for (int k = 0; k < 3; k++) rp_add_series(p, tt, rf_col(mem, t, ch0 + k, 1, 1e3, 0, t->n), t->n, lab[k]);
-    char *l = rf_printf(mem, "paper: max %.2f mm", paper_mm);
-    rp_add_marker(p, RP_MARK_HLINE, 0, paper_mm, l);
-    if (both_signs) rp_add_marker(p, RP_MARK_HLINE, 0, -paper_mm, NULL);
-    p->xmin = 0;
-    p->xmax = t->n ? t->v[TR_T][t->n - 1] : 1;
-}
-
-/* Figs. 14 / 15: channels ch.. of seed 1 with the preset's noise (runs[0]) over the other (runs[N]). */
-static int offsets_figure(report_ctx *ctx, rf_mem *mem, const char *name, const char *what, int fig, const rs_run *runs,
-                          int N, int ch, double paper_mm, const char *nn, const char *on, const char *caption)
-{
     rp_figure f;
-    rp_figure_init(&f, 1, 2);
-    rp_panel *p = rp_add_panel(&f, rf_printf(mem, "%s, noise %s (Fig. %d)", what, nn, fig), "time t (s)", "offset (mm)");
-    offsets_panel(p, mem, &runs[0].tr, ch, paper_mm, ch == TR_EX);
-    p = rp_add_panel(&f, rf_printf(mem, "the same wind seed, noise %s", on), "time t (s)", "offset (mm)");
-    offsets_panel(p, mem, &runs[N].tr, ch, paper_mm, ch == TR_EX);
+    rp_figure_init(&f, 2, 3);
+    f.width_px = 1200;
+    f.height_px = 1000;
+    for (int k = 0; k < 3; k++)
+        for (int side = 0; side < 2; side++) {
+            const rs_trace *t = &runs[side ? N : 0].tr;
+            double mx = 1e3 * rf_trace_maxabs(t, ch + k), big = fmax(mx, k == 0 ? paper_mm : 0);
+            rp_panel *p = rf_band_panel(&f, mem, t, ch + k, 1e3, 10.0,
+                                        rf_printf(mem, "%s, gust noise %s", lab[k], side ? on : nn),
+                                        rf_printf(mem, "%s (mm)", lab[k]));
+            if (!p) return 2;
+            p->subtitle = k == 0 ? rf_printf(mem, "max |%s|: fss %.1f mm, paper %.2f mm (red)", lab[k], mx, paper_mm)
+                                 : rf_printf(mem, "max |%s|: fss %.1f mm", lab[k], mx);
+            if (k == 0) {
+                rp_add_marker(p, RP_MARK_HLINE, 0, paper_mm, NULL);
+                rp_add_marker(p, RP_MARK_HLINE, 0, -paper_mm, NULL);
+            }
+            p->ymin = -1.08 * big;
+            p->ymax = 1.08 * big;
+        }
     return report_figure(ctx, name, caption, &f);
 }
 
@@ -151,15 +156,17 @@ int rs_do_offsets(report_ctx *ctx, const fss_model *m, int main)
 
     /* figures */
     rf_mem mem = {0};
-    st = offsets_figure(ctx, &mem, "fig14_platform_offsets", "Cable-platform centre offset", 14, runs, N, TR_XC,
+    st = offsets_figure(ctx, &mem, "fig14_platform_offsets", runs, N, TR_XC,
                         paper_platform_mm, nn, on,
-                        "Fig. 14: position offset of the cable-platform centre under wind (global x, y, z), no control; "
-                        "top: the preset's gust-noise convention, bottom: the other one; red: the paper's maximum.");
+                        "Fig. 14: position offset of the cable-platform centre under wind (global x, y, z), no control, "
+                        "seed 1, as the range of each 10 s; left: the preset's gust-noise convention, right: the other "
+                        "one, each panel on its own scale; red: +/- the paper's maximum.");
     if (!st)
-        st = offsets_figure(ctx, &mem, "fig15_terminal_offsets", "Terminal position offset", 15, runs, N, TR_EX,
+        st = offsets_figure(ctx, &mem, "fig15_terminal_offsets", runs, N, TR_EX,
                             paper_terminal_mm, nn, on,
                             "Fig. 15: terminal (SAS end-effector origin) offset from its target under wind, no "
-                            "control; top: the preset's convention, bottom: the other; red: the paper's maximum (+/-).");
+                            "control, seed 1, as the range of each 10 s; left: the preset's convention, right: the "
+                            "other, each panel on its own scale; red: +/- the paper's maximum.");
     rf_mem_free(&mem);
 done:
     rs_free(runs, 2 * N);

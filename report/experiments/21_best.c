@@ -18,17 +18,63 @@ static double best_gain(const report_headline *H, const fss_model *m)
     return isfinite(H->best_gain) && H->sweep_ngains > 0 ? H->best_gain : m->def.control.gain;
 }
 
-/* A full-run panel of channels ch0 .. ch0 + nch - 1 of t (every stride-th sample, times scale). */
-static rp_panel *run_panel(rp_figure *f, rf_mem *mem, const rs_trace *t, const char *title, const char *ylabel,
-                           int ch0, int nch, double scale, int stride, const char *const *labels)
+/* One row of Figs. 22 and 24 for channel ch (times scale, in mm): the whole run as its range in
+ * bins of 10 s, two periods of the slowest oscillation (left), and the window [w0, w1] as a line
+ * (right), on the same symmetric y range; grey dashed: fss's +/- RMS over the run; red: +/- the
+ * paper's value when paper > 0. The caption explains the styles: no legend over the data. */
+static const double envelope_bin_s = 10.0;
+
+static void envelope_row(rp_figure *f, rf_mem *mem, const rs_trace *t, int ch, double scale, double w0, double w1,
+                         const char *name, const char *ylabel, int use_max, double paper, const char *paper_what)
 {
-    rp_panel *p = rp_add_panel(f, title, "time t (s)", ylabel);
-    int n = rf_count(stride, 0, t->n);
-    double *tt = rf_col(mem, t, TR_T, stride, 1.0, 0, t->n);
-    for (int k = 0; k < nch; k++) rp_add_series(p, tt, rf_col(mem, t, ch0 + k, stride, scale, 0, t->n), n, labels[k]);
-    p->xmin = 0;
-    p->xmax = t->n ? t->v[TR_T][t->n - 1] : 1;
-    return p;
+    double *x, *lo, *hi;
+    int nb = rf_envelope(mem, t, ch, scale, 0.0, envelope_bin_s, 0, t->n, &x, &lo, &hi);
+    int i0 = rf_index(t, w0), i1 = rf_index(t, w1), nw = i1 - i0;
+    double rms = scale * (use_max ? rf_trace_maxabs(t, ch) : rf_trace_rms(t, ch, 0, t->n));
+    double T = t->n ? t->v[TR_T][t->n - 1] : 1;
+    double big = fmax(paper, rms);
+    for (int k = 0; k < nb; k++) big = fmax(big, fmax(fabs(lo[k]), fabs(hi[k])));
+    big = big > 0 ? 1.08 * big : 1;
+    double *rx = rf_alloc(mem, 2), *rp = rf_alloc(mem, 2), *rn = rf_alloc(mem, 2);
+    double *wx = rf_alloc(mem, 2);
+    if (!rx || !rp || !rn || !wx) return;
+    rx[0] = 0, rx[1] = T, rp[0] = rp[1] = rms, rn[0] = rn[1] = -rms, wx[0] = w0, wx[1] = w1;
+    for (int side = 0; side < 2; side++) {
+        rp_panel *p = rp_add_panel(f, side ? rf_printf(mem, "%s, %.0f to %.0f s", name, w0, w1)
+                                            : rf_printf(mem, "%s, whole run (range of each %.0f s)", name, envelope_bin_s),
+                                   "time t (s)", ylabel);
+        if (!p) return;
+        p->subtitle = paper > 0 ? rf_printf(mem, "%s: fss %.2f mm (grey), paper %s%g mm (red)",
+                                            use_max ? "max |value|" : "RMS", rms, paper_what, paper)
+                                : rf_printf(mem, "%s: fss %.2f mm (grey)", use_max ? "max |value|" : "RMS", rms);
+        if (side == 0) {
+            rp_series *b = rp_add_series(p, x, lo, nb, NULL);
+            if (b) {
+                b->draw = RP_BAND;
+                b->y2 = hi;
+            }
+        } else {
+            rp_add_series(p, rf_col(mem, t, TR_T, 1, 1.0, i0, i1), rf_col(mem, t, ch, 1, scale, i0, i1), nw,
+                          NULL);
+        }
+        double *xs = side ? wx : rx;
+        rp_series *r1 = rp_add_series(p, xs, rp, 2, NULL);
+        rp_series *r2 = rp_add_series(p, xs, rn, 2, NULL);
+        for (rp_series *r = r1; r; r = r == r1 ? r2 : NULL) {
+            r->color = RP_GREY;
+            r->dashed = 1;
+            r->width = 1.6;
+        }
+        if (paper > 0) {
+            rp_add_marker(p, RP_MARK_HLINE, 0, paper, NULL);
+            rp_add_marker(p, RP_MARK_HLINE, 0, -paper, NULL);
+        }
+        p->xmin = side ? w0 : 0;
+        p->xmax = side ? w1 : T;
+        p->ymin = -big;
+        p->ymax = big;
+        p->legend = RP_LEGEND_NONE;
+    }
 }
 
 int rs_do_best(report_ctx *ctx, const fss_model *m, int main)
@@ -125,7 +171,6 @@ int rs_do_best(report_ctx *ctx, const fss_model *m, int main)
 
     rf_mem mem = {0};
     rp_figure f;
-    int stride = (int)report_pick(ctx, 5, 1);
     double T = t0->n ? t0->v[TR_T][t0->n - 1] : d.sim.duration_s;
     double w0 = report_pick(ctx, 300.0, 0.5 * T - 10.0), w1 = w0 + 20.0;
     rp_figure_init(&f, 1, 2);
@@ -135,42 +180,87 @@ int rs_do_best(report_ctx *ctx, const fss_model *m, int main)
     st = report_figure(ctx, "fig21_feedback_force",
                        "Fig. 21: acceleration of the cable platform and the SAS feedback force along X at the best "
                        "lambda, each divided by its RMS over a 20 s window; bottom: the force against the "
-                       "acceleration over the whole run (opposite: negative correlation).",
+                       "acceleration over the whole run (opposite: negative correlation), without the sample at "
+                       "t = 0, when the wind has just switched on and the controller has not acted yet.",
                        &f);
-    static const char *const exyz[3] = {"e#dx#u", "e#dy#u", "e#dz#u"};
-    static const char *const legs[6] = {"F#d1#u", "F#d2#u", "F#d3#u", "F#d4#u", "F#d5#u", "F#d6#u"};
-    static const char *const uxyz[3] = {"x'", "y'", "z'"};
     if (!st) {
-        rp_figure_init(&f, 1, 1);
-        rp_panel *p = run_panel(&f, &mem, t0, rf_printf(&mem, "Terminal errors, #gl = %g (Fig. 22)", d.control.gain),
-                                "terminal error (mm)", TR_EX, 3, 1e3, stride, exyz);
-        rp_add_marker(p, RP_MARK_HLINE, 0, paper_best_rms_mm, "paper: 4.3 mm RMS (\xc2\xb1 shown)");
-        rp_add_marker(p, RP_MARK_HLINE, 0, -paper_best_rms_mm, NULL);
+        static const char *const ename[3] = {"e#dx#u", "e#dy#u", "e#dz#u"};
+        rp_figure_init(&f, 2, 3);
+        f.width_px = 1200;
+        f.height_px = 1000;
+        for (int k = 0; k < 3; k++)
+            envelope_row(&f, &mem, t0, TR_EX + k, 1e3, w0, w1, ename[k], "terminal error (mm)", 0,
+                         k == 0 ? paper_best_rms_mm : 0, "");
         st = report_figure(ctx, "fig22_terminal_errors",
-                           "Fig. 22: terminal errors along global X, Y, Z under dynamic vibration suppression at the "
-                           "best lambda; red: +/- the paper's RMS error.",
+                           rf_printf(&mem,
+                                     "Fig. 22: terminal errors along global X, Y, Z under dynamic vibration "
+                                     "suppression at lambda = %g, seed %llu; left: the whole run as the range of "
+                                     "each %.0f s (the errors oscillate at 0.2 to 0.8 Hz, too fast to draw as lines "
+                                     "over %.0f s); right: a %.0f s window; grey dashed: +/- fss's RMS over the run; "
+                                     "red dashed: +/- the paper's RMS error (4.3 mm, drawn on X).",
+                                     d.control.gain, (unsigned long long)d.sim.seed, envelope_bin_s, T, w1 - w0),
                            &f);
     }
     if (!st) {
-        rp_figure_init(&f, 1, 1);
-        rp_panel *p = run_panel(&f, &mem, t0, rf_printf(&mem, "SAS leg driving forces, #gl = %g (Fig. 23)", d.control.gain),
-                                "leg force (kN, extension positive, with gravity)", TR_F1, 6, 1e-3, stride, legs);
-        p->legend = RP_LEGEND_BOTTOM_RIGHT;
+        /* small multiples: each leg's deviation from its value at t = 0 (at rest at the nominal pose; the
+         * summary's leg-force deviation is measured from the same value) */
+        double *xb[6], *lo[6], *hi[6], big = 0;
+        int nb[6];
+        for (int k = 0; k < 6; k++) {
+            nb[k] = rf_envelope(&mem, t0, TR_F1 + k, 1e-3, t0->n ? t0->v[TR_F1 + k][0] : 0, envelope_bin_s, 0, t0->n, &xb[k],
+                                &lo[k], &hi[k]);
+            for (int i = 0; i < nb[k]; i++) big = fmax(big, fmax(fabs(lo[k][i]), fabs(hi[k][i])));
+        }
+        big = big > 0 ? 1.15 * big : 1;
+        rp_figure_init(&f, 2, 3);
+        f.width_px = 1200;
+        f.height_px = 1000;
+        for (int k = 0; k < 6; k++) {
+            double mn = INFINITY, mx = -INFINITY;
+            for (int i = 0; i < nb[k]; i++) mn = fmin(mn, lo[k][i]), mx = fmax(mx, hi[k][i]);
+            rp_panel *p = rp_add_panel(&f, rf_printf(&mem, "leg %d: F#d%d#u(0) = %.2f kN", k + 1, k + 1,
+                                                     t0->n ? 1e-3 * t0->v[TR_F1 + k][0] : NAN),
+                                       "time t (s)", rf_printf(&mem, "F#d%d#u - F#d%d#u(0) (kN)", k + 1, k + 1));
+            if (!p) break;
+            p->subtitle = rf_printf(&mem, "deviation %+.2f to %+.2f kN", mn, mx);
+            rp_series *band = rp_add_series(p, xb[k], lo[k], nb[k], NULL);
+            if (band) {
+                band->draw = RP_BAND;
+                band->y2 = hi[k];
+            }
+            p->xmin = 0;
+            p->xmax = T;
+            p->ymin = -big;
+            p->ymax = big;
+            p->legend = RP_LEGEND_NONE;
+        }
         st = report_figure(ctx, "fig23_leg_forces",
-                           "Fig. 23: driving forces of the six SAS limbs under dynamic vibration suppression at the "
-                           "best lambda (extension positive; the paper's Eq. (31) is tension-positive).",
+                           rf_printf(&mem,
+                                     "Fig. 23: driving force of each SAS limb under dynamic vibration suppression at "
+                                     "lambda = %g, seed %llu, as its deviation from its value at t = 0, at rest at "
+                                     "the nominal pose (given in each title; extension positive, with gravity; the "
+                                     "paper's Eq. (31) is tension-positive); the band is the range of each %.0f s; the same scale in "
+                                     "every panel.",
+                                     d.control.gain, (unsigned long long)d.sim.seed, envelope_bin_s),
                            &f);
     }
     if (!st) {
-        rp_figure_init(&f, 1, 1);
-        rp_panel *p = run_panel(&f, &mem, t0, rf_printf(&mem, "SAS motion in its base frame {B}, #gl = %g (Fig. 24)",
-                                                        d.control.gain),
-                                "SAS displacement (mm)", TR_UX, 3, 1e3, stride, uxyz);
-        rp_add_marker(p, RP_MARK_HLINE, 0, paper_sas_mm, "paper: max about 50 mm, along x'");
-        rp_add_marker(p, RP_MARK_HLINE, 0, -paper_sas_mm, NULL);
+        static const char *const uname[3] = {"x'", "y'", "z'"};
+        rp_figure_init(&f, 2, 3);
+        f.width_px = 1200;
+        f.height_px = 1000;
+        for (int k = 0; k < 3; k++)
+            envelope_row(&f, &mem, t0, TR_UX + k, 1e3, w0, w1, uname[k], "SAS displacement (mm)", 1,
+                         k == 0 ? paper_sas_mm : 0, "about ");
         st = report_figure(ctx, "fig24_sas_motion",
-                           "Fig. 24: compensation motion of the SAS end effector relative to its base (x', y', z' in "
-                           "{B}) at the best lambda; the workspace is a 250 mm sphere; red: the paper's maximum.",
+                           rf_printf(&mem,
+                                     "Fig. 24: compensation motion of the SAS end effector relative to its base (x', "
+                                     "y', z' in {B}) at lambda = %g, seed %llu; left: the whole run as the range of "
+                                     "each %.0f s; right: a %.0f s window; grey dashed: +/- fss's largest |value| over the "
+                                     "run; red dashed: +/- the paper's maximum (about 50 mm along x'); the workspace is "
+                                     "a %g mm sphere.",
+                                     d.control.gain, (unsigned long long)d.sim.seed, envelope_bin_s, w1 - w0,
+                                     1e3 * d.sas.workspace_radius_m),
                            &f);
     }
     rf_mem_free(&mem);

@@ -38,34 +38,69 @@ static int run(report_ctx *ctx)
                 "standard deviation as +/-.",
                 rs_duration(ctx, ctx->model));
 
-    /* per-seed values divided by their mean, in two panels */
+    /* a dot plot: one row per quantity, each seed's deviation from the mean (%), the standard deviation as a bar */
     rf_mem mem = {0};
     rp_figure f;
-    rp_figure_init(&f, 1, 2);
-    f.height_px = 900;
-    int half = (ctx->nseedsets + 1) / 2;
-    for (int panel = 0; panel < 2; panel++) {
-        rp_panel *p = rp_add_panel(&f, panel ? "" : "Wind-driven numbers per seed, divided by their mean over the seeds",
-                                   "wind seed (sim.seed + k)", "value / mean (1)");
-        p->legend = RP_LEGEND_TOP_RIGHT;
-        p->xmin = (double)ctx->model->def.sim.seed - 0.5;
-        p->xmax = (double)ctx->model->def.sim.seed + ctx->seeds - 0.5;
-        int i0 = panel ? half : 0, i1 = panel ? ctx->nseedsets : half;
-        for (int i = i0; i < i1 && i - i0 < RP_MAX_SERIES; i++) {
-            const report_seedset *s = &ctx->seedsets[i];
-            report_stat st = report_stats(s->v, s->n);
-            double *x = rf_alloc(&mem, s->n), *y = rf_alloc(&mem, s->n);
-            if (!x || !y) break;
-            for (int k = 0; k < s->n; k++) { /* dodged sideways a little per quantity */
-                x[k] = (double)(ctx->model->def.sim.seed + (uint64_t)k) + 0.06 * (i - i0 - 0.5 * (i1 - i0 - 1));
-                y[k] = st.mean != 0 ? s->v[k] / st.mean : NAN;
-            }
-            rp_series *sr = rp_add_series(p, x, y, s->n, s->label);
-            if (sr) sr->draw = RP_POINTS;
+    rp_figure_init(&f, 1, 1);
+    int nq = ctx->nseedsets, npts = 0;
+    for (int i = 0; i < nq; i++) npts += ctx->seedsets[i].n;
+    f.width_px = 1400;
+    f.height_px = 160 + 38 * nq;
+    rp_panel *p = rp_add_panel(&f, rf_printf(&mem, "Spread over %d wind seeds of every wind-driven number", ctx->seeds),
+                               "deviation from the mean over the seeds (%)", NULL);
+    const char **cat = (const char **)rf_alloc(&mem, nq); /* nq pointers fit in nq doubles */
+    /* all dots in one series, the first seed's in another, the bars as one line broken by NaN */
+    double *x = rf_alloc(&mem, npts), *y = rf_alloc(&mem, npts), *x1 = rf_alloc(&mem, nq), *y1 = rf_alloc(&mem, nq);
+    double *bx = rf_alloc(&mem, 3 * nq), *by = rf_alloc(&mem, 3 * nq);
+    if (!p || !cat || !x || !y || !x1 || !y1 || !bx || !by) {
+        rf_mem_free(&mem);
+        snprintf(ctx->err, sizeof ctx->err, "out of memory");
+        return 2;
+    }
+    p->ncat = nq;
+    p->cat = cat;
+    p->legend = RP_LEGEND_NONE;
+    p->subtitle = rf_printf(&mem, "dots: seeds (filled: seed %llu, the one the figures show); grey bar: "
+                                  "\xc2\xb1 one standard deviation",
+                            (unsigned long long)ctx->model->def.sim.seed);
+    int m = 0;
+    for (int i = 0; i < nq; i++) {
+        const report_seedset *q = &ctx->seedsets[i];
+        report_stat st = report_stats(q->v, q->n);
+        double cv = st.n > 1 && st.mean != 0 ? 100 * fabs(st.sd / st.mean) : NAN;
+        cat[i] = isfinite(cv) ? rf_printf(&mem, "%s (%s): CV %.1f %%", q->label, q->unit, cv)
+                              : rf_printf(&mem, "%s (%s)", q->label, q->unit);
+        double row = nq - i;
+        for (int k = 0; k < q->n; k++, m++) {
+            x[m] = st.mean != 0 && isfinite(q->v[k]) ? 100 * (q->v[k] / st.mean - 1) : NAN;
+            y[m] = row;
+            if (k == 0) x1[i] = x[m], y1[i] = row;
         }
+        if (q->n == 0) x1[i] = y1[i] = NAN;
+        double sd = isfinite(cv) ? cv : 0;
+        bx[3 * i] = -sd, bx[3 * i + 1] = sd, bx[3 * i + 2] = NAN;
+        by[3 * i] = by[3 * i + 1] = row, by[3 * i + 2] = NAN;
+    }
+    rp_series *bar = rp_add_series(p, bx, by, 3 * nq, NULL);
+    if (bar) {
+        bar->color = RP_GREY;
+        bar->width = 6.0;
+    }
+    rp_series *dots = rp_add_series(p, x, y, npts, NULL);
+    if (dots) {
+        dots->draw = RP_POINTS;
+        dots->color = 1;
+    }
+    rp_series *first = rp_add_series(p, x1, y1, nq, NULL);
+    if (first) {
+        first->draw = RP_POINTS;
+        first->color = 1;
+        first->filled = 1;
     }
     int st = report_figure(ctx, "seeds_spread",
-                           "Every wind-driven number per wind seed, divided by its mean over the seeds (1 = the mean).",
+                           "Every wind-driven number per wind seed: each seed's deviation from the mean over the "
+                           "seeds in per cent (0 = the mean), one row per number with its coefficient of variation "
+                           "(CV); filled: the seed the figures show; bar: +/- one standard deviation.",
                            &f);
     rf_mem_free(&mem);
     return st;

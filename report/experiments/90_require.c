@@ -102,9 +102,11 @@ static int run(report_ctx *ctx)
             if (H->seed_n[c] == 0) continue;
             rp_series *s = rp_add_series(p, H->seed_rms_mm[c], H->seed_point_arcmin[c], H->seed_n[c],
                                          rf_printf(&mem, "%s, %s", fss_preset_name(k), short_ctl[c]));
-            if (s) {
+            if (s) { /* colour: the controller; filled: the paper preset, open: the physical one */
+                static const int ctl_color[4] = {5, 2, 1, 3}; /* grey, orange, blue, green */
                 s->draw = RP_POINTS;
-                s->color = 1 + c + 4 * k;
+                s->color = ctl_color[c];
+                s->filled = k == FSS_PRESET_PAPER;
             }
         }
     }
@@ -113,7 +115,8 @@ static int run(report_ctx *ctx)
     p->legend = RP_LEGEND_BOTTOM_RIGHT;
     st = report_figure(ctx, "require_check",
                        "Terminal RMS error against pointing RMS error for every wind seed and controller (kinematic: up "
-                       "to its divergence); red: the requirements (Sect. 1, 8.2); the lower left box meets both.",
+                       "to its divergence); colour: the controller; filled: the paper preset, open: the physical "
+                       "preset; red: the requirements (Sect. 1, 8.2); the lower left box meets both.",
                        &f);
     rf_mem_free(&mem);
     return st;

@@ -89,10 +89,63 @@ void rf_feedback_panels(rp_figure *f, rf_mem *mem, const rs_trace *t, int from, 
     rp_add_series(p, tt, fx, n, rf_printf(mem, "SAS feedback force F#dx#u / %.3g kN", 1e-3 * rf));
     p->xmin = tt ? tt[0] : 0;
     p->xmax = tt && n > 0 ? tt[n - 1] : 1;
-    int m = rf_count(stride, 0, t->n);
-    rp_panel *q = rp_add_panel(f, "feedback force against acceleration, whole run", "platform acceleration a#dx#u (m/s#u2#d)",
-                               "SAS feedback force F#dx#u (kN)");
-    rp_series *s = rp_add_series(q, rf_col(mem, t, TR_AX, stride, 1.0, 0, t->n), rf_col(mem, t, TR_FX, stride, 1e-3, 0, t->n),
-                                 m, rf_printf(mem, "%d samples, correlation %.3f", m, corr));
+    /* the sample at t = 0 is left out: the wind has just switched on and the controller has not acted
+     * yet (feedback force 0 at the largest acceleration), a point far from all the others */
+    int s0 = t->n > 1 ? 1 : 0;
+    int m = rf_count(stride, s0, t->n);
+    rp_panel *q = rp_add_panel(f, "feedback force against acceleration, whole run from the first control step",
+                               "platform acceleration a#dx#u (m/s#u2#d)", "SAS feedback force F#dx#u (kN)");
+    rp_series *s = rp_add_series(q, rf_col(mem, t, TR_AX, stride, 1.0, s0, t->n),
+                                 rf_col(mem, t, TR_FX, stride, 1e-3, s0, t->n), m,
+                                 rf_printf(mem, "%d samples, correlation %.3f", m, corr));
     if (s) s->draw = RP_POINTS;
+}
+
+int rf_envelope(rf_mem *mem, const rs_trace *t, int ch, double scale, double offset, double bin_s, int from, int to,
+                double **x, double **lo, double **hi)
+{
+    *x = *lo = *hi = NULL;
+    if (to <= from || !(bin_s > 0)) return 0;
+    double t0 = t->v[TR_T][from], t1 = t->v[TR_T][to - 1];
+    int nb = (int)ceil((t1 - t0) / bin_s + 1e-9);
+    if (nb < 1) nb = 1;
+    *x = rf_alloc(mem, nb);
+    *lo = rf_alloc(mem, nb);
+    *hi = rf_alloc(mem, nb);
+    if (!*x || !*lo || !*hi) return 0;
+    int n = 0, i = from;
+    for (int b = 0; b < nb && i < to; b++) {
+        double end = t0 + (b + 1) * bin_s, mn = INFINITY, mx = -INFINITY;
+        int first = i;
+        while (i < to && (t->v[TR_T][i] < end || b == nb - 1)) {
+            double v = scale * (t->v[ch][i] - offset);
+            if (v < mn) mn = v;
+            if (v > mx) mx = v;
+            i++;
+        }
+        if (i == first) continue;
+        (*x)[n] = 0.5 * (t->v[TR_T][first] + t->v[TR_T][i - 1]);
+        (*lo)[n] = mn;
+        (*hi)[n] = mx;
+        n++;
+    }
+    return n;
+}
+
+rp_panel *rf_band_panel(rp_figure *f, rf_mem *mem, const rs_trace *t, int ch, double scale, double bin_s,
+                        const char *title, const char *ylabel)
+{
+    double *x, *lo, *hi;
+    int nb = rf_envelope(mem, t, ch, scale, 0.0, bin_s, 0, t->n, &x, &lo, &hi);
+    rp_panel *p = rp_add_panel(f, title, "time t (s)", ylabel);
+    if (!p) return NULL;
+    rp_series *b = rp_add_series(p, x, lo, nb, NULL);
+    if (b) {
+        b->draw = RP_BAND;
+        b->y2 = hi;
+    }
+    p->xmin = 0;
+    p->xmax = t->n ? t->v[TR_T][t->n - 1] : 1;
+    p->legend = RP_LEGEND_NONE;
+    return p;
 }

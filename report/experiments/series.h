@@ -25,6 +25,15 @@ int rf_count(int stride, int from, int to);
 /* Index of the first sample at or after time t_s. */
 int rf_index(const rs_trace *t, double t_s);
 void rf_mem_free(rf_mem *mem);
+/* The envelope of channel ch over samples [from, to): scale * (value - offset), its least (lo) and
+ * largest (hi) value in each bin of bin_s seconds, at the bin's centre time x (owned by mem).
+ * Returns the number of bins (0 when out of memory). */
+int rf_envelope(rf_mem *mem, const rs_trace *t, int ch, double scale, double offset, double bin_s, int from, int to,
+                double **x, double **lo, double **hi);
+/* A panel (no legend) showing channel ch of t (times scale) over the whole run as its range in bins
+ * of bin_s seconds, a band: for records too long to draw as lines. NULL when the figure is full. */
+rp_panel *rf_band_panel(rp_figure *f, rf_mem *mem, const rs_trace *t, int ch, double scale, double bin_s,
+                        const char *title, const char *ylabel);
 /* RMS of channel ch over samples [from, to); largest |value| of channel ch. */
 double rf_trace_rms(const rs_trace *t, int ch, int from, int to);
 double rf_trace_maxabs(const rs_trace *t, int ch);

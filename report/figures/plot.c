@@ -57,11 +57,18 @@ rp_marker *rp_add_marker(rp_panel *p, rp_mark_kind kind, double x, double y, con
 
 /* cmap0: 0 background (white), 1 foreground (black), 2 grid (light grey),
  * 3 footer (grey), 4 paper marker (red), 5.. series (colour-blind-safe set). */
-enum { C_BG = 0, C_FG = 1, C_GRID = 2, C_FOOT = 3, C_PAPER = 4, C_SERIES = 5, C_COUNT = C_SERIES + RP_PALETTE };
-static const int palette[C_COUNT][3] = {
+enum { C_BG = 0, C_FG = 1, C_GRID = 2, C_FOOT = 3, C_PAPER = 4, C_SERIES = 5, C_TINT = C_SERIES + RP_PALETTE,
+       C_COUNT = C_TINT + RP_PALETTE };
+static const int base_palette[C_TINT][3] = {
     {255, 255, 255}, {0, 0, 0},      {215, 215, 215}, {110, 110, 110}, {200, 0, 0},
     {0, 90, 181},    {230, 120, 0},  {0, 150, 100},   {150, 70, 160},  {90, 90, 90},
     {0, 170, 220},   {170, 120, 40}, {220, 80, 150},  {120, 160, 0}};
+/* colour c of the palette; the tints (bands) are the series colours mixed 60 % with white */
+static int palette(int c, int k)
+{
+    if (c < C_TINT) return base_palette[c][k];
+    return (int)lround(0.4 * base_palette[c - RP_PALETTE][k] + 0.6 * 255);
+}
 
 /* legend symbols: series points are open circles, the paper's values red
  * discs (in the plot both are drawn by disc(), exactly centred) */
@@ -101,6 +108,10 @@ static void data_range(const rp_panel *p, int axis, double *lo, double *hi)
             double v = axis ? yv : xv;
             if (v < *lo) *lo = v;
             if (v > *hi) *hi = v;
+            if (axis && sr->draw == RP_BAND && sr->y2 && !is_bad(sr->y2[i], p->logy)) {
+                if (sr->y2[i] < *lo) *lo = sr->y2[i];
+                if (sr->y2[i] > *hi) *hi = sr->y2[i];
+            }
         }
     }
     for (int k = 0; k < p->nmarkers; k++) {
@@ -116,6 +127,11 @@ static void data_range(const rp_panel *p, int axis, double *lo, double *hi)
 /* The plotted window of one axis, in plot coordinates (log10 on a log axis). */
 static void window(const rp_panel *p, int axis, double *lo, double *hi)
 {
+    if (axis && p->ncat > 0) {
+        *lo = 0.4;
+        *hi = p->ncat + 0.6;
+        return;
+    }
     int lg = axis ? p->logy : p->logx;
     double fmin = axis ? p->ymin : p->xmin, fmax = axis ? p->ymax : p->xmax;
     if (fmin < fmax && !is_bad(fmin, lg) && !is_bad(fmax, lg)) {
@@ -133,8 +149,10 @@ static void window(const rp_panel *p, int axis, double *lo, double *hi)
     b = axis_value(b, lg);
     double span = b - a;
     if (span <= 1e-12 * (fabs(a) + fabs(b)) || span == 0) span = fabs(a) > 0 ? 0.1 * fabs(a) : 1;
-    /* x of a linear axis fits the data exactly; y gets a margin */
-    double pad = (axis || lg) ? 0.05 * span : 0;
+    /* x of a linear axis fits the data exactly (lines end at the frame), unless points are drawn; y gets a margin */
+    int points = 0;
+    for (int s = 0; s < p->nseries; s++) points |= p->series[s].draw == RP_POINTS || p->series[s].draw == RP_LINE_POINTS;
+    double pad = (axis || lg || points) ? 0.05 * span : 0;
     *lo = a - pad;
     *hi = b + pad;
 }
@@ -187,7 +205,7 @@ static int data_in_box(const rp_panel *p, double x0, double x1, double y0, doubl
 static void window_y(const rp_panel *p, double x0, double x1, double *lo, double *hi)
 {
     window(p, 1, lo, hi);
-    if (p->ymin < p->ymax) return;
+    if (p->ymin < p->ymax || p->ncat > 0) return;
     double wf, hf;
     legend_size(p, &wf, &hf);
     if (hf <= 0) return;
@@ -207,9 +225,36 @@ static void window_y(const rp_panel *p, double x0, double x1, double *lo, double
 static void disc(double x, double y, double r_mm, int fill, int line);
 
 /* Draw a polyline in plot coordinates, broken at invalid points. */
+static void draw_band(const rp_panel *p, const rp_series *s, int color, double *bx, double *by)
+{
+    /* each run of valid samples: the lower edge forward, the upper edge back, filled */
+    int i = 0;
+    plcol0(color);
+    while (i < s->n) {
+        int j = i;
+        while (j < s->n && !is_bad(s->x[j], p->logx) && !is_bad(s->y[j], p->logy) && !is_bad(s->y2[j], p->logy)) j++;
+        int m = j - i;
+        if (m > 1) {
+            for (int k = 0; k < m; k++) {
+                bx[k] = axis_value(s->x[i + k], p->logx);
+                by[k] = axis_value(s->y[i + k], p->logy);
+                bx[2 * m - 1 - k] = bx[k];
+                by[2 * m - 1 - k] = axis_value(s->y2[i + k], p->logy);
+            }
+            plfill(2 * m, bx, by);
+        }
+        i = j + 1;
+    }
+}
+
 static void draw_series(const rp_panel *p, const rp_series *s, int color, double *bx, double *by)
 {
+    if (s->draw == RP_BAND) {
+        if (s->y2) draw_band(p, s, color - C_SERIES + C_TINT, bx, by);
+        return;
+    }
     plcol0(color);
+    plwidth(s->width > 0 ? s->width : 2.6);
     pllsty(s->dashed ? 2 : 1);
     int m = 0;
     for (int i = 0; i <= s->n; i++) {
@@ -222,7 +267,7 @@ static void draw_series(const rp_panel *p, const rp_series *s, int color, double
         if ((!ok || i == s->n) && m > 0) {
             if (s->draw != RP_POINTS && m > 1) plline(m, bx, by);
             if (s->draw != RP_LINE)
-                for (int k = 0; k < m; k++) disc(bx[k], by[k], 1.5, C_BG, color);
+                for (int k = 0; k < m; k++) disc(bx[k], by[k], 1.5, s->filled ? color : C_BG, color);
             m = 0;
         }
     }
@@ -231,6 +276,9 @@ static void draw_series(const rp_panel *p, const rp_series *s, int color, double
 
 /* The viewport of panel i in normalised page coordinates: a cell of the grid
  * above the footer band, less margins (in character heights) for the labels. */
+enum { CAT_SCALE_PERCENT = 85 };
+#define CAT_SCALE (CAT_SCALE_PERCENT / 100.0) /* category labels: this times the panel's font */
+
 static void panel_viewport(const rp_figure *f, int i, double foot)
 {
     PLFLT xmm0, xmm1, ymm0, ymm1, def, ht;
@@ -240,7 +288,16 @@ static void panel_viewport(const rp_figure *f, int i, double foot)
     int col = i % f->nx, row = i / f->nx;
     double cw = 1.0 / f->nx, ch = (1.0 - foot) / f->ny;
     double cx = col * cw, cy = 1.0 - (row + 1) * ch;
-    plvpor(cx + 6.8 * ht / w, cx + cw - 2.0 * ht / w, cy + 4.2 * ht / h, cy + ch - 2.6 * ht / h);
+    const rp_panel *p = &f->panel[i];
+    double left = 6.8, top = p->subtitle ? 4.2 : 2.6;
+    if (p->ncat > 0) { /* room for the longest category label (about 0.66 character heights a character) */
+        size_t len = 0;
+        for (int k = 0; k < p->ncat; k++)
+            if (p->cat[k] && strlen(p->cat[k]) > len) len = strlen(p->cat[k]);
+        left = 0.66 * CAT_SCALE * (double)len + 1.5;
+        if (left * ht > 0.65 * cw * w) left = 0.65 * cw * w / ht;
+    }
+    plvpor(cx + left * ht / w, cx + cw - 2.0 * ht / w, cy + 4.2 * ht / h, cy + ch - top * ht / h);
 }
 
 /* A circle of radius r_mm centred exactly on (x, y), filled with colour fill
@@ -282,18 +339,57 @@ static void draw_panel(const rp_panel *p, double *bx, double *by)
     snprintf(gx, sizeof gx, "g%s", p->logx ? "l" : "");
     snprintf(gy, sizeof gy, "g%s", p->logy ? "l" : "");
     snprintf(bxopt, sizeof bxopt, "bcnst%s", p->logx ? "l" : "");
-    snprintf(byopt, sizeof byopt, "bcnstv%s", p->logy ? "l" : "");
+    snprintf(byopt, sizeof byopt, "%s", p->ncat > 0 ? "bc" : (p->logy ? "bcnstvl" : "bcnstv"));
     plcol0(C_GRID);
     plwidth(1.0);
-    plbox(gx, 0, 0, gy, 0, 0);
+    plbox(gx, 0, 0, p->ncat > 0 ? "" : gy, 0, 0);
+    for (int k = 1; k <= p->ncat; k++) { /* a light line per category */
+        double xs[2] = {x0, x1}, ys[2] = {k, k};
+        plline(2, xs, ys);
+    }
     plcol0(C_FG);
     plwidth(1.5);
     plbox(bxopt, 0, 0, byopt, 0, 0);
-    pllab(p->xlabel ? p->xlabel : "", p->ylabel ? p->ylabel : "", "");
-    if (p->title) plmtex("t", 1.2, 0.5, 0.5, p->title);
+    pllab(p->xlabel ? p->xlabel : "", p->ncat > 0 ? "" : (p->ylabel ? p->ylabel : ""), "");
+    /* titles centred over the viewport, or over the whole cell when category labels widen the left margin */
+    double tpos = 0.5;
+    if (p->ncat > 0) {
+        PLFLT def, ht;
+        plgchr(&def, &ht);
+        double scale = def > 0 ? ht / def : 1.0;
+        plschr(0, CAT_SCALE * scale);
+        for (int k = 0; k < p->ncat; k++)
+            if (p->cat[k]) plmtex("lv", 0.8 / CAT_SCALE, (p->ncat - k - y0) / (y1 - y0), 1.0, p->cat[k]);
+        plschr(0, scale);
+        PLFLT vx0, vx1, vy0, vy1;
+        plgvpd(&vx0, &vx1, &vy0, &vy1);
+        tpos = (0.02 - vx0) / (vx1 - vx0); /* left-justified at the page's left edge */
+    }
+    double tjust = p->ncat > 0 ? 0.0 : 0.5;
+    if (p->title) plmtex("t", p->subtitle ? 2.8 : 1.2, tpos, tjust, p->title);
+    if (p->subtitle) {
+        PLFLT def, ht;
+        plgchr(&def, &ht); /* default and current character height (mm) */
+        double scale = def > 0 ? ht / def : 1.0;
+        plschr(0, 0.85 * scale);
+        plmtex("t", 1.0 / 0.85, tpos, tjust, p->subtitle);
+        plschr(0, scale);
+    }
 
-    /* the paper's markers, under the data */
-    plwidth(2.0);
+    /* series: bands first (under the lines), then lines and points */
+    int autocolor = 0;
+    int colors[RP_MAX_SERIES];
+    for (int s = 0; s < p->nseries; s++) {
+        const rp_series *sr = &p->series[s];
+        int c = sr->color >= 1 && sr->color <= RP_PALETTE ? sr->color - 1 : autocolor++ % RP_PALETTE;
+        colors[s] = C_SERIES + c;
+    }
+    for (int pass = 0; pass < 2; pass++)
+        for (int s = 0; s < p->nseries; s++)
+            if ((p->series[s].draw == RP_BAND) == (pass == 0)) draw_series(p, &p->series[s], colors[s], bx, by);
+
+    /* the paper's lines, on top of the data */
+    plwidth(2.2);
     for (int k = 0; k < p->nmarkers; k++) {
         const rp_marker *mk = &p->markers[k];
         plcol0(C_PAPER);
@@ -307,17 +403,6 @@ static void draw_panel(const rp_panel *p, double *bx, double *by)
             plline(2, xs, ys);
         }
         pllsty(1);
-    }
-
-    /* series */
-    int autocolor = 0;
-    int colors[RP_MAX_SERIES];
-    plwidth(2.6);
-    for (int s = 0; s < p->nseries; s++) {
-        const rp_series *sr = &p->series[s];
-        int c = sr->color >= 1 && sr->color <= RP_PALETTE ? sr->color - 1 : autocolor++ % RP_PALETTE;
-        colors[s] = C_SERIES + c;
-        draw_series(p, sr, colors[s], bx, by);
     }
 
     /* marker points on top of the data */
@@ -341,9 +426,14 @@ static void draw_panel(const rp_panel *p, double *bx, double *by)
         opt[n] = (sr->draw != RP_POINTS ? PL_LEGEND_LINE : 0) | (sr->draw != RP_LINE ? PL_LEGEND_SYMBOL : 0);
         lcol[n] = scol[n] = colors[s];
         lsty[n] = sr->dashed ? 2 : 1;
-        sym[n] = SYM_SERIES;
-        sscale[n] = 0.6;
+        sym[n] = sr->filled ? SYM_PAPER : SYM_SERIES;
+        sscale[n] = sr->filled ? 0.75 : 0.6;
         text[n] = sr->label;
+        bcol[n] = 0;
+        if (sr->draw == RP_BAND) {
+            opt[n] = PL_LEGEND_COLOR_BOX;
+            bcol[n] = colors[s] - C_SERIES + C_TINT;
+        }
         n++;
     }
     for (int k = 0; k < p->nmarkers; k++) {
@@ -355,6 +445,7 @@ static void draw_panel(const rp_panel *p, double *bx, double *by)
         sym[n] = SYM_PAPER;
         sscale[n] = 0.75;
         text[n] = mk->label;
+        bcol[n] = 0;
         n++;
     }
     if (n == 0) return;
@@ -362,8 +453,9 @@ static void draw_panel(const rp_panel *p, double *bx, double *by)
         tcol[i] = C_FG;
         lwid[i] = 2.6;
         snum[i] = 1;
-        bcol[i] = bpat[i] = 0;
-        bscale[i] = bwid[i] = 0;
+        bpat[i] = 0;
+        bscale[i] = 0.6;
+        bwid[i] = 0;
     }
     PLINT pos = PL_POSITION_INSIDE;
     switch (p->legend) {
@@ -418,6 +510,7 @@ int rp_write(const rp_figure *f, const char *device, const char *path, char *err
     for (int i = 0; i < f->npanels; i++)
         for (int s = 0; s < f->panel[i].nseries; s++)
             if ((size_t)f->panel[i].series[s].n > maxn) maxn = (size_t)f->panel[i].series[s].n;
+    maxn *= 2; /* a band is its lower edge and its upper edge */
     double *bx = malloc(maxn * sizeof *bx), *by = malloc(maxn * sizeof *by);
     if (!bx || !by) {
         free(bx);
@@ -435,7 +528,7 @@ int rp_write(const rp_figure *f, const char *device, const char *path, char *err
     plsfnam(part);
     plspage(0, 0, f->width_px > 0 ? f->width_px : 1000, f->height_px > 0 ? f->height_px : 700, 0, 0);
     plscmap0n(C_COUNT);
-    for (int c = 0; c < C_COUNT; c++) plscol0(c, palette[c][0], palette[c][1], palette[c][2]);
+    for (int c = 0; c < C_COUNT; c++) plscol0(c, palette(c, 0), palette(c, 1), palette(c, 2));
     plinit();
     pladv(0);
     int grid = f->nx * f->ny;

@@ -10,9 +10,10 @@
 
 #include <stddef.h>
 
-enum { RP_MAX_SERIES = 10, RP_MAX_MARKERS = 8, RP_MAX_PANELS = 9 };
+enum { RP_MAX_SERIES = 40, RP_MAX_MARKERS = 8, RP_MAX_PANELS = 9 };
 
-typedef enum { RP_LINE = 0, RP_POINTS, RP_LINE_POINTS } rp_draw;
+/* RP_BAND fills between y and y2 in a light tint of the series colour (an envelope). */
+typedef enum { RP_LINE = 0, RP_POINTS, RP_LINE_POINTS, RP_BAND } rp_draw;
 typedef enum { RP_MARK_HLINE = 0, RP_MARK_VLINE, RP_MARK_POINT } rp_mark_kind;
 typedef enum {
     RP_LEGEND_TOP_RIGHT = 0,
@@ -29,6 +30,9 @@ typedef struct {
     int color;           /* palette index 1..RP_PALETTE (0: next automatic colour) */
     int dashed;          /* 1: dashed line */
     rp_draw draw;
+    const double *y2;    /* RP_BAND: the upper edge (y is the lower one) */
+    int filled;          /* RP_POINTS / RP_LINE_POINTS: filled discs instead of open circles */
+    double width;        /* line width (0: the default 2.6) */
 } rp_series;
 
 typedef struct {
@@ -39,13 +43,17 @@ typedef struct {
 
 typedef struct {
     const char *title, *xlabel, *ylabel;
+    const char *subtitle;          /* a second, smaller title line (NULL: none) */
+    /* a category axis instead of numbers on y: ncat labels, the first on top, at y = ncat, ncat-1, ..., 1 */
+    int ncat;
+    const char *const *cat;
     int logx, logy;
     double xmin, xmax, ymin, ymax; /* xmin < xmax (ymin < ymax) fixes the range; otherwise automatic */
     rp_legend_pos legend;
     int nseries;
     rp_series series[RP_MAX_SERIES];
     int nmarkers;
-    rp_marker markers[RP_MAX_MARKERS];
+    rp_marker markers[RP_MAX_MARKERS]; /* drawn on top of the data, lines dashed */
 } rp_panel;
 
 typedef struct {
