@@ -22,7 +22,7 @@ grep -qE '^\[1/[0-9]+\] .* \.\.\. ' "$tmp/progress" && ok || bad "no progress li
 
 # figures: referenced <-> present, each a non-empty PNG
 python3 - "$out" <<'PY' && ok || bad "figures and report.html disagree"
-import os, re, sys
+import json, os, re, sys
 d = sys.argv[1]
 html = open(os.path.join(d, "report.html"), encoding="utf-8").read()
 refs = set(re.findall(r'(?:src|href)="([^"#]+\.(?:png|svg))"', html))
@@ -46,6 +46,24 @@ for name in ("fig05_mean_wind fig06_spectrum fig08_wind_force fig13_step_respons
     assert name + ".png" in refs, f"{name}.png missing"
     assert name + ".svg" in refs, f"{name}.svg missing"
 assert "Not yet implemented" not in html and "Failed:" not in html, "an experiment did not run"
+# the figure list of the HTML, of summary.json and of the manifest are the files written
+s = json.load(open(os.path.join(d, "summary.json")))
+listed = [f["file"] for f in s["figures"]] + [f["svg"] for f in s["figures"] if f["svg"]]
+imgs = re.findall(r'<img src="([^"]+)"', html)
+assert sorted(imgs) == sorted(f["file"] for f in s["figures"]), (imgs, s["figures"])
+on_disk = {f for f in os.listdir(d) if f.endswith((".png", ".svg"))}
+assert sorted(listed) == sorted(on_disk), (sorted(listed), sorted(on_disk))
+manifest = open(os.path.join(d, ".fss-report-files")).read().split()
+assert set(manifest) == on_disk | {"summary.json", "report.html"}, manifest
+for f in s["figures"]:
+    assert f["caption"] and f["section"] and f'id="{f["section"]}"' in html, f
+# every row that differs is explained in the differences section; no positional references
+assert 'id=differences' in html
+for r in s["rows"]:
+    if r["status"] == "differs":
+        assert f'id="why-{r["id"]}"' in html, r["id"]
+for phrase in ("table below", "table above", "figure below", "figure above"):
+    assert phrase not in html, phrase
 for anchor in ("summary", "fig13", "fig14", "fig17", "fig20", "fig21", "seeds", "sensitivity", "presets", "require"):
     assert f'href="#{anchor}"' in html and (f'id="{anchor}"' in html or f"id={anchor}>" in html), anchor
 PY
@@ -64,21 +82,46 @@ rows = {r["id"]: r for r in s["rows"]}
 assert len(rows) == len(s["rows"]), "duplicate ids"
 for i in required:
     assert i in rows, f"required id {i} missing"
-keys = {"id", "quantity", "unit", "paper", "fss", "fss_spread", "status", "note"}
+keys = {"id", "section", "quantity", "unit", "paper", "compare", "tolerance", "fss", "fss_spread", "status", "rule",
+        "note", "why"}
+def status(r):
+    """The status by the row's rule, recomputed from its fields alone."""
+    v, p, c, tol = r["fss"], r["paper"], r["compare"], r["tolerance"]
+    if v is None:
+        return "not computed"
+    if c == "none":
+        return "no paper value"
+    ok = {"relative": lambda: abs(v - p) <= tol * abs(p), "absolute": lambda: abs(v - p) <= tol,
+          "same answer": lambda: v == p, "at most": lambda: v <= p, "at least": lambda: v >= p}[c]()
+    return "match" if ok else "differs"
 for r in s["rows"]:
     assert keys <= set(r), f"{r.get('id')}: keys {sorted(set(r))}"
-    assert r["status"] in ("match", "differs"), r
-    assert r["quantity"] and r["unit"] and r["note"], r
+    assert r["quantity"] and r["unit"] and r["note"] and r["rule"], r
+    # the paper's value or bound is stored the same way for every row: a number (a bool for yes/no
+    # rows) whenever the row is compared, null exactly when it is not
+    c = r["compare"]
+    assert c in ("relative", "absolute", "same answer", "at most", "at least", "none"), r
+    if c == "none":
+        assert r["paper"] is None and r["tolerance"] is None, r
+    elif c == "same answer":
+        assert isinstance(r["paper"], bool) and r["tolerance"] is None, r
+    else:
+        assert isinstance(r["paper"], (int, float)) and not isinstance(r["paper"], bool), r
+        assert math.isfinite(r["paper"]), r
+        assert (r["tolerance"] is not None) == (c in ("relative", "absolute")), r
+    # a row matches only by its rule
+    assert r["status"] == status(r), (r["id"], r["status"], status(r))
+    # a row that differs says why; one that does not carries no explanation
+    assert bool(r["why"]) == (r["status"] == "differs"), (r["id"], r["status"], r["why"])
     v = r["fss"]
     if v is None:
         assert not all_finite or r["id"] not in required, f"{r['id']}: fss null"
-        assert r["status"] == "differs" and "not yet implemented" in r["note"], r
+        assert "not yet implemented" in r["note"] or "not computed" in r["note"], r
         continue
     if isinstance(v, bool):
         continue
     assert isinstance(v, (int, float)) and math.isfinite(v), f"{r['id']}: fss {v!r}"
-    for k in ("paper", "fss_spread"):
-        assert r[k] is None or isinstance(r[k], bool) or math.isfinite(r[k]), f"{r['id']}: {k} {r[k]!r}"
+    assert r["fss_spread"] is None or math.isfinite(r["fss_spread"]), r
 tables = {t["id"]: t for t in s["tables"]}
 for i in ("modes", "best_gain_why", "seeds", "sensitivity", "presets", "require"):
     assert i in tables and tables[i]["rows"], f"table {i} missing or empty"

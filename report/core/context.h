@@ -34,15 +34,20 @@ enum { REPORT_MAX_BLOCKS = 64, REPORT_MAX_SEEDSETS = 48 };
  * that --only left out. */
 enum { REPORT_NOT_IMPLEMENTED = -1, REPORT_SKIPPED = -2 };
 
-/* How a row's fss value is compared with the paper. */
+/* How a row's fss value is compared with the paper. paper is the paper's number for CMP_REL and
+ * CMP_ABS, its bound for CMP_AT_MOST / CMP_AT_LEAST (the paper's own or its requirement's), its
+ * yes/no answer (1/0) for CMP_BOOL, and absent for CMP_NONE. */
 typedef enum {
     CMP_REL = 0,  /* match when |fss - paper| <= tol * |paper| */
     CMP_ABS,      /* match when |fss - paper| <= tol (unit of the row) */
     CMP_BOOL,     /* match when fss == paper (yes/no rows) */
-    CMP_AT_MOST,  /* match when fss <= tol (a bound the paper or its requirement states) */
-    CMP_NONE,     /* the paper gives no number: match when fss is available */
-    CMP_AT_LEAST  /* match when fss >= tol (a lower bound the paper states; paper = tol) */
+    CMP_AT_MOST,  /* match when fss <= paper (an upper bound) */
+    CMP_NONE,     /* the paper gives no number: not compared */
+    CMP_AT_LEAST  /* match when fss >= paper (a lower bound) */
 } report_cmp;
+
+/* A row's status, decided by its rule alone (report_row_status). */
+typedef enum { RS_MATCH = 0, RS_DIFFERS, RS_NO_PAPER, RS_NOT_COMPUTED } report_status;
 
 typedef enum { RV_NONE = 0, RV_NUMBER, RV_BOOL } report_value_kind;
 
@@ -51,15 +56,15 @@ typedef struct {
     char quantity[160];
     char unit[24];
     char section[24];       /* key of the experiment whose section shows the row */
-    int has_paper;          /* 0: paper null */
-    double paper;           /* paper value (booleans as 0/1) */
+    int has_paper;          /* 0: paper null (CMP_NONE) */
+    double paper;           /* the paper's value or bound (booleans as 0/1), see report_cmp */
     report_cmp cmp;
-    double tol;
+    double tol;             /* CMP_REL (fraction) and CMP_ABS (unit of the row); 0 otherwise */
     report_value_kind kind; /* what fss is: none yet / number / boolean */
     double fss;
     double spread;          /* standard deviation over seeds; NaN: single value (JSON null) */
-    int status_override;    /* -1: by cmp; 0 differs; 1 match (set by the experiment) */
-    char note[600];
+    char note[600];         /* how fss's number was obtained */
+    char why[700];          /* why fss's number differs from the paper's, when it does (report_row_why) */
 } report_row;
 
 typedef struct {
@@ -182,8 +187,19 @@ int report_set_number(report_ctx *ctx, const char *id, double value, double spre
     __attribute__((format(printf, 5, 6)));
 int report_set_bool(report_ctx *ctx, const char *id, int value, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));
-/* 1 match, 0 differs. */
-int report_row_matches(const report_row *r);
+/* Why fss's value of row id differs from the paper's, when it does (printf format; shown in the
+ * report's "differences" section and in summary.json). 0, or -1 if no such row. */
+int report_row_why(report_ctx *ctx, const char *id, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* The row's status by its rule; its name ("match", "differs", "no paper value", "not computed"). */
+report_status report_row_status(const report_row *r);
+const char *report_status_name(report_status s);
+/* The rule, as text: "match when |fss - paper| <= 10 % of |paper|", ... */
+const char *report_rule(const report_row *r, char *buf, size_t n);
+/* The comparison, as a word for programs: "relative", "absolute", "same answer", "at most", "at least", "none". */
+const char *report_compare_name(report_cmp c);
+/* The whole explanation of a row that differs: its why, the paper's value against fss's spread
+ * over the seeds, and the --quick caveat ("" for a row that does not differ). */
+const char *report_row_explain(const report_ctx *ctx, const report_row *r, char *buf, size_t n);
 /* Ids every summary.json must carry (NULL-terminated). */
 extern const char *const report_required_ids[];
 

@@ -33,7 +33,7 @@ static const row_def required[] = {
      0.10},
     {"kinematic_diverges", "kinematic compensation (Sect. 8.1) diverges", "bool", "fig17", 1, CMP_BOOL, 0},
     {"best_gain", "acceleration gain lambda with the least terminal RMS error", "1", "fig20", 2.6, CMP_REL, 0.10},
-    {"best_rms", "terminal RMS error at the best lambda", "mm", "fig20", 4.3, CMP_REL, 0.10},
+    {"best_rms", "terminal RMS error at the best lambda, mean over all seeds", "mm", "fig21", 4.3, CMP_REL, 0.10},
     {"sas_displacement_max", "maximum SAS displacement in its base frame, dynamic suppression", "mm", "fig21", 50,
      CMP_REL, 0.20},
     {"leg_force_max", "maximum SAS leg driving force, dynamic suppression", "N", "fig21", NONE, CMP_NONE, 0},
@@ -57,13 +57,15 @@ static report_row *new_row(report_ctx *ctx, const char *id, const char *quantity
     snprintf(r->quantity, sizeof r->quantity, "%s", quantity);
     snprintf(r->unit, sizeof r->unit, "%s", unit);
     snprintf(r->section, sizeof r->section, "%s", section);
+    /* a bound is the paper value of its row, whichever argument carries it */
+    if ((cmp == CMP_AT_MOST || cmp == CMP_AT_LEAST) && isnan(paper)) paper = tol;
+    if (cmp == CMP_NONE) paper = NAN;
     r->has_paper = !isnan(paper);
     r->paper = r->has_paper ? paper : 0;
     r->cmp = cmp;
-    r->tol = tol;
+    r->tol = cmp == CMP_REL || cmp == CMP_ABS ? tol : 0;
     r->kind = RV_NONE;
     r->spread = NAN;
-    r->status_override = -1;
     snprintf(r->note, sizeof r->note, "not yet implemented");
     return r;
 }
@@ -121,17 +123,81 @@ int report_set_bool(report_ctx *ctx, const char *id, int value, const char *fmt,
     return r;
 }
 
-int report_row_matches(const report_row *r)
+int report_row_why(report_ctx *ctx, const char *id, const char *fmt, ...)
 {
-    if (r->kind == RV_NONE || (r->kind == RV_NUMBER && !isfinite(r->fss))) return 0;
-    if (r->status_override >= 0) return r->status_override;
-    switch (r->cmp) {
-    case CMP_REL: return r->has_paper && fabs(r->fss - r->paper) <= r->tol * fabs(r->paper);
-    case CMP_ABS: return r->has_paper && fabs(r->fss - r->paper) <= r->tol;
-    case CMP_BOOL: return r->has_paper && (r->fss != 0) == (r->paper != 0);
-    case CMP_AT_MOST: return r->fss <= r->tol;
-    case CMP_AT_LEAST: return r->fss >= r->tol;
-    case CMP_NONE: return 1;
-    }
+    report_row *r = report_row_find(ctx, id);
+    if (!r) return -1;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->why, sizeof r->why, fmt, ap);
+    va_end(ap);
     return 0;
+}
+
+report_status report_row_status(const report_row *r)
+{
+    if (r->kind == RV_NONE || (r->kind == RV_NUMBER && !isfinite(r->fss))) return RS_NOT_COMPUTED;
+    if (r->cmp == CMP_NONE || !r->has_paper) return RS_NO_PAPER;
+    int ok = 0;
+    switch (r->cmp) {
+    case CMP_REL: ok = fabs(r->fss - r->paper) <= r->tol * fabs(r->paper); break;
+    case CMP_ABS: ok = fabs(r->fss - r->paper) <= r->tol; break;
+    case CMP_BOOL: ok = (r->fss != 0) == (r->paper != 0); break;
+    case CMP_AT_MOST: ok = r->fss <= r->paper; break;
+    case CMP_AT_LEAST: ok = r->fss >= r->paper; break;
+    case CMP_NONE: break;
+    }
+    return ok ? RS_MATCH : RS_DIFFERS;
+}
+
+const char *report_status_name(report_status s)
+{
+    switch (s) {
+    case RS_MATCH: return "match";
+    case RS_DIFFERS: return "differs";
+    case RS_NO_PAPER: return "no paper value";
+    default: return "not computed";
+    }
+}
+
+const char *report_compare_name(report_cmp c)
+{
+    switch (c) {
+    case CMP_REL: return "relative";
+    case CMP_ABS: return "absolute";
+    case CMP_BOOL: return "same answer";
+    case CMP_AT_MOST: return "at most";
+    case CMP_AT_LEAST: return "at least";
+    default: return "none";
+    }
+}
+
+const char *report_rule(const report_row *r, char *buf, size_t n)
+{
+    switch (r->cmp) {
+    case CMP_REL: snprintf(buf, n, "match when |fss - paper| <= %g %% of |paper|", 100 * r->tol); break;
+    case CMP_ABS: snprintf(buf, n, "match when |fss - paper| <= %g %s", r->tol, r->unit); break;
+    case CMP_BOOL: snprintf(buf, n, "match when fss gives the paper's yes/no answer"); break;
+    case CMP_AT_MOST: snprintf(buf, n, "match when fss <= %g %s (an upper bound)", r->paper, r->unit); break;
+    case CMP_AT_LEAST: snprintf(buf, n, "match when fss >= %g %s (a lower bound)", r->paper, r->unit); break;
+    default: snprintf(buf, n, "not compared: the paper gives no number"); break;
+    }
+    return buf;
+}
+
+const char *report_row_explain(const report_ctx *ctx, const report_row *r, char *buf, size_t n)
+{
+    buf[0] = 0;
+    if (report_row_status(r) != RS_DIFFERS) return buf;
+    size_t k = (size_t)snprintf(buf, n, "%s", r->why);
+    /* the paper's single wind sample against fss's spread over the seeds */
+    if (r->kind == RV_NUMBER && isfinite(r->spread) && r->spread > 0 && r->has_paper && k < n)
+        k += (size_t)snprintf(buf + k, n - k, "%sThe paper's %g is %.1f standard deviations of fss's spread over %d "
+                              "wind seeds from fss's mean.", k ? " " : "", r->paper,
+                              fabs(r->paper - r->fss) / r->spread, ctx->seeds);
+    if (ctx->quick && k < n)
+        k += (size_t)snprintf(buf + k, n - k, "%sThis is a --quick run (shortened records and grids): a smoke test, "
+                              "not a result.", k ? " " : "");
+    if (k == 0) snprintf(buf, n, "not explained by the experiment.");
+    return buf;
 }

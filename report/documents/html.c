@@ -27,26 +27,23 @@ static void fmt_num(char *buf, size_t n, double v)
         snprintf(buf, n, "%.5g", v);
 }
 
+/* The paper's value or bound with the tolerance it is compared with: the row's rule at a glance. */
 static void cell_paper(FILE *fp, const report_row *r)
 {
     char b[64];
-    if (r->cmp == CMP_AT_MOST) {
-        fmt_num(b, sizeof b, r->tol);
-        fprintf(fp, "<td>&le; %s</td>", b);
-    } else if (r->cmp == CMP_AT_LEAST) {
-        fmt_num(b, sizeof b, r->tol);
-        fprintf(fp, "<td>&ge; %s</td>", b);
-    } else if (!r->has_paper) {
+    fmt_num(b, sizeof b, r->paper);
+    if (!r->has_paper)
         fputs("<td class=na>none</td>", fp);
-    } else if (r->cmp == CMP_BOOL) {
+    else if (r->cmp == CMP_AT_MOST)
+        fprintf(fp, "<td>&le; %s</td>", b);
+    else if (r->cmp == CMP_AT_LEAST)
+        fprintf(fp, "<td>&ge; %s</td>", b);
+    else if (r->cmp == CMP_BOOL)
         fprintf(fp, "<td>%s</td>", r->paper != 0 ? "yes" : "no");
-    } else if (r->cmp == CMP_REL) {
-        fprintf(fp, "<td>%.10g <small>(&plusmn;%g %%)</small></td>", r->paper, 100 * r->tol);
-    } else if (r->cmp == CMP_ABS) {
-        fprintf(fp, "<td>%.10g <small>(&plusmn;%g)</small></td>", r->paper, r->tol);
-    } else {
-        fprintf(fp, "<td>%.10g</td>", r->paper);
-    }
+    else if (r->cmp == CMP_REL)
+        fprintf(fp, "<td>%s <small>(&plusmn;%g %%)</small></td>", b, 100 * r->tol);
+    else
+        fprintf(fp, "<td>%s <small>(&plusmn;%g)</small></td>", b, r->tol);
 }
 
 static void cell_fss(FILE *fp, const report_row *r)
@@ -69,23 +66,18 @@ static void cell_fss(FILE *fp, const report_row *r)
 
 static void cell_diff(FILE *fp, const report_row *r)
 {
-    if (r->kind == RV_NONE || (r->kind == RV_NUMBER && !isfinite(r->fss))) {
+    report_status st = report_row_status(r);
+    if (st == RS_NOT_COMPUTED || st == RS_NO_PAPER) {
         fputs("<td class=na>&mdash;</td>", fp);
         return;
     }
     if (r->cmp == CMP_BOOL) {
-        fprintf(fp, "<td>%s</td>", !r->has_paper ? "&mdash;" : ((r->fss != 0) == (r->paper != 0) ? "same" : "opposite"));
+        fprintf(fp, "<td>%s</td>", (r->fss != 0) == (r->paper != 0) ? "same" : "opposite");
         return;
     }
-    int bound = r->cmp == CMP_AT_MOST || r->cmp == CMP_AT_LEAST;
-    double ref = bound ? r->tol : r->paper;
-    if (r->cmp == CMP_NONE || (!r->has_paper && !bound)) {
-        fputs("<td class=na>&mdash;</td>", fp);
-        return;
-    }
-    double d = r->fss - ref;
-    if (ref != 0)
-        fprintf(fp, "<td>%+.3g (%+.3g %%)</td>", d, 100.0 * d / fabs(ref));
+    double d = r->fss - r->paper;
+    if (r->paper != 0)
+        fprintf(fp, "<td>%+.3g (%+.3g %%)</td>", d, 100.0 * d / fabs(r->paper));
     else
         fprintf(fp, "<td>%+.3g</td>", d);
 }
@@ -101,7 +93,8 @@ static void row_table(FILE *fp, const report_ctx *ctx, const char *section)
                   "<th>difference</th><th>status</th><th>note</th></tr>\n",
                   fp);
         any = 1;
-        int m = report_row_matches(r);
+        report_status st = report_row_status(r);
+        char rule[160];
         fputs("<tr><td>", fp);
         if (!section) fprintf(fp, "<a href=\"#%s\">", r->section);
         esc(fp, r->id);
@@ -114,11 +107,49 @@ static void row_table(FILE *fp, const report_ctx *ctx, const char *section)
         cell_paper(fp, r);
         cell_fss(fp, r);
         cell_diff(fp, r);
-        fprintf(fp, "<td class=%s>%s</td><td>", m ? "match" : "differs", m ? "match" : "differs");
+        fprintf(fp, "<td class=\"%s\" title=\"", st == RS_MATCH ? "match" : (st == RS_DIFFERS ? "differs" : "na"));
+        esc(fp, report_rule(r, rule, sizeof rule));
+        fprintf(fp, "\">%s", report_status_name(st));
+        if (st == RS_DIFFERS) fprintf(fp, " <a href=\"#why-%s\">(why)</a>", r->id);
+        fputs("</td><td>", fp);
         esc(fp, r->note);
         fputs("</td></tr>\n", fp);
     }
     if (any) fputs("</table>\n", fp);
+}
+
+/* Every row that differs from the paper, with why (report_row_explain). */
+static void differences(FILE *fp, const report_ctx *ctx)
+{
+    fputs("<h2 id=differences>Differences from the paper</h2>\n", fp);
+    int n = 0;
+    for (int i = 0; i < ctx->nrows; i++) n += report_row_status(&ctx->rows[i]) == RS_DIFFERS;
+    if (!n) {
+        fputs("<p>No row differs from the paper by its rule.</p>\n", fp);
+        return;
+    }
+    fprintf(fp, "<p>The %d row%s whose status is <i>differs</i>, each with the reason as far as the experiments and "
+                "docs/validation.md establish it.</p>\n<table class=rows><tr><th>id</th><th>quantity</th><th>paper"
+                "</th><th>fss</th><th>why</th></tr>\n",
+            n, n == 1 ? "" : "s");
+    char why[1400];
+    for (int i = 0; i < ctx->nrows; i++) {
+        const report_row *r = &ctx->rows[i];
+        if (report_row_status(r) != RS_DIFFERS) continue;
+        fprintf(fp, "<tr id=\"why-%s\"><td><a href=\"#%s\">", r->id, r->section);
+        esc(fp, r->id);
+        fputs("</a></td><td>", fp);
+        esc(fp, r->quantity);
+        fputs(" (", fp);
+        esc(fp, r->unit);
+        fputs(")</td>", fp);
+        cell_paper(fp, r);
+        cell_fss(fp, r);
+        fputs("<td>", fp);
+        esc(fp, report_row_explain(ctx, r, why, sizeof why));
+        fputs("</td></tr>\n", fp);
+    }
+    fputs("</table>\n", fp);
 }
 
 static void settings_table(FILE *fp, const report_ctx *ctx, const char *section)
@@ -211,13 +242,17 @@ int report_write_html(report_ctx *ctx, const report_experiment *const *exps, int
             ctx->seeds == 1 ? "" : "s", ctx->quick ? "<b>quick</b> (shortened durations and grids)" : "full");
     fprintf(fp, "fss report --preset %s --seeds %d%s</code>; ", preset, ctx->seeds, ctx->quick ? " --quick" : "");
     fputs("run settings and provenance at the <a href=\"#settings\">end</a>. ", fp);
-    fputs("A row <i>matches</i> when fss's number is within the tolerance shown beside the paper's (the precision "
-          "the paper prints its number with, or a figure can be read with), or within the stated bound; a row for "
-          "which the paper gives no number matches when fss has one. fss's &plusmn; is the standard deviation over "
-          "the wind seeds.</p>\n",
+    fputs("A row <i>matches</i> by its rule alone, shown in its paper column (hover over a status to read it): "
+          "within the tolerance beside the paper's value (the precision the paper prints its number with, or a "
+          "figure can be read with), at most (&le;) or at least (&ge;) the paper's bound or requirement, or the same "
+          "yes/no answer. A row for which the paper gives no number is not compared (<i>no paper value</i>). "
+          "Every row that differs is explained under <a href=\"#differences\">Differences from the paper</a>. "
+          "fss's &plusmn; is the standard deviation over the wind seeds.</p>\n",
           fp);
 
-    fputs("<nav><b>Contents:</b> <a href=\"#summary\">Summary</a>", fp);
+    fputs("<nav><b>Contents:</b> <a href=\"#summary\">Summary</a> &middot; <a href=\"#differences\">Differences "
+          "from the paper</a>",
+          fp);
     for (int e = 0; e < nexp; e++) {
         fprintf(fp, " &middot; <a href=\"#%s\">", exps[e]->key);
         esc(fp, exps[e]->title);
@@ -225,7 +260,12 @@ int report_write_html(report_ctx *ctx, const report_experiment *const *exps, int
     }
     fputs(" &middot; <a href=\"#settings\">Run settings</a> &middot; <a href=\"#provenance\">Provenance</a></nav>\n", fp);
     fputs("<h2 id=summary>Summary</h2>\n", fp);
+    int count[4] = {0, 0, 0, 0};
+    for (int i = 0; i < ctx->nrows; i++) count[report_row_status(&ctx->rows[i])]++;
+    fprintf(fp, "<p>%d rows: %d match, %d differ, %d without a paper value, %d not computed.</p>\n", ctx->nrows,
+            count[RS_MATCH], count[RS_DIFFERS], count[RS_NO_PAPER], count[RS_NOT_COMPUTED]);
     row_table(fp, ctx, NULL);
+    differences(fp, ctx);
 
     for (int e = 0; e < nexp; e++) {
         const report_experiment *x = exps[e];

@@ -1,8 +1,8 @@
-/* DIR/summary.json: {"preset", "seeds", "rows": [{"id", "quantity", "unit",
- * "paper", "fss", "fss_spread", "status", "note"}], "provenance"}.
- * paper is null where the paper gives no number; fss is a number, a boolean
- * (yes/no rows) or null (not yet implemented); fss_spread is the standard
- * deviation over the wind seeds, null for a single value. */
+/* DIR/summary.json: {"preset", "seeds", "quick", "rows": [{"id", "section", "quantity", "unit",
+ * "paper", "compare", "tolerance", "fss", "fss_spread", "status", "rule", "note", "why"}],
+ * "tables", "figures", "provenance"} (docs/report.md). paper is the paper's value or bound (null
+ * where it gives none); fss is a number, a boolean (yes/no rows) or null (not computed);
+ * fss_spread is the standard deviation over the wind seeds, null for a single value. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,25 +11,15 @@
 
 static json_t *number_or_null(double v) { return isfinite(v) ? json_real(v) : json_null(); }
 
-/* How status is decided, as text: "within 10 %", "at most 8", ... */
-static const char *rule(const report_row *r, char *buf, size_t n)
+/* One row: the paper's value or bound in "paper" the same way for every row (a number, a yes/no
+ * answer, or null when the paper gives none), how it is compared ("compare", "tolerance", "rule")
+ * and the status that rule gives; "why" explains a row that differs. */
+static json_t *row_json(const report_ctx *ctx, const report_row *r)
 {
-    switch (r->cmp) {
-    case CMP_REL: snprintf(buf, n, "within %g %% of the paper", 100 * r->tol); break;
-    case CMP_ABS: snprintf(buf, n, "within %g %s of the paper", r->tol, r->unit); break;
-    case CMP_BOOL: snprintf(buf, n, "the same answer as the paper"); break;
-    case CMP_AT_MOST: snprintf(buf, n, "at most %g", r->tol); break;
-    case CMP_AT_LEAST: snprintf(buf, n, "at least %g", r->tol); break;
-    default: snprintf(buf, n, "a value (the paper gives none)"); break;
-    }
-    return buf;
-}
-
-static json_t *row_json(const report_row *r)
-{
-    char buf[96];
+    char buf[160], why[1400];
     json_t *o = json_object();
     json_object_set_new(o, "id", json_string(r->id));
+    json_object_set_new(o, "section", json_string(r->section));
     json_object_set_new(o, "quantity", json_string(r->quantity));
     json_object_set_new(o, "unit", json_string(r->unit));
     if (!r->has_paper)
@@ -38,6 +28,8 @@ static json_t *row_json(const report_row *r)
         json_object_set_new(o, "paper", json_boolean(r->paper != 0));
     else
         json_object_set_new(o, "paper", json_real(r->paper));
+    json_object_set_new(o, "compare", json_string(report_compare_name(r->cmp)));
+    json_object_set_new(o, "tolerance", r->cmp == CMP_REL || r->cmp == CMP_ABS ? json_real(r->tol) : json_null());
     if (r->kind == RV_BOOL)
         json_object_set_new(o, "fss", json_boolean(r->fss != 0));
     else if (r->kind == RV_NUMBER)
@@ -45,9 +37,10 @@ static json_t *row_json(const report_row *r)
     else
         json_object_set_new(o, "fss", json_null());
     json_object_set_new(o, "fss_spread", r->kind == RV_NUMBER ? number_or_null(r->spread) : json_null());
-    json_object_set_new(o, "status", json_string(report_row_matches(r) ? "match" : "differs"));
-    json_object_set_new(o, "rule", json_string(rule(r, buf, sizeof buf)));
+    json_object_set_new(o, "status", json_string(report_status_name(report_row_status(r))));
+    json_object_set_new(o, "rule", json_string(report_rule(r, buf, sizeof buf)));
     json_object_set_new(o, "note", json_string(r->note));
+    json_object_set_new(o, "why", json_string(report_row_explain(ctx, r, why, sizeof why)));
     return o;
 }
 
@@ -97,10 +90,18 @@ int report_write_summary(report_ctx *ctx, const char *tmp_path)
     json_t *root = json_object();
     json_object_set_new(root, "preset", json_string(fss_preset_name(ctx->model->def.preset)));
     json_object_set_new(root, "seeds", json_integer(ctx->seeds));
+    json_object_set_new(root, "quick", json_boolean(ctx->quick));
     json_t *rows = json_array();
-    for (int i = 0; i < ctx->nrows; i++) json_array_append_new(rows, row_json(&ctx->rows[i]));
+    for (int i = 0; i < ctx->nrows; i++) json_array_append_new(rows, row_json(ctx, &ctx->rows[i]));
     json_object_set_new(root, "rows", rows);
     json_object_set_new(root, "tables", tables_json(ctx));
+    json_t *figs = json_array();
+    for (int i = 0; i < ctx->nfigs; i++) {
+        const report_fig *g = &ctx->figs[i];
+        json_array_append_new(figs, json_pack("{s:s, s:s?, s:s, s:s}", "file", g->file, "svg", g->svg[0] ? g->svg : NULL,
+                                              "section", g->section, "caption", g->caption));
+    }
+    json_object_set_new(root, "figures", figs);
     json_t *prov = report_provenance(ctx->model);
     json_object_set_new(prov, "quick", json_boolean(ctx->quick));
     json_object_set_new(root, "provenance", prov);

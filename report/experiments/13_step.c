@@ -83,6 +83,38 @@ int rs_do_step(report_ctx *ctx, const fss_model *m, int main)
                           fss_axis_name(md.dominant[best]), 1e3 * res[a].static_offset,
                           a < 3 ? "mm" : "mrad", res[a].stiffness, a < 3 ? "N/m" : "N m/rad");
     }
+    /* why the frequencies differ from the paper's (docs/cable.md, "Why the numbers differ from the paper") */
+    const char *pre = m->def.cable.convention == FSS_CABLE_PRETENSIONED
+                          ? "In this preset the cables are pretensioned and carry the weight: the tension's geometric "
+                            "stiffness and the pendulum term lift the rocking modes and stiffen X, Y above Z; the "
+                            "paper's numbers are those of the perturbation model (preset paper). "
+                          : "";
+    double m_cabin = res[2].stiffness / pow(2 * M_PI * res[2].frequency_hz, 2);
+    double m_paper = res[2].stiffness / pow(2 * M_PI * paper_freq_hz[2], 2);
+    double split = 100 * fabs(res[1].frequency_hz / res[0].frequency_hz - 1);
+    for (int a = 0; a < 6; a += 4) /* X and B: one rocking mode */
+        report_row_why(ctx, ids[a],
+                       "%sX and B are one rocking mode (the cabin's mass centre hangs below the platform centre, as the "
+                       "paper's equal X and B frequencies show too); its frequency follows from App. B's masses and "
+                       "cable stiffness, which the paper prints: 0.24 Hz would need a lighter cabin (without the SAS "
+                       "legs and end effector the model gives 0.254 Hz, docs/cable.md).",
+                       pre);
+    for (int a = 1; a < 4; a += 2) /* Y and A */
+        report_row_why(ctx, ids[a],
+                       "%sThe paper's Y/A (0.3 Hz) and X/B (0.24 Hz) differ by 25 %%, which App. B's 3-fold symmetric "
+                       "cable geometry cannot give: its stiffness is the same along X and Y. fss's split, %.1f %%, "
+                       "comes only from the cabin's slight asymmetry (docs/cable.md).",
+                       pre, split);
+    report_row_why(ctx, "freq_z",
+                   "%sZ is a pure vertical mode, f = sqrt(k_z / m) / 2 pi, with k_z = %.4g N/m fixed by App. B's cable "
+                   "geometry and stiffness: fss's %.3f Hz is a moving mass of %.1f t; the paper's 0.55 Hz needs %.1f t "
+                   "(App. B's parts without the SAS legs and end effector weigh 29.5 t, docs/cable.md).",
+                   pre, res[2].stiffness, res[2].frequency_hz, 1e-3 * m_cabin, 1e-3 * m_paper);
+    report_row_why(ctx, "freq_c",
+                   "%sThe torsion frequency depends on the cable platform's own moment of inertia about Z, which the "
+                   "paper does not give (cabin.platform.inertia_kgm2, assumed a uniform disc: docs/assumptions.md); a "
+                   "ring of the same radius gives 0.76 Hz, and the paper's 0.84 Hz lies between (docs/cable.md).",
+                   pre);
     double kt = fmin(res[0].stiffness, fmin(res[1].stiffness, res[2].stiffness));
     double kr = fmin(res[3].stiffness, fmin(res[4].stiffness, res[5].stiffness));
     report_row_add(ctx, "stiffness_translation_min", "smallest translational stiffness (step load / static offset)",
@@ -94,6 +126,9 @@ int rs_do_step(report_ctx *ctx, const fss_model *m, int main)
     report_set_number(ctx, "stiffness_rotation_min", kr, NAN, "a %.4g, b %.4g, c %.4g N m/rad; the paper: all > 1e6",
                       res[3].stiffness, res[4].stiffness, res[5].stiffness);
     report_row_add(ctx, "z_stiffer_than_xy", "Z stiffer than X and Y", "bool", 1, CMP_BOOL, 0);
+    report_row_why(ctx, "z_stiffer_than_xy",
+                   "The paper's ordering holds in the perturbation model only: pretension and gravity add geometric and "
+                   "pendulum stiffness to X and Y (docs/cable.md).");
     report_set_bool(ctx, "z_stiffer_than_xy", res[2].stiffness > fmax(res[0].stiffness, res[1].stiffness),
                     "z %.4g vs x %.4g, y %.4g N/m (in the pretensioned convention the tension's geometric stiffness "
                     "reverses the order)",
@@ -105,6 +140,7 @@ int rs_do_step(report_ctx *ctx, const fss_model *m, int main)
     report_set_number(ctx, "freq_lowest", md.frequency_hz[0], NAN,
                       "damped eigenvalues of M q'' + C q' + K q = 0 about the unloaded equilibrium; dominant %s",
                       fss_axis_name(md.dominant[0]));
+    report_row_why(ctx, "freq_lowest", "The lowest mode is the X-B rocking mode: see freq_x.");
 
     report_block *t = report_table_begin(ctx, "modes",
                                          "Modes of the whole cabin on its cables (fss modes): damped frequency, damping "

@@ -99,7 +99,7 @@ int rs_do_offsets(report_ctx *ctx, const fss_model *m, int main)
              H->stack_m, N, nn);
     rs_set_stat(ctx, "terminal_offset_max", H->none_max_mm, note);
     report_row_add(ctx, "offset_ratio", "max terminal offset / max platform offset, no control", "1",
-                   paper_terminal_mm / paper_platform_mm, CMP_REL, 0.10);
+                   round(1e3 * paper_terminal_mm / paper_platform_mm) / 1e3, CMP_REL, 0.10); /* 4 digits, as printed */
     double ratios[1000];
     int nr = N < 1000 ? N : 1000;
     for (int k = 0; k < nr; k++) ratios[k] = rs_max_mm(&runs[k]) / rs_platform_mm(&runs[k]);
@@ -119,6 +119,21 @@ int rs_do_offsets(report_ctx *ctx, const fss_model *m, int main)
     snprintf(q, sizeof q, "maximum terminal offset, no control, gust noise %s instead of %s", on, nn);
     report_row_add(ctx, id, q, "mm", paper_terminal_mm, CMP_REL, 0.10);
     rs_set_stat(ctx, id, oterm, note);
+
+    for (int k = 0; k < 2; k++) {
+        const report_stat *mx = k ? &H->none_max_mm : &H->platform_max_mm;
+        report_row_why(ctx, k ? "terminal_offset_max" : "platform_offset_max",
+                       "The paper shows one wind sample; fss's number is the mean of the maxima over %d seeds of %g s, "
+                       "which range from %.1f to %.1f mm (a maximum over a record is a noisy statistic: see the "
+                       "seeds section).",
+                       N, d.sim.duration_s, mx->min, mx->max);
+    }
+    snprintf(id, sizeof id, "platform_offset_max_%s", on);
+    report_row_why(ctx, id,
+                   "This row uses the other gust-noise convention on purpose: the convention whose maxima are closer "
+                   "to the paper's tells which one the paper used (see the text of this section).");
+    snprintf(id, sizeof id, "terminal_offset_max_%s", on);
+    report_row_why(ctx, id, "As the platform row with the other convention: a test of which convention the paper used.");
 
     char a[64], b[64], c[64], e[64];
     const report_stat *up = d.wind.noise == FSS_NOISE_PSD ? &oplat : &H->platform_max_mm;

@@ -88,10 +88,26 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
                       "least mean terminal RMS over %d seed(s) on the grid %g..%g step %g (%g s runs); a gain with a "
                       "diverged run is not eligible (%d diverged runs in all); per-seed best gains %s",
                       S, g0, g1, step, d.sim.duration_s, ndiv_total, rs_fmt(a, sizeof a, per_seed, 2));
-    snprintf(note, sizeof note, "mean terminal RMS error at lambda = %g over %d seed(s); RMS over time of the 3-D error "
-             "norm (the paper's Fig. 20 plots the error along X: %.2f mm)", H->best_gain, S,
-             best >= 0 ? rms_x[best] : NAN);
-    rs_set_stat(ctx, "best_rms", H->best_rms_mm, note);
+    /* the gains whose mean is within 10 % of the least: how flat the bottom of the curve is */
+    char near[400] = "";
+    size_t nl = 0;
+    for (int i = 0; i < ng && best >= 0 && nl < sizeof near - 40; i++) {
+        int in = isfinite(H->sweep_mean_mm[i]) && H->sweep_mean_mm[i] <= 1.1 * H->sweep_mean_mm[best];
+        if (!in) continue;
+        int j = i;
+        while (j + 1 < ng && isfinite(H->sweep_mean_mm[j + 1]) && H->sweep_mean_mm[j + 1] <= 1.1 * H->sweep_mean_mm[best])
+            j++;
+        nl += (size_t)snprintf(near + nl, sizeof near - nl, "%s%g", nl ? ", " : "", gains[i]);
+        if (j > i) nl += (size_t)snprintf(near + nl, sizeof near - nl, "-%g", gains[j]);
+        i = j;
+    }
+    report_row_why(ctx, "best_gain",
+                   "The bottom of the curve is shallow and bumpy: the mean RMS is within 10 %% of its least value "
+                   "(%.2f mm at lambda = %g) for lambda = %s, and the seeds alone put the best gain at %s; the sway "
+                   "ratio of the uncontrolled runs predicts %s (best_gain_predicted). The paper's single wind sample "
+                   "cannot resolve a minimum this flat.",
+                   best >= 0 ? H->sweep_mean_mm[best] : NAN, H->best_gain, near, rs_fmt(a, sizeof a, per_seed, 2),
+                   rs_fmt(b, sizeof b, H->ratio, 2));
     report_seed_values(ctx, "best gain of each seed alone (sweep)", "1", bs, S < 1000 ? S : 1000);
     report_row_add(ctx, "best_gain_predicted", "predicted best gain: -(terminal X)/(platform X) without control", "1",
                    paper_best_gain, CMP_REL, 0.10);
@@ -134,6 +150,11 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
                 "up different gust amplitudes. Only more seeds (or longer runs) smooth the curve; the seeds disagree "
                 "on the best gain by a few tenths (per seed %s).",
                 rs_fmt(a, sizeof a, per_seed, 2));
+    report_text(ctx,
+                "Near its minimum the curve is flat: the mean terminal RMS is within 10 %% of its least value, %.2f mm "
+                "at lambda = %g, for lambda = %s. The least mean of the sweep is biased low (the gain is chosen on "
+                "the same seeds); the headline best_rms is the mean over all %d seeds at that gain (Figs. 21-24).",
+                best >= 0 ? H->sweep_mean_mm[best] : NAN, H->best_gain, near, ctx->seeds);
     report_setting_add(ctx, "grid", "lambda %g..%g step %g (%d gains), gain_rot = lambda, %d seed(s), %g s runs", g0, g1,
                        step, ng, S, d.sim.duration_s);
 
@@ -154,12 +175,10 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
             lo[i] = mx[i] - sd;
             hi[i] = mx[i] + sd;
         }
-        rp_series *s = rp_add_series(p, gx, mx, ng, rf_printf(&mem, "3-D error norm, mean of %d seed(s)", S));
-        if (s) s->draw = RP_LINE_POINTS;
-        s = rp_add_series(p, gx, hi, ng, "mean \xc2\xb1 one standard deviation");
-        if (s) s->dashed = 1, s->color = 1;
-        s = rp_add_series(p, gx, lo, ng, NULL);
-        if (s) s->dashed = 1, s->color = 1;
+        rp_series *s = rp_add_series(p, gx, lo, ng, "mean \xc2\xb1 one standard deviation");
+        if (s) s->draw = RP_BAND, s->y2 = hi, s->color = 1;
+        s = rp_add_series(p, gx, mx, ng, rf_printf(&mem, "3-D error norm, mean of %d seed(s)", S));
+        if (s) s->draw = RP_LINE_POINTS, s->color = 1;
         s = rp_add_series(p, gx, rx, ng, "error along X only, mean");
         if (s) s->color = 3;
     }
@@ -184,7 +203,7 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
     p->legend = RP_LEGEND_TOP_RIGHT;
     st = report_figure(ctx, "fig20_gain_sweep",
                        "Fig. 20: terminal RMS error against the acceleration gain lambda of dynamic vibration "
-                       "suppression (gain_rot = lambda); dashed: one standard deviation over the seeds; grey: the gain "
+                       "suppression (gain_rot = lambda); band: one standard deviation over the seeds; grey: the gain "
                        "predicted by the uncontrolled sway ratio; red: the paper's optimum.",
                        &f);
     rf_mem_free(&mem);

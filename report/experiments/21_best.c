@@ -111,14 +111,20 @@ int rs_do_best(report_ctx *ctx, const fss_model *m, int main)
     snprintf(note, sizeof note, "max over the run of |B t_P - nominal| at lambda = %g, %d seed(s); diverged %d; "
              "workspace: %g mm sphere", d.control.gain, N, H->dyn_diverged, 1e3 * d.sas.workspace_radius_m);
     rs_set_stat(ctx, "sas_displacement_max", H->dyn_sas_mm, note);
+    report_row_why(ctx, "sas_displacement_max",
+                   "The SAS moves by about lambda times the platform-centre displacement (u = lambda x, Sect. 8.2), so "
+                   "its maximum scales with the platform's sway under the one wind sample the paper shows.");
     snprintf(note, sizeof note, "max over the run and the six legs of |F_i| (with gravity), lambda = %g; largest "
              "deviation from the initial value %s N", d.control.gain, rs_fmt(a, sizeof a, legdev, 0));
     rs_set_stat(ctx, "leg_force_max", H->dyn_leg_N, note);
-    report_row_add(ctx, "terminal_rms_best", "terminal RMS error at the best gain, all seeds", "mm", paper_best_rms_mm,
-                   CMP_REL, 0.10);
-    snprintf(note, sizeof note, "lambda = %g, %d seed(s) (the sweep used the first %d); along X alone %s mm", d.control.gain,
-             N, H->sweep_seeds, rs_fmt(b, sizeof b, rmsx, 2));
-    rs_set_stat(ctx, "terminal_rms_best", H->dyn_rms_mm, note);
+    report_stat rmsy = rs_stat(runs, N, rs_rms_y_mm, v), rmsz = rs_stat(runs, N, rs_rms_z_mm, v);
+    snprintf(note, sizeof note,
+             "RMS over time of the 3-D error norm at lambda = %g (%s), mean over %d seed(s); along X alone %s mm (the "
+             "sweep of Fig. 20 used the first %d seeds)",
+             d.control.gain, H->sweep_ngains > 0 ? "the sweep's best" : "the model's gain; no sweep in this run", N,
+             rs_fmt(b, sizeof b, rmsx, 2), H->sweep_seeds);
+    rs_set_stat(ctx, "best_rms", H->dyn_rms_mm, note);
+
     report_row_add(ctx, "feedback_accel_corr",
                    "correlation of the SAS feedback force with the platform acceleration (X), dynamic", "1", NAN,
                    CMP_AT_MOST, 0);
@@ -151,11 +157,32 @@ int rs_do_best(report_ctx *ctx, const fss_model *m, int main)
                       "seed %llu (peak of the Hann-windowed spectrum); the lowest mode without control is %.4f Hz; "
                       "RMS of e_x over the first %.0f s %.2f mm, over the last %.0f s %.2f mm",
                       (unsigned long long)d.sim.seed, H->freq_hz[4], win, e_first, win, e_last);
+    /* why the error at the best gain exceeds the paper's: which axes carry it */
+    double sx = rmsx.mean, sy = rmsy.mean, sz = rmsz.mean, s3 = sqrt(sx * sx + sy * sy + sz * sz);
+    char cross[900] = "";
+    if (s3 > 0 && (sy * sy + sz * sz) / (s3 * s3) > 0.3)
+        snprintf(cross, sizeof cross,
+                 " Much of it is cross-wind and vertical: the wind blows along X, but its mean force offsets the "
+                 "platform, which breaks the cable robot's 3-fold symmetry and mixes the two nearly equal lowest modes "
+                 "(X-B and Y-A, %.4f and %.4f Hz in the step responses), so the X wind drives Y motion; the paper's "
+                 "Fig. 22 shows small Y errors, as a model linearised about the unloaded state would. The dynamic law "
+                 "also feeds the vertical acceleration back, which amplifies Z by about (1 + lambda).",
+                 H->freq_hz[4], H->freq_hz[3]);
+    report_row_why(ctx, "best_rms",
+                   "The RMS error along X is %s mm, along Y %s mm and along Z %s mm.%s Along X the compensation cancels "
+                   "the quasi-static sway, and what remains is resonant motion of the lightly damped cable modes (the "
+                   "dominant frequency of e_x is %.2f Hz: residual_error_frequency; see the text of Fig. 20). "
+                   "docs/validation.md has the measurements behind this.",
+                   rs_fmt(a, sizeof a, rmsx, 2), rs_fmt(c, sizeof c, rmsy, 2), rs_fmt(e, sizeof e, rmsz, 2), cross, fres);
     snprintf(note, sizeof note,
              "dynamic suppression at the best gain lambda = %g (gain_rot = lambda), %d seed(s): the rotational gain "
              "turns the end effector by about (1 + lambda) times the platform's rotation (no control: %s arcmin)",
              d.control.gain, N, rs_fmt(a, sizeof a, H->none_point_arcmin, 1));
     rs_set_stat(ctx, "pointing_rms", H->dyn_point_arcmin, note);
+    report_row_why(ctx, "pointing_rms",
+                   "The paper reports no pointing error, only the 8 arcmin requirement (Sect. 1). Its law's rotational "
+                   "gain (gain_rot = lambda) turns the end effector by about (1 + lambda) times the platform's rotation "
+                   "instead of holding it (see the requirements section for gain_rot = -1).");
     report_text(ctx,
                 "At lambda = %g the feedback force is opposite to the platform acceleration (correlation %s): the SAS "
                 "end effector accelerates with lambda times the platform's acceleration, and its reaction, about "

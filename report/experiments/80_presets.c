@@ -44,20 +44,35 @@ static int run(report_ctx *ctx)
     ROW("kinematic: divergence time", "s", "-", kin_diverge_s, 1);
     report_table_row(t, "best gain (sweep)\t1\t2.6\t%.2f (%d seeds, %d gains)\t%.2f (%d seeds, %d gains)", P->best_gain,
                      P->sweep_seeds, P->sweep_ngains, Q->best_gain, Q->sweep_seeds, Q->sweep_ngains);
-    ROW("terminal RMS at the best gain (sweep seeds)", "mm", "4.3", best_rms_mm, 2);
-    ROW("terminal RMS at the best gain (all seeds)", "mm", "4.3", dyn_rms_mm, 2);
+    ROW("terminal RMS at the best gain (best_rms)", "mm", "4.3", dyn_rms_mm, 2);
     ROW("SAS max displacement at the best gain", "mm", "about 50", dyn_sas_mm, 1);
     ROW("max |leg force| at the best gain", "N", "-", dyn_leg_N, 0);
     ROW("pointing RMS at the best gain", "arcmin", "- (requirement 8)", dyn_point_arcmin, 1);
     ROW("feedback force / acceleration correlation", "1", "opposite", dyn_corr, 3);
 #undef ROW
+    /* which of the paper's headline numbers each preset reproduces, by the rows' rule (within 10 %) */
+    static const char *const what[4] = {"the platform's max offset (31.16 mm)", "the terminal's max offset (82.14 mm)",
+                                        "the best gain (2.6)", "the terminal RMS at the best gain (4.3 mm)"};
+    static const double paper_v[4] = {31.16, 82.14, 2.6, 4.3};
+    char list[2][400];
+    for (int k = 0; k < 2; k++) {
+        const report_headline *H = &ctx->head[k];
+        double v[4] = {H->platform_max_mm.mean, H->none_max_mm.mean, H->best_gain, H->dyn_rms_mm.mean};
+        size_t n = 0;
+        list[k][0] = 0;
+        for (int i = 0; i < 4; i++)
+            if (isfinite(v[i]) && fabs(v[i] - paper_v[i]) <= 0.10 * paper_v[i])
+                n += (size_t)snprintf(list[k] + n, sizeof list[k] - n, "%s%s", n ? ", " : "", what[i]);
+        if (!n) snprintf(list[k], sizeof list[k], "none of them");
+    }
     report_text(ctx,
                 "The physical preset (pretensioned cables carrying the weight, gravity, gusts with the Davenport PSD "
                 "from the spectral generator) differs from the paper preset in two ways that matter: the tension's "
                 "geometric stiffness and the pendulum term lift the rocking (X-B) mode from %.3f to %.3f Hz, and "
                 "the gust is the Davenport-correct one, %.1f times stronger in amplitude than unit-variance noise. "
-                "The paper's offsets and its best gain are reproduced only by the paper preset.",
-                P->freq_hz[4], Q->freq_hz[4], sqrt(1.0 / (2.0 * ctx->model->def.sim.dt_s)));
+                "Of the paper's platform and terminal offsets, its best gain and the RMS error there, within 10 %% "
+                "(the rule of the summary rows) the paper preset reproduces %s; the physical preset %s.",
+                P->freq_hz[4], Q->freq_hz[4], sqrt(1.0 / (2.0 * ctx->model->def.sim.dt_s)), list[0], list[1]);
 
     /* both sweeps in one figure */
     rf_mem mem = {0};

@@ -69,23 +69,45 @@ static int run(report_ctx *ctx)
                          "report without changing wind.v10_mps).",
                     M->v10_mps);
     int dyn_pos = M->dyn_rms_mm.n && M->dyn_rms_mm.mean <= req_rms_mm;
+    int dyn_pt = M->dyn_point_arcmin.n && M->dyn_point_arcmin.mean <= req_point_arcmin;
     int rot_pos = M->rot_rms_mm.n && M->rot_rms_mm.mean <= req_rms_mm;
     int rot_pt = M->rot_point_arcmin.n && M->rot_point_arcmin.mean <= req_point_arcmin;
+    const char *pn = fss_preset_name(ctx->model->def.preset);
+    char tail[300];
+    if (rot_pos && rot_pt)
+        snprintf(tail, sizeof tail, "With the %s preset and counter-rotation both requirements are met.", pn);
+    else if (dyn_pos && dyn_pt)
+        snprintf(tail, sizeof tail, "With the %s preset the paper's law meets both requirements.", pn);
+    else
+        snprintf(tail, sizeof tail,
+                 "With the %s preset no controller meets both requirements (this section's table has the other "
+                 "preset too); a gain_rot between the two trades one error for the other.",
+                 pn);
     report_text(ctx,
                 "Without control the terminal error is %.1f mm RMS, %.1f times the 10 mm requirement. The paper's "
                 "dynamic suppression at its best lambda %s the position requirement here (%.1f mm RMS; the paper: "
                 "4.3 mm), and the rotational part of its law (gain_rot = lambda) tilts the end effector by about "
                 "(1 + lambda) times the platform's rotation: the pointing error, which the paper does not report, "
-                "grows from %.1f to %.1f arcmin RMS, far beyond 8 arcmin. Counter-rotating the end effector "
+                "is %.1f arcmin RMS (%.1f without control), %s 8 arcmin. Counter-rotating the end effector "
                 "(gain_rot = -1) brings the pointing to %.2f arcmin but changes the feedback moment and with it the "
                 "platform's rocking: the position error becomes %.1f mm RMS. %s",
                 M->none_rms_mm.mean, M->none_rms_mm.mean / req_rms_mm, dyn_pos ? "meets" : "misses",
-                M->dyn_rms_mm.mean, M->none_point_arcmin.mean, M->dyn_point_arcmin.mean, M->rot_point_arcmin.mean,
-                M->rot_rms_mm.mean,
-                rot_pos && rot_pt ? "With the paper preset and counter-rotation both requirements are met."
-                                  : "With the paper preset no controller meets both requirements (the table below "
-                                    "has the physical preset too); a gain_rot between the two trades one error for "
-                                    "the other.");
+                M->dyn_rms_mm.mean, M->dyn_point_arcmin.mean, M->none_point_arcmin.mean,
+                dyn_pt ? "within" : "beyond", M->rot_point_arcmin.mean, M->rot_rms_mm.mean, tail);
+    report_row_why(ctx, "requirement_position_dynamic",
+                   "It follows from best_rms: %.1f mm RMS at the best lambda against the 10 mm requirement; the paper's "
+                   "4.3 mm meets it (see best_rms for why fss's error is larger).",
+                   M->dyn_rms_mm.mean);
+    report_row_why(ctx, "pointing_rms",
+                   "The paper reports no pointing error, only the 8 arcmin requirement (Sect. 1). Its law's rotational "
+                   "gain (gain_rot = lambda) turns the end effector by about (1 + lambda) times the platform's rotation "
+                   "instead of holding it; with gain_rot = -1 the pointing error is %.2f arcmin (pointing_rms_counter).",
+                   M->rot_point_arcmin.mean);
+    report_row_why(ctx, "terminal_rms_counter",
+                   "The paper does not run gain_rot = -1; the bound is the 10 mm requirement. Counter-rotating the end "
+                   "effector changes the feedback moment and with it the platform's rocking, and the position error "
+                   "stays about that of best_rms (%.1f mm).",
+                   M->dyn_rms_mm.mean);
 
     /* per seed: position error against pointing error, per controller and preset */
     rf_mem mem = {0};

@@ -119,6 +119,8 @@ void rs_free(rs_run *runs, int n)
 
 double rs_rms_mm(const rs_run *r) { return r->sum.diverged ? NAN : 1e3 * r->sum.terminal_error_rms_m; }
 double rs_rms_x_mm(const rs_run *r) { return r->sum.diverged ? NAN : 1e3 * r->sum.terminal_error_rms_xyz_m[0]; }
+double rs_rms_y_mm(const rs_run *r) { return r->sum.diverged ? NAN : 1e3 * r->sum.terminal_error_rms_xyz_m[1]; }
+double rs_rms_z_mm(const rs_run *r) { return r->sum.diverged ? NAN : 1e3 * r->sum.terminal_error_rms_xyz_m[2]; }
 double rs_max_mm(const rs_run *r) { return 1e3 * r->sum.terminal_error_max_m; }
 double rs_platform_mm(const rs_run *r) { return 1e3 * r->sum.platform_offset_max_m; }
 double rs_point_arcmin(const rs_run *r) { return r->sum.diverged ? NAN : r->sum.pointing_error_rms_arcmin; }

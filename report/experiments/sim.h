@@ -56,6 +56,8 @@ void rs_free(rs_run *runs, int n);
 typedef double (*rs_get)(const rs_run *r);
 double rs_rms_mm(const rs_run *r);        /* terminal RMS (NaN if diverged) */
 double rs_rms_x_mm(const rs_run *r);      /* terminal X RMS (NaN if diverged) */
+double rs_rms_y_mm(const rs_run *r);      /* terminal Y RMS (NaN if diverged) */
+double rs_rms_z_mm(const rs_run *r);      /* terminal Z RMS (NaN if diverged) */
 double rs_max_mm(const rs_run *r);        /* terminal max |error| */
 double rs_platform_mm(const rs_run *r);   /* platform-centre max offset */
 double rs_point_arcmin(const rs_run *r);  /* pointing RMS (NaN if diverged) */
