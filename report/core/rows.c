@@ -191,7 +191,8 @@ const char *report_row_explain(const report_ctx *ctx, const report_row *r, char 
     if (report_row_status(r) != RS_DIFFERS) return buf;
     size_t k = (size_t)snprintf(buf, n, "%s", r->why);
     /* the paper's single wind sample against fss's spread over the seeds */
-    if (r->kind == RV_NUMBER && isfinite(r->spread) && r->spread > 0 && r->has_paper && k < n)
+    if (r->kind == RV_NUMBER && isfinite(r->spread) && r->spread > 0 && (r->cmp == CMP_REL || r->cmp == CMP_ABS) &&
+        k < n)
         k += (size_t)snprintf(buf + k, n - k, "%sThe paper's %g is %.1f standard deviations of fss's spread over %d "
                               "wind seeds from fss's mean.", k ? " " : "", r->paper,
                               fabs(r->paper - r->fss) / r->spread, ctx->seeds);
