@@ -141,15 +141,26 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
                 "%s by regression, beside the swept best lambda %.2f (per seed %s) and the paper's 2.6.",
                 H->stack_m, H->ratio_static, H->ratio_mode, rs_fmt(a, sizeof a, H->ratio, 2), H->best_gain,
                 rs_fmt(c, sizeof c, per_seed, 2));
+    /* local minima of the mean curve: is it bumpy on this grid? */
+    int nmin = 0;
+    for (int i = 0; i < ng; i++) {
+        double here = H->sweep_mean_mm[i], l = i > 0 ? H->sweep_mean_mm[i - 1] : INFINITY,
+               r = i + 1 < ng ? H->sweep_mean_mm[i + 1] : INFINITY;
+        nmin += isfinite(here) && here < l && here < r;
+    }
+    if (nmin < 2)
+        report_text(ctx, "On this grid the mean curve has a single minimum.");
+    else
     report_text(ctx,
-                "The curve is bumpy although every gain sees the same wind seeds: once the quasi-static sway is "
+                "The curve is bumpy (%d local minima on this grid) although every gain sees the same wind seeds: once "
+                "the quasi-static sway is "
                 "cancelled, what remains is the lowest rocking mode (about 0.22 Hz with the controller) ringing up. "
                 "The cables' damping is so light (damping ratio 0.0003, a decay time of about 40 minutes) that the "
                 "resonant response grows through the whole run, and its size depends on the wind's content in a "
                 "band about 1e-4 Hz wide around the mode's frequency, which moves with lambda: neighbouring gains pick "
                 "up different gust amplitudes. Only more seeds (or longer runs) smooth the curve; the seeds disagree "
                 "on the best gain by a few tenths (per seed %s).",
-                rs_fmt(a, sizeof a, per_seed, 2));
+                nmin, rs_fmt(a, sizeof a, per_seed, 2));
     report_text(ctx,
                 "Near its minimum the curve is flat: the mean terminal RMS is within 10 %% of its least value, %.2f mm "
                 "at lambda = %g, for lambda = %s. The least mean of the sweep is biased low (the gain is chosen on "
