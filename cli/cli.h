@@ -94,14 +94,6 @@ void cli_install_signal_handlers(void);
 void cli_pending_add(const char *path);
 void cli_pending_remove(const char *path);
 
-/* A manifest of the files a command wrote into a directory (the report): one line per file with
- * its size and modification time as written. cli_manifest_remove_stale removes the files of an
- * older manifest that are not in keep, but only those still exactly as that run left them (a
- * regular file of the recorded size and time): a file listed in a manifest but replaced or edited
- * since, or one the manifest merely names, is never deleted. names: n strings, stride bytes apart. */
-int cli_manifest_write(const char *manifest, const char *dir, const char *names, int n, size_t stride);
-void cli_manifest_remove_stale(const char *manifest, const char *dir, const char *keep, int nkeep, size_t stride);
-
 /* Flush and close stdout; on failure print the error and return CLI_EXIT_IO. */
 int cli_close_stdout(void);
 
@@ -125,6 +117,10 @@ int cmd_step(int argc, char **argv);
 int cmd_id(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_linearize(int argc, char **argv);
+int cmd_stability(int argc, char **argv);
 int cmd_report(int argc, char **argv);
+int cmd_cables(int argc, char **argv);
+int cmd_map(int argc, char **argv);
 
 #endif

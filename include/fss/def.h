@@ -32,11 +32,13 @@ typedef enum { FSS_FILTER_SCALING_SIMILARITY = 0, FSS_FILTER_SCALING_NONE } fss_
 typedef enum { FSS_FILTER_START_STATIONARY = 0, FSS_FILTER_START_ZERO } fss_filter_start;
 typedef enum { FSS_CABLE_PERTURBATION = 0, FSS_CABLE_PRETENSIONED } fss_cable_convention;
 typedef enum { FSS_EQ_COMPLETE = 0, FSS_EQ_PRINTED } fss_platform_equation;
+typedef enum { FSS_CABLE_STRAIGHT = 0, FSS_CABLE_CATENARY, FSS_CABLE_LUMPED } fss_cable_kind;
 typedef enum { FSS_START_REST = 0, FSS_START_EQUILIBRIUM } fss_start_kind;
 typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER } fss_control_kind;
 typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS, FSS_KIN_REST } fss_kinematic_mode;
 typedef enum { FSS_ACCEL_AVERAGE = 0, FSS_ACCEL_INSTANT } fss_accel_sampling;
 typedef enum { FSS_FRAME_MEASURED = 0, FSS_FRAME_NOMINAL } fss_control_frame;
+typedef enum { FSS_DELAY_NONE = 0, FSS_DELAY_EXTRAPOLATE } fss_delay_compensation;
 typedef enum { FSS_REACTION_INERTIAL = 0, FSS_REACTION_MINUS_STATIC } fss_perturbation_reaction;
 
 /* A rigid body's mass properties. The frame of com_m and inertia_kgm2 is
@@ -90,6 +92,15 @@ typedef struct {
                                        its value at the static initial state (minus-static) */
     double nominal_position_m[3];   /* G t_C at the initial state, [0, 0, 150.3] m (Sect. 2) */
     double nominal_rotation_rad[3]; /* G R_C at the initial state as a rotation vector, 0 (Sect. 2) */
+    int model;                      /* fss_cable_kind: straight massless spring (Eq. 11, the paper) | catenary
+                                       (Irvine's elastic catenary, quasi-static) | lumped (point masses) */
+    double density_kgpm3;           /* cable material density, assumed steel 7850 kg/m^3: mass per unstretched
+                                       metre = density x area (catenary, lumped) */
+    int lumped_elements;            /* lumped: elements per cable (point masses between them: elements - 1),
+                                       assumed 8: static tensions within 0.3 % of the catenary's */
+    double drag_coefficient;        /* lumped: cross-flow drag coefficient of the cable, assumed 1.2 (circular
+                                       cylinder, subcritical Reynolds number); 0 = no wind on the cables */
+    double diameter_m;              /* lumped: aerodynamic diameter, assumed 0.032 m = sqrt(4 A / pi) (solid section) */
 } fss_cable_def;
 
 /* Feed cabin: cable platform, A-B rotator, SAS base (Sect. 5.1, App. B). */
@@ -140,7 +151,12 @@ typedef struct {
                             continuous (ideal: exact, continuous measurement) | rest (two constant accelerations,
                             arriving at rest at the end of the cycle) */
     int frame;           /* fss_control_frame of the dynamic law's rotation (G R_C C R_B)^T: measured (the
-                            platform's measured orientation, as printed) | nominal (its initial orientation) */
+                            platform's measured orientation, as printed) | nominal (the platform's nominal
+                            orientation; both with the A-B rotator's actual angles) */
+    int delay_compensation; /* fss_delay_compensation of the dynamic law: none (the sample as it is, Sect. 8.2) |
+                               extrapolate (linear extrapolation of the last two accelerometer samples to the middle
+                               of the coming hold: a_k + (a_k - a_k-1) d / T, d = T for average sampling, T/2 for
+                               instant; cancels the sample-and-hold lag that destabilises the loop, docs/stability.md) */
 } fss_control_def;
 
 /* Simulation settings. */
@@ -151,6 +167,9 @@ typedef struct {
     int start;                 /* fss_start_kind: rest | equilibrium */
     double stats_from_s;       /* statistics window start, 0 */
     double divergence_bound_m; /* terminal error that stops a run as diverged, 1 m */
+    double platform_offset_bound_m; /* platform offset that stops a run as diverged, assumed 1 m */
+    int stop_at_limits;        /* 1: leaving the SAS workspace or a leg's stroke stops the run as diverged (the
+                                  SAS cannot go there); 0: counted only */
 } fss_sim_def;
 
 typedef struct {

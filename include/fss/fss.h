@@ -13,9 +13,14 @@
 #include "fss/cable.h"
 #include "fss/cabin.h"
 #include "fss/cable_analysis.h"
+#include "fss/cable_statics.h"
+#include "fss/catenary.h"
+#include "fss/workspace.h"
+#include "fss/lumped.h"
 #include "fss/control.h"
 #include "fss/sim.h"
 #include "fss/sweep.h"
+#include "fss/linear.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -43,7 +43,9 @@ static const char *const control_names[] = {"none", "kinematic", "dynamic", "use
 static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL};
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
+static const char *const delay_names[] = {"none", "extrapolate", NULL};
 static const char *const reaction_names[] = {"inertial", "minus-static", NULL};
+static const char *const cable_model_names[] = {"straight", "catenary", "lumped", NULL};
 
 const model_field model_fields[] = {
     ENUM("preset", preset, preset_names, "the preset this model started from"),
@@ -88,6 +90,12 @@ const model_field model_fields[] = {
     VEC("cable.nominal_position_m", cable.nominal_position_m, BOUNDED, -1e4, 1e4, "m", "Sect. 2: G t_C at the initial state"),
     VEC("cable.nominal_rotation_rad", cable.nominal_rotation_rad, BOUNDED, -2 * M_PI, 2 * M_PI, "rad",
         "Sect. 2: rotation vector of G R_C"),
+    ENUM("cable.model", cable.model, cable_model_names,
+         "Sect. 4: straight massless springs | catenary (Irvine, quasi-static; assumed) | lumped masses (assumed)"),
+    INT("cable.lumped_elements", cable.lumped_elements, 2, 200, "1", "assumed: elements per lumped cable (masses = elements - 1)"),
+    NUM("cable.drag_coefficient", cable.drag_coefficient, BOUNDED, 0, 10, "1", "assumed: 1.2, circular cylinder (lumped cables; 0 = no drag)"),
+    NUM("cable.diameter_m", cable.diameter_m, POS_TO, 0, 10, "m", "assumed: sqrt(4 A / pi) = 0.032 m (lumped cables' drag)"),
+    NUM("cable.density_kgpm3", cable.density_kgpm3, BOUNDED, 0, 1e5, "kg/m^3", "assumed: steel; mass per unstretched metre = density x area"),
 
     BODY("cabin.platform", cabin.platform, "App. B: m_C", "assumed: geometric centre, in {C}",
          "assumed: uniform disc of radius 6.5 m, about its com, in {C}"),
@@ -129,6 +137,8 @@ const model_field model_fields[] = {
     NUM("control.gain_rot", control.gain_rot, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda (rotation)"),
     ENUM("control.kinematic_mode", control.kinematic_mode, kinmode_names, "Sect. 8.1 interpretation"),
     ENUM("control.frame", control.frame, frame_names, "Sect. 8.2: rotation of the dynamic law (measured as printed)"),
+    ENUM("control.delay_compensation", control.delay_compensation, delay_names,
+         "assumed: none, as the paper (extrapolate: a causal lead against the sample-and-hold lag)"),
 
     NUM("sim.dt_s", sim.dt_s, BOUNDED, 1e-6, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS_TO, 0, 1e6, "s", "assumed: 600 s (at most 1e8 steps of sim.dt_s)"),
@@ -136,6 +146,9 @@ const model_field model_fields[] = {
     ENUM("sim.start", sim.start, start_names, "Sect. 8: rest"),
     NUM("sim.stats_from_s", sim.stats_from_s, BOUNDED, 0, 1e6, "s", "assumed: 0 (must be < sim.duration_s)"),
     NUM("sim.divergence_bound_m", sim.divergence_bound_m, POS_TO, 0, 1e4, "m", "assumed: 1 m"),
+    NUM("sim.platform_offset_bound_m", sim.platform_offset_bound_m, POS_TO, 0, 1e4, "m", "assumed: 1 m"),
+    INT("sim.stop_at_limits", sim.stop_at_limits, 0, 1, "1",
+        "assumed: 1 (leaving the SAS workspace or a leg stroke ends the run as diverged)"),
 };
 const int model_field_count = (int)(sizeof model_fields / sizeof model_fields[0]);
 

@@ -1,0 +1,253 @@
+/* fss report: the context shared by the report's layers (docs/report.md).
+ *
+ *   experiments/NN_name.c  run the library, fill rows, describe figures (one file each)
+ *   figures/               render figure descriptions (PLplot) into PNG / SVG files
+ *   documents/             write report.html and summary.json from the context
+ *   core/                  this context: rows, text blocks, settings, files, the run loop
+ *
+ * An experiment is one file report/experiments/NN_name.c ending with
+ * REPORT_EXPERIMENT(key, title, ref, run); NN orders the report (the build
+ * collects every such file). Its run function computes with the library, draws
+ * its figures with report_figure() (figures/figure.h) and fills summary rows with
+ * report_set_number() / report_set_bool(). The rows the issue requires are
+ * declared in core/rows.c with the paper's value and the comparison rule, so an
+ * experiment only supplies fss's number; a required row that no experiment
+ * fills appears as "not yet implemented" (fss null).
+ *
+ * Every file goes to a temporary name in the output directory and is renamed
+ * when the report is committed, report.html last: an interrupted report never
+ * leaves a file that looks finished. */
+#ifndef FSS_REPORT_CONTEXT_H
+#define FSS_REPORT_CONTEXT_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include <jansson.h>
+
+#include "fss/fss.h"
+
+enum { REPORT_MAX_ROWS = 160, REPORT_MAX_FIGS = 64, REPORT_MAX_SETTINGS = 128, REPORT_MAX_FILES = 160 };
+enum { REPORT_MAX_BLOCKS = 64, REPORT_MAX_SEEDSETS = 48 };
+
+/* Return value of an experiment whose computation is not available yet; status of one
+ * that --only left out. */
+enum { REPORT_NOT_IMPLEMENTED = -1, REPORT_SKIPPED = -2 };
+
+/* How a row's fss value is compared with the paper. paper is the paper's number for CMP_REL and
+ * CMP_ABS, its bound for CMP_AT_MOST / CMP_AT_LEAST (the paper's own or its requirement's), its
+ * yes/no answer (1/0) for CMP_BOOL, and absent for CMP_NONE. */
+typedef enum {
+    CMP_REL = 0,  /* match when |fss - paper| <= tol * |paper| */
+    CMP_ABS,      /* match when |fss - paper| <= tol (unit of the row) */
+    CMP_BOOL,     /* match when fss == paper (yes/no rows) */
+    CMP_AT_MOST,  /* match when fss <= paper (an upper bound) */
+    CMP_NONE,     /* the paper gives no number: not compared */
+    CMP_AT_LEAST  /* match when fss >= paper (a lower bound) */
+} report_cmp;
+
+/* A row's status, decided by its rule alone (report_row_status). */
+typedef enum { RS_MATCH = 0, RS_DIFFERS, RS_NO_PAPER, RS_NOT_COMPUTED } report_status;
+
+typedef enum { RV_NONE = 0, RV_NUMBER, RV_BOOL } report_value_kind;
+
+typedef struct {
+    char id[48];
+    char quantity[160];
+    char unit[24];
+    char section[24];       /* key of the experiment whose section shows the row */
+    int has_paper;          /* 0: paper null (CMP_NONE) */
+    double paper;           /* the paper's value or bound (booleans as 0/1), see report_cmp */
+    report_cmp cmp;
+    double tol;             /* CMP_REL (fraction) and CMP_ABS (unit of the row); 0 otherwise */
+    report_value_kind kind; /* what fss is: none yet / number / boolean */
+    double fss;
+    double spread;          /* standard deviation over seeds; NaN: single value (JSON null) */
+    char note[600];         /* how fss's number was obtained */
+    char why[700];          /* why fss's number differs from the paper's, when it does (report_row_why) */
+} report_row;
+
+typedef struct {
+    char file[96];     /* file name in the output directory, e.g. "fig05_mean_wind.png" */
+    char svg[96];      /* the SVG beside it, "" when none */
+    char caption[400];
+    char section[24];
+} report_fig;
+
+typedef struct {
+    char section[24];  /* "" for the whole run */
+    char name[96];
+    char value[240];
+} report_setting;
+
+/* A paragraph or a table of a section (report_text, report_table_*), in the order added. */
+typedef struct {
+    char section[24];
+    char id[48];       /* tables: id in summary.json ("sensitivity"); paragraphs: "" */
+    int is_table;
+    char caption[400]; /* tables */
+    char *text;        /* paragraph text, or the table: rows of tab-separated cells, one per line, header first */
+    size_t len, cap;
+} report_block;
+
+/* Per-seed values of one wind-driven number (report_seed_values), for the "seeds" section. */
+typedef struct {
+    char section[24];
+    char label[120];
+    char unit[24];
+    int n;
+    double *v;         /* n values, seed order; NaN: the run had no value (e.g. did not diverge) */
+} report_seedset;
+
+/* Mean, standard deviation (n - 1), extremes of the finite values among n. */
+typedef struct {
+    int n;             /* finite values */
+    double mean, sd, min, max;
+} report_stat;
+report_stat report_stats(const double *v, int n);
+
+/* Headline results of one preset, shared by the later experiments (presets, require). */
+typedef struct {
+    int filled;        /* 1 once the preset's headline runs are done */
+    double freq_hz[6]; /* step-response frequencies x, y, z, a, b, c */
+    double v10_mps;
+    report_stat none_rms_mm, none_max_mm, platform_max_mm, none_point_arcmin, ratio;
+    report_stat kin_rms_mm, kin_point_arcmin, kin_diverge_s;
+    int kin_diverged, kin_runs;
+    double best_gain;
+    report_stat best_rms_mm; /* the sweep's mean at the best gain */
+    report_stat dyn_rms_mm, dyn_point_arcmin, dyn_sas_mm, dyn_leg_N, dyn_corr;
+    int dyn_diverged;
+    report_stat rot_rms_mm, rot_point_arcmin, rot_sas_mm; /* gain_rot = -1 at the best gain */
+    int rot_diverged;
+    int sweep_ngains, sweep_seeds;
+    double sweep_gain[64], sweep_mean_mm[64], sweep_sd_mm[64];
+    double ratio_mode, ratio_static; /* -(terminal X)/(platform X): lowest x-b mode, static X load */
+    double stack_m;                  /* platform centre above the terminal */
+    /* per seed (the first REPORT_SEED_PLOT): terminal RMS (mm) and pointing RMS (arcmin) of the
+     * controllers none, kinematic, dynamic at the best gain, dynamic with gain_rot = -1 */
+    int seed_n[4];
+    double seed_rms_mm[4][32], seed_point_arcmin[4][32];
+} report_headline;
+enum { REPORT_SEED_PLOT = 32 };
+
+typedef struct report_ctx report_ctx;
+typedef int (*report_fn)(report_ctx *ctx);
+typedef struct report_progress_state report_progress_state;
+
+typedef struct {
+    const char *key;   /* short id: anchors, figure names, row sections ("fig05") */
+    const char *title; /* section heading ("Mean wind profile") */
+    const char *ref;   /* place in the paper ("Sect. 3.1, Fig. 5") */
+    report_fn run;     /* NULL: not yet implemented */
+} report_experiment;
+
+/* The experiment of this file (report/experiments/NN_name.c): the build defines
+ * REPORT_EXPERIMENT_SYMBOL for each such file and lists it in the report's order. */
+#define REPORT_EXPERIMENT(key, title, ref, run) const report_experiment REPORT_EXPERIMENT_SYMBOL = {key, title, ref, run}
+
+struct report_ctx {
+    const fss_model *model;   /* the chosen preset (with --model/--set applied) */
+    const fss_model *paper;   /* the paper preset (for the study with both presets) */
+    const fss_model *physical;/* the physical preset */
+    const char *outdir;
+    int seeds, jobs, quick, svg;
+    const char *only;         /* --only KEYS, NULL: every experiment */
+    const report_experiment *exp; /* the experiment running now */
+
+    int nrows, nfigs, nsettings, nfiles;
+    report_row rows[REPORT_MAX_ROWS];
+    report_fig figs[REPORT_MAX_FIGS];
+    report_setting settings[REPORT_MAX_SETTINGS];
+    char files[REPORT_MAX_FILES][96]; /* final names of the files written (rename list) */
+    int exp_status[64];               /* per experiment: 0 done, REPORT_NOT_IMPLEMENTED, REPORT_SKIPPED, >0 failed */
+    double exp_seconds[64];
+    char exp_message[64][600];
+    char footer[256];                 /* provenance line drawn on every figure */
+    int nblocks, nseedsets;
+    report_block blocks[REPORT_MAX_BLOCKS];
+    report_seedset seedsets[REPORT_MAX_SEEDSETS];
+    report_headline head[2];          /* by preset (FSS_PRESET_PAPER, FSS_PRESET_PHYSICAL) */
+    char err[600];                    /* message of the last failure */
+    report_progress_state *prog;      /* progress on stderr (core/progress.c); NULL: none */
+    int tty;                          /* stderr is a terminal: runs counted on the progress line */
+};
+
+/* --- rows (core/rows.c) --- */
+/* Put the required rows (paper values, comparison rules) into ctx. */
+void report_rows_init(report_ctx *ctx);
+/* The row id, or NULL. */
+report_row *report_row_find(report_ctx *ctx, const char *id);
+/* A new row beyond the required ones (in the current experiment's section);
+ * paper_value NaN means the paper gives no number. Returns NULL when full. */
+report_row *report_row_add(report_ctx *ctx, const char *id, const char *quantity, const char *unit,
+                           double paper_value, report_cmp cmp, double tol);
+/* fss's value of row id (spread NaN: one value), with a note (printf format). 0, or -1 if no such row. */
+int report_set_number(report_ctx *ctx, const char *id, double value, double spread, const char *fmt, ...)
+    __attribute__((format(printf, 5, 6)));
+int report_set_bool(report_ctx *ctx, const char *id, int value, const char *fmt, ...)
+    __attribute__((format(printf, 4, 5)));
+/* Why fss's value of row id differs from the paper's, when it does (printf format; shown in the
+ * report's "differences" section and in summary.json). 0, or -1 if no such row. */
+int report_row_why(report_ctx *ctx, const char *id, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* The row's status by its rule; its name ("match", "differs", "no paper value", "not computed"). */
+report_status report_row_status(const report_row *r);
+const char *report_status_name(report_status s);
+/* The rule, as text: "match when |fss - paper| <= 10 % of |paper|", ... */
+const char *report_rule(const report_row *r, char *buf, size_t n);
+/* The comparison, as a word for programs: "relative", "absolute", "same answer", "at most", "at least", "none". */
+const char *report_compare_name(report_cmp c);
+/* The whole explanation of a row that differs: its why, the paper's value against fss's spread
+ * over the seeds, and the --quick caveat ("" for a row that does not differ). */
+const char *report_row_explain(const report_ctx *ctx, const report_row *r, char *buf, size_t n);
+/* Ids every summary.json must carry (NULL-terminated). */
+extern const char *const report_required_ids[];
+
+/* --- settings, files, threads (core/run.c) --- */
+/* Register an output file of the report (name in the output directory); its temporary
+ * name goes into buf. Returns 0, or non-zero with ctx->err set. */
+int report_file_register(report_ctx *ctx, const char *file, char *buf, size_t n);
+/* A run setting shown in the report ("Fig. 5 grid", "191 heights from 10 to 200 m"). */
+void report_setting_add(report_ctx *ctx, const char *name, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+/* The footer (provenance) line of every figure. */
+const char *report_footer(const report_ctx *ctx);
+/* Run fn(i, user) for i = 0..n-1 on ctx->jobs threads; each i must write only
+ * its own results. Returns the first non-zero return value (by i), else 0. */
+int report_parallel(const report_ctx *ctx, int n, int (*fn)(int i, void *user), void *user);
+
+/* --- progress on stderr (core/progress.c): one counter of runs per experiment --- */
+/* Announce n more runs of the current experiment (report_parallel and rs_run_all do it);
+ * report_progress(done, total, ctx) then counts the batch's finished runs (called serialised
+ * from the workers, the progress callback of fss_parallel_for and fss_sweep_gains). */
+void report_runs_begin(report_ctx *ctx, int n);
+void report_progress(int done, int total, void *ctx);
+/* The progress of the run loop: a watchdog thread prints a line at least every interval_s
+ * when stderr is not a terminal (tty = 0). */
+report_progress_state *report_progress_start(int tty, double interval_s);
+void report_progress_stop(report_progress_state *p);
+void report_progress_begin(report_progress_state *p, int index, int count, const char *title, const char *ref);
+void report_progress_end(report_progress_state *p, const char *result);
+/* Full or quick value of a duration / grid size. */
+double report_pick(const report_ctx *ctx, double full, double quick);
+
+/* --- text, tables, per-seed values (core/blocks.c) --- */
+/* A paragraph of the current section (plain text, escaped in the HTML). */
+void report_text(report_ctx *ctx, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* A table of the current section: header = tab-separated column names. Returns NULL when full. */
+report_block *report_table_begin(report_ctx *ctx, const char *id, const char *caption, const char *header);
+/* One row: fmt gives tab-separated cells. */
+void report_table_row(report_block *t, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Record the per-seed values of a wind-driven number (copied) for the "seeds" section. */
+void report_seed_values(report_ctx *ctx, const char *label, const char *unit, const double *v, int n);
+/* Free what the blocks and seed sets hold. */
+void report_blocks_free(report_ctx *ctx);
+
+/* --- documents (documents/html.c, documents/summary.c) --- */
+/* Write DIR/report.html (temporary name) from ctx. */
+int report_write_html(report_ctx *ctx, const report_experiment *const *exps, int nexp, const char *tmp_path);
+/* Write DIR/summary.json (temporary name). */
+int report_write_summary(report_ctx *ctx, const char *tmp_path);
+/* Provenance of the report: {"fss_version", "git_revision", "preset", "seed", "model_hash"}. */
+json_t *report_provenance(const fss_model *m);
+
+#endif

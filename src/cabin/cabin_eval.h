@@ -1,0 +1,84 @@
+/* Library-private entry points of the cabin for the simulation's inner loop (src/sim/sim.c):
+ * the inverse dynamics re-using one kinematics for several platform accelerations, and the
+ * locked cabin (SAS and rotator fixed relative to the platform) as linear maps. */
+#ifndef FSS_CABIN_EVAL_H
+#define FSS_CABIN_EVAL_H
+
+#include "fss/cabin.h"
+#include "math/lin6.h"
+
+/* fss_cabin_kinematics with the end effector's orientation given as B R_P (in->angP_rad is not
+ * read): no round trip through the Z-Y-X angles. */
+int cabin_kinematics_rp(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k);
+
+/* How cabin_dynamics_ex reads the bodies' motion from the kinematics k. */
+typedef struct {
+    int statics;           /* 1: every body at rest (only gravity acts: a = w = eps = 0) */
+    double aC_mps2[3];     /* else: platform acceleration added to the kinematics' (computed with */
+    double eC_radps2[3];   /* aC = eC = 0): a += aC + eC x (com - tC), eps += eC, exactly affine */
+} cabin_motion_shift;
+
+/* H of Eq. (29) depends on the pose only: factorised once per kinematics. Set have = 0
+ * whenever the kinematics change. */
+typedef struct {
+    int have;
+    mat6_lu lu;
+} cabin_hcache;
+
+/* fss_cabin_dynamics with an optional motion shift (NULL: the kinematics as they are) and an
+ * optional H cache (NULL: none). Same results as fss_cabin_dynamics on kinematics computed with
+ * the shifted motion, up to the rounding of the shift's sums. */
+int cabin_dynamics_ex(const fss_model *m, const fss_cabin_kin *k, const cabin_motion_shift *sh, cabin_hcache *hc,
+                      fss_cabin_forces *out);
+
+/* Each body's load, as the inverse dynamics uses it: f = m (g - a) and M = -(I eps + w x I w)
+ * about its mass centre (gravity and d'Alembert terms). */
+typedef struct {
+    double f_N[FSS_CABIN_NBODIES][3];
+    double M_Nm[FSS_CABIN_NBODIES][3];
+} cabin_loads;
+/* The loads of the kinematics k (statics: the bodies at rest, weights only). */
+void cabin_kin_loads(const fss_model *m, const fss_cabin_kin *k, int statics, cabin_loads *L);
+/* L0 with the platform acceleration {aC; eC} added (cabin_motion_shift); L may be L0. */
+void cabin_loads_shift(const fss_cabin_kin *k, const cabin_loads *L0, const double aC_mps2[3], const double eC_radps2[3],
+                       cabin_loads *L);
+/* Eqs. (26)-(36) from the loads: joint forces, leg forces, drive torques, the wrench on the platform. */
+int cabin_dynamics_loads(const fss_cabin_kin *k, const cabin_loads *L, cabin_hcache *hc, fss_cabin_forces *out);
+
+/* The platform's view of the cabin from one kinematics and its loads: its reaction inertia A (as
+ * fss_cabin_kin_reaction_inertia) and its wrench on the platform w0 (force; moment about O_C),
+ * the sum of the bodies' loads: the cab_force_N, cab_moment_Nm of cabin_dynamics_loads without
+ * the joint-by-joint chain. */
+void cabin_kin_platform_terms(const fss_cabin_kin *k, const cabin_loads *L, double A[6][6], double w0[6]);
+
+/* ---- the locked cabin (src/cabin/locked.c) ----
+ * With the SAS and the A-B rotator fixed relative to the cable platform the 15 moving bodies
+ * are one rigid body attached to it. Expressed in {C} everything about them is constant, and
+ * the inverse dynamics (Eqs. 26-36) is exactly linear in u = (a, eps, the six products of w,
+ * g), all in {C}: a leg force is G u. The maps come from the full inverse dynamics at basis
+ * inputs, so they carry the same equations; tests/test_sim.c compares them with it. */
+enum { CABIN_LOCKED_NU = 15, CABIN_LOCKED_NOUT = 8 }; /* outputs: F_N[0..5], TA_Nm, TB_Nm */
+
+typedef struct {
+    double G[CABIN_LOCKED_NOUT][CABIN_LOCKED_NU];
+    double mass_kg;            /* the 15 bodies: mass, first moment sum m r and inertia about O_C, in {C} */
+    double moment_kgm[3];
+    double inertia_kgm2[3][3];
+    double reaction[6][6];     /* fss_cabin_kin_reaction_inertia in {C} */
+    double terminal_m[3];      /* origin of {P} in {C} */
+    double RP[3][3];           /* C R_P */
+    double L_m[6];             /* leg lengths */
+} cabin_locked;
+
+/* The locked cabin of model m in the relative configuration rel (rel's platform pose is ignored:
+ * {C} at the origin, unrotated; every rate must be zero). Allocates only temporarily; returns
+ * FSS_OK or the status of the inverse dynamics. */
+int cabin_locked_init(const fss_model *m, const fss_cabin_motion *rel, cabin_locked *L);
+
+/* Leg forces (with the gravity g_mps2, global) and drive torques of the locked cabin on a
+ * platform with orientation R, angular velocity w and acceleration acc = {a; eps} (global);
+ * Fg_N: the leg forces' gravity part alone. */
+void cabin_locked_forces(const cabin_locked *L, const double R[3][3], const double w_radps[3], const double acc[6],
+                         const double g_mps2[3], double F_N[6], double *TA_Nm, double *TB_Nm, double Fg_N[6]);
+
+#endif
