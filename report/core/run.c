@@ -336,9 +336,12 @@ int report_run(const report_options *o)
             if (!strcmp(experiments[e]->key, row->section) && ctx->exp_status[e] > 0)
                 snprintf(row->note, sizeof row->note, "not computed: the experiment failed: %.500s",
                          ctx->exp_message[e]);
-            else if (!strcmp(experiments[e]->key, row->section) && ctx->exp_status[e] == REPORT_SKIPPED)
-                snprintf(row->note, sizeof row->note, "not computed: section %s skipped (--only %.400s)",
-                         row->section, ctx->only);
+            else if (!strcmp(experiments[e]->key, row->section) && ctx->exp_status[e] == REPORT_SKIPPED) {
+                char sec[sizeof row->section]; /* a copy: the note and the section share the row */
+                memcpy(sec, row->section, sizeof sec);
+                snprintf(row->note, sizeof row->note, "not computed: section %s skipped (--only %.400s)", sec,
+                         ctx->only);
+            }
     }
     report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads)",
                        now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs);
