@@ -9,6 +9,7 @@
 
 #include "cli_sim_opts.h"
 #include "fss_version.h"
+#include "io/outputs_json.h"
 
 static void print_help(const char *cmd, const char *summary, const cli_opt *opts)
 {
@@ -208,13 +209,7 @@ int cli_resolve_model(const cli_model_opts *mo, fss_model *m)
     return 0;
 }
 
-json_t *cli_provenance(const fss_model *m)
-{
-    char hash[32];
-    snprintf(hash, sizeof hash, "%016llx", (unsigned long long)m->hash);
-    return json_pack("{s:s, s:s, s:s, s:I, s:s}", "fss_version", FSS_VERSION, "git_revision", FSS_GIT_REV, "preset",
-                     fss_preset_name(m->def.preset), "seed", (json_int_t)m->def.sim.seed, "model_hash", hash);
-}
+json_t *cli_provenance(const fss_model *m) { return fss_provenance_object(m); }
 
 void cli_provenance_comment(FILE *fp, const fss_model *m)
 {
@@ -224,7 +219,7 @@ void cli_provenance_comment(FILE *fp, const fss_model *m)
 
 void cli_print_json(json_t *v)
 {
-    char *s = json_dumps(v, JSON_INDENT(2) | JSON_REAL_PRECISION(12) | JSON_PRESERVE_ORDER);
+    char *s = json_dumps(v, FSS_JSON_PRINT_FLAGS);
     if (s) {
         fputs(s, stdout);
         fputc('\n', stdout);

@@ -22,9 +22,6 @@
  * rotational one (either may be NULL). Returns non-zero (message printed) on a bad value. */
 int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gain_rot);
 
-/* The simulation summary as JSON (the keys of docs/cli.md). */
-json_t *cli_sim_summary_json(const fss_sim_summary *s);
-
 /* Read a wind CSV for --wind; returns non-zero (message printed) on bad input. */
 int cli_read_wind_csv(const char *path, double **t, double **v, int *n, int *is_speed);
 

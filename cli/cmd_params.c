@@ -4,37 +4,6 @@
 
 #include "cli.h"
 
-/* The output-only "derived" block: recomputed from the model, ignored on input. */
-static json_t *derived_block(const fss_model *m)
-{
-    json_t *d = json_object();
-    json_t *com = json_array(), *I = json_array(), *L0 = json_array(), *T0 = json_array(), *K = json_array(),
-           *legs = json_array(), *term = json_array();
-    for (int i = 0; i < 3; i++) {
-        json_array_append_new(com, json_real(m->cabin.com_m[i]));
-        json_array_append_new(term, json_real(m->cabin.terminal_m[i]));
-        json_t *row = json_array();
-        for (int j = 0; j < 3; j++) json_array_append_new(row, json_real(m->cabin.inertia_kgm2[i][j]));
-        json_array_append_new(I, row);
-    }
-    for (int j = 0; j < 6; j++) {
-        json_array_append_new(L0, json_real(m->cable.length0_m[j]));
-        json_array_append_new(T0, json_real(m->cable.tension0_n[j]));
-        json_array_append_new(K, json_real(m->cable.stiffness_npm[j]));
-        json_array_append_new(legs, json_real(m->cabin.leg_length0_m[j]));
-    }
-    json_object_set_new(d, "cabin_mass_kg", json_real(m->cabin.mass_kg));
-    json_object_set_new(d, "cabin_com_m", com);
-    json_object_set_new(d, "cabin_inertia_kgm2", I);
-    json_object_set_new(d, "terminal_m", term);
-    json_object_set_new(d, "v_mean_mps", json_real(m->wind.v_mean_mps));
-    json_object_set_new(d, "cable_length0_m", L0);
-    json_object_set_new(d, "cable_stiffness_npm", K);
-    json_object_set_new(d, "cable_tension0_n", T0);
-    json_object_set_new(d, "leg_length0_m", legs);
-    return d;
-}
-
 int cmd_params(int argc, char **argv)
 {
     int as_json = 0, as_markdown = 0;
@@ -48,15 +17,10 @@ int cmd_params(int argc, char **argv)
     fss_model m;
     if (cli_resolve_model(&mo, &m)) return 2;
     if (as_json) {
-        json_t *extra = json_object();
-        json_object_set_new(extra, "derived", derived_block(&m));
-        json_object_set_new(extra, "provenance", cli_provenance(&m));
-        char *ex = json_dumps(extra, JSON_COMPACT | JSON_REAL_PRECISION(17) | JSON_PRESERVE_ORDER);
-        char *s = fss_model_def_to_json(&m.def, ex);
+        char *s = fss_params_json(&m); /* with the "derived" and "provenance" blocks */
+        if (!s) return 2;
         puts(s);
         free(s);
-        free(ex);
-        json_decref(extra);
         return 0;
     }
     /* one line per field: a Markdown table row, or a readable list */

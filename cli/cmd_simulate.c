@@ -10,6 +10,7 @@
 #include "cli_wind_opts.h"
 #include "csv_table.h"
 #include "fss/sim.h"
+#include "io/outputs_json.h"
 
 /* Read a wind CSV: columns t_s and force_N (or v_mps), times strictly increasing. */
 int cli_read_wind_csv(const char *path, double **t_out, double **v_out, int *n_out, int *is_speed)
@@ -92,57 +93,16 @@ static int read_rotator_csv(const char *path, fss_sim *s)
 
 static void write_header(FILE *fp)
 {
-    fprintf(fp, "t_s,xC_m,yC_m,zC_m,aC_rad,bC_rad,cC_rad,axC_mps2,ayC_mps2,azC_mps2,exC_radps2,eyC_radps2,ezC_radps2,"
-                "ex_m,ey_m,ez_m,err_m,point_arcmin,ux_m,uy_m,uz_m,uax_mps2,uay_mps2,uaz_mps2");
-    for (int i = 1; i <= 6; i++) fprintf(fp, ",F%d_N", i);
-    for (int i = 1; i <= 6; i++) fprintf(fp, ",L%d_m", i);
-    for (int i = 1; i <= 6; i++) fprintf(fp, ",T%d_N", i);
-    fprintf(fp, ",sasfx_N,sasfy_N,sasfz_N,sasmx_Nm,sasmy_Nm,sasmz_Nm,TA_Nm,TB_Nm,wind_N,slack,limits\n");
+    for (int i = 0; i < fss_sim_column_count(); i++) fprintf(fp, "%s%s", i ? "," : "", fss_sim_column_name(i));
+    fputc('\n', fp);
 }
 
 static void write_row(FILE *fp, const fss_sim_record *r)
 {
-    fprintf(fp, "%.4f", r->t_s);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->platform_offset_m[i]);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->platform_phi_rad[i]);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->platform_a_mps2[i]);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->platform_e_radps2[i]);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->terminal_error_m[i]);
-    fprintf(fp, ",%.9g,%.9g", r->terminal_error_norm_m, r->pointing_error_rad * 180.0 * 60.0 / M_PI);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->sas_disp_m[i]);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->sas_cmd_a_mps2[i]);
-    for (int i = 0; i < 6; i++) fprintf(fp, ",%.9g", r->leg_force_N[i]);
-    for (int i = 0; i < 6; i++) fprintf(fp, ",%.9g", r->leg_length_m[i]);
-    for (int i = 0; i < 6; i++) fprintf(fp, ",%.9g", r->cable_tension_N[i]);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->feedback_force_N[i]);
-    for (int i = 0; i < 3; i++) fprintf(fp, ",%.9g", r->feedback_moment_Nm[i]);
-    fprintf(fp, ",%.9g,%.9g,%.9g,%d,%d\n", r->TA_Nm, r->TB_Nm, r->wind_force_N, r->slack_count, r->limits);
-}
-
-json_t *cli_sim_summary_json(const fss_sim_summary *s)
-{
-    json_t *o = json_object();
-    json_object_set_new(o, "terminal_error_rms_m", json_real(s->terminal_error_rms_m));
-    json_object_set_new(o, "terminal_error_max_m", json_real(s->terminal_error_max_m));
-    json_object_set_new(o, "terminal_error_rms_xyz_m",
-                        json_pack("[f,f,f]", s->terminal_error_rms_xyz_m[0], s->terminal_error_rms_xyz_m[1],
-                                  s->terminal_error_rms_xyz_m[2]));
-    json_object_set_new(o, "pointing_error_rms_arcmin", json_real(s->pointing_error_rms_arcmin));
-    json_object_set_new(o, "pointing_error_max_arcmin", json_real(s->pointing_error_max_arcmin));
-    json_object_set_new(o, "platform_offset_max_m", json_real(s->platform_offset_max_m));
-    json_object_set_new(o, "platform_offset_max_xyz_m",
-                        json_pack("[f,f,f]", s->platform_offset_max_xyz_m[0], s->platform_offset_max_xyz_m[1],
-                                  s->platform_offset_max_xyz_m[2]));
-    json_object_set_new(o, "sas_displacement_max_m", json_real(s->sas_displacement_max_m));
-    json_object_set_new(o, "leg_force_max_N", json_real(s->leg_force_max_N));
-    json_object_set_new(o, "leg_force_deviation_max_N", json_real(s->leg_force_deviation_max_N));
-    json_object_set_new(o, "cable_slack_steps", json_integer(s->cable_slack_steps));
-    json_object_set_new(o, "workspace_violations", json_integer(s->workspace_violations));
-    json_object_set_new(o, "diverged", json_boolean(s->diverged));
-    json_object_set_new(o, "diverged_at_s", s->diverged ? json_real(s->diverged_at_s) : json_null());
-    json_object_set_new(o, "steps", json_integer(s->steps));
-    json_object_set_new(o, "t_end_s", json_real(s->t_end_s));
-    return o;
+    char row[2048];
+    fss_sim_record_csv(r, row, sizeof row);
+    fputs(row, fp);
+    fputc('\n', fp);
 }
 
 int cmd_simulate(int argc, char **argv)
@@ -244,11 +204,7 @@ int cmd_simulate(int argc, char **argv)
         return 2;
     }
     if (as_json) {
-        json_t *o = cli_sim_summary_json(&sum);
-        json_object_set_new(o, "control", json_string(fss_control_name(m->def.control.kind)));
-        json_object_set_new(o, "gain", json_real(m->def.control.gain));
-        json_object_set_new(o, "gain_rot", json_real(m->def.control.gain_rot));
-        json_object_set_new(o, "provenance", cli_provenance(m));
+        json_t *o = fss_sim_summary_object(m, &sum); /* control, gain, gain_rot, provenance included */
         cli_print_json(o);
         json_decref(o);
     } else if (!csv) {

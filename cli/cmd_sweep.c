@@ -8,6 +8,7 @@
 #include "cli_sim_opts.h"
 #include "cli_wind_opts.h"
 #include "fss/sweep.h"
+#include "io/outputs_json.h"
 
 static void progress(int done, int total, void *user)
 {
@@ -94,36 +95,8 @@ int cmd_sweep(int argc, char **argv)
     for (int i = 0; i < ng; i++) gains[i] = from + i * step;
     fss_sweep_gains(&def, gains, ng, seeds, fixed_rot, jobs, runs, isatty(2) ? progress : NULL, NULL);
 
-    json_t *jg = json_array(), *jmean = json_array(), *jstd = json_array(), *jdiv = json_array(), *jsas = json_array();
-    double best_rms = INFINITY, best_gain = NAN;
-    int total_div = 0, failed = 0;
-    for (int i = 0; i < ng; i++) {
-        double s1 = 0, s2 = 0, sas = 0;
-        int nd = 0;
-        for (int k = 0; k < seeds; k++) {
-            const fss_sweep_run *u = &runs[i * seeds + k];
-            if (u->status) failed++;
-            if (u->status || u->summary.diverged) {
-                nd++;
-                continue;
-            }
-            s1 += u->summary.terminal_error_rms_m;
-            s2 += u->summary.terminal_error_rms_m * u->summary.terminal_error_rms_m;
-            sas = fmax(sas, u->summary.sas_displacement_max_m);
-        }
-        int ok = seeds - nd;
-        double mean = ok ? s1 / ok : NAN, sd = ok > 1 ? sqrt(fmax(0, (s2 - s1 * s1 / ok) / (ok - 1))) : (ok ? 0 : NAN);
-        json_array_append_new(jg, json_real(gains[i]));
-        json_array_append_new(jmean, ok ? json_real(mean) : json_null());
-        json_array_append_new(jstd, ok ? json_real(sd) : json_null());
-        json_array_append_new(jdiv, json_integer(nd));
-        json_array_append_new(jsas, ok ? json_real(sas) : json_null());
-        total_div += nd;
-        if (nd == 0 && mean < best_rms) {
-            best_rms = mean;
-            best_gain = gains[i];
-        }
-    }
+    int failed = 0;
+    for (int i = 0; i < ng * seeds; i++) failed += runs[i].status != 0;
     if (failed) fprintf(stderr, "fss sweep: warning: %d runs failed to start (counted as diverged)\n", failed);
     if (csv) {
         cli_output out;
@@ -141,20 +114,10 @@ int cmd_sweep(int argc, char **argv)
             cli_output_commit(&out);
         }
     }
-    json_t *o = json_object();
-    json_object_set_new(o, "control", json_string(fss_control_name(FSS_CONTROL_DYNAMIC)));
-    json_object_set_new(o, "seeds", json_integer(seeds));
-    json_object_set_new(o, "first_seed", json_integer((json_int_t)def.sim.seed));
-    json_object_set_new(o, "gain_rot", isfinite(fixed_rot) ? json_real(fixed_rot) : json_string("equal to gain"));
-    json_object_set_new(o, "gains", jg);
-    json_object_set_new(o, "terminal_error_rms_m_mean", jmean);
-    json_object_set_new(o, "terminal_error_rms_m_std", jstd);
-    json_object_set_new(o, "diverged_count", jdiv);
-    json_object_set_new(o, "sas_displacement_max_m", jsas);
-    json_object_set_new(o, "diverged_total", json_integer(total_div));
-    json_object_set_new(o, "best_gain", isfinite(best_gain) ? json_real(best_gain) : json_null());
-    json_object_set_new(o, "best_rms_m", isfinite(best_gain) ? json_real(best_rms) : json_null());
-    json_object_set_new(o, "provenance", cli_provenance(m));
+    json_t *o = fss_sweep_object(m, gains, ng, seeds, fixed_rot, runs);
+    json_t *jb = json_object_get(o, "best_gain"); /* null when every gain had a diverged run */
+    double best_gain = json_is_number(jb) ? json_number_value(jb) : NAN;
+    double best_rms = json_is_number(jb) ? json_number_value(json_object_get(o, "best_rms_m")) : NAN;
     if (as_json) {
         cli_print_json(o);
     } else {

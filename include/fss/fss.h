@@ -16,6 +16,8 @@
 #include "fss/control.h"
 #include "fss/sim.h"
 #include "fss/sweep.h"
+#include "fss/outputs.h"
+#include "fss/handles.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -1,0 +1,60 @@
+/* fss — the documents the command line prints, built by the library so that every interface
+ * (the fss tool, the Python package, a C program) prints the same bytes: the JSON of
+ * `fss params --json`, `fss simulate --json`, `fss modes --json`, `fss sweep --json`, and the
+ * columns of `fss simulate --csv`. Strings are allocated with malloc (free with free() or
+ * fss_free()); NULL means out of memory unless an err buffer says otherwise. */
+#ifndef FSS_OUTPUTS_H
+#define FSS_OUTPUTS_H
+
+#include <stddef.h>
+
+#include "fss/cable_analysis.h"
+#include "fss/model.h"
+#include "fss/sim.h"
+#include "fss/sweep.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* `fss params --json`: the resolved model (itself a valid model file) with the output-only
+ * "derived" block (composite cabin, nominal cables and legs) and "provenance". */
+char *fss_params_json(const fss_model *m);
+
+/* `fss simulate --json`: the summary's statistics, then "control", "gain", "gain_rot" (of m) and
+ * "provenance". Numbers are printed with 12 significant digits, as by the CLI. */
+char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s);
+
+/* `fss modes --json`: modes about the unloaded equilibrium, the K, M, C matrices, the axis
+ * stiffness. Returns NULL with a message in err when the modes cannot be computed. */
+char *fss_modes_json(const fss_model *m, char *err, size_t errlen);
+/* Stiffness along each axis as a step response sees it: 1 / (K^-1)_ii (0 if K is singular). */
+void fss_modes_axis_stiffness(const fss_modes *md, double k[6]);
+
+/* `fss sweep --json` of finished runs (fss_sweep_gains with the same gains, nseeds and
+ * fixed_gain_rot; m the base model with control.kind dynamic): per gain the mean and standard
+ * deviation of the terminal RMS error over the seeds that did not diverge, diverged counts, the
+ * best gain among those without any diverged run. */
+char *fss_sweep_json(const fss_model *m, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
+                     const fss_sweep_run *runs);
+/* Run the sweep (control.kind forced to dynamic, as `fss sweep` does) and return its JSON; NULL
+ * with a message in err when base is invalid or memory runs out. */
+char *fss_sweep_gains_json(const fss_model_def *base, const double *gains, int ngains, int nseeds,
+                           double fixed_gain_rot, int jobs, char *err, size_t errlen);
+
+/* The columns of a simulation record as `fss simulate --csv` writes them (names with units,
+ * docs/sim.md): pointing in arcmin, counts and flags as integers. */
+int fss_sim_column_count(void);
+const char *fss_sim_column_name(int i); /* NULL outside [0, count) */
+/* The values of r in column order (values[fss_sim_column_count()]). */
+void fss_sim_record_values(const fss_sim_record *r, double *values);
+/* One CSV row of r (no newline) into buf: t_s with 4 decimals, counts as integers, everything else
+ * with 9 significant digits. Returns the length (as snprintf; >= n means truncated). */
+int fss_sim_record_csv(const fss_sim_record *r, char *buf, size_t n);
+
+void fss_free(void *p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,27 @@
+/* The JSON documents of include/fss/outputs.h as jansson objects, for the fss tool to compose
+ * and print (private: the public header does not expose jansson). */
+#ifndef FSS_IO_OUTPUTS_JSON_H
+#define FSS_IO_OUTPUTS_JSON_H
+
+#include <jansson.h>
+
+#include "fss/outputs.h"
+
+/* how every document is printed: 2-space indent, 12 significant digits, keys in insertion order */
+#define FSS_JSON_PRINT_FLAGS (JSON_INDENT(2) | JSON_REAL_PRECISION(12) | JSON_PRESERVE_ORDER)
+
+/* version, git revision, preset, seed and model hash */
+json_t *fss_provenance_object(const fss_model *m);
+/* the output-only "derived" block of a model file */
+json_t *fss_derived_object(const fss_model *m);
+/* the summary's statistics alone (the keys of docs/cli.md) */
+json_t *fss_sim_stats_object(const fss_sim_summary *s);
+/* the whole `fss simulate --json` document */
+json_t *fss_sim_summary_object(const fss_model *m, const fss_sim_summary *s);
+json_t *fss_modes_object(const fss_model *m, const fss_modes *md);
+json_t *fss_sweep_object(const fss_model *m, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
+                         const fss_sweep_run *runs);
+/* json_dumps with FSS_JSON_PRINT_FLAGS; takes ownership of v (decref'd, may be NULL) */
+char *fss_json_print_text(json_t *v);
+
+#endif

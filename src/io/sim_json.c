@@ -1,0 +1,124 @@
+/* The outputs of `fss simulate`: the summary JSON and the columns of the time-series CSV. */
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+
+#include "io/outputs_json.h"
+
+json_t *fss_sim_stats_object(const fss_sim_summary *s)
+{
+    json_t *o = json_object();
+    json_object_set_new(o, "terminal_error_rms_m", json_real(s->terminal_error_rms_m));
+    json_object_set_new(o, "terminal_error_max_m", json_real(s->terminal_error_max_m));
+    json_object_set_new(o, "terminal_error_rms_xyz_m",
+                        json_pack("[f,f,f]", s->terminal_error_rms_xyz_m[0], s->terminal_error_rms_xyz_m[1],
+                                  s->terminal_error_rms_xyz_m[2]));
+    json_object_set_new(o, "pointing_error_rms_arcmin", json_real(s->pointing_error_rms_arcmin));
+    json_object_set_new(o, "pointing_error_max_arcmin", json_real(s->pointing_error_max_arcmin));
+    json_object_set_new(o, "platform_offset_max_m", json_real(s->platform_offset_max_m));
+    json_object_set_new(o, "platform_offset_max_xyz_m",
+                        json_pack("[f,f,f]", s->platform_offset_max_xyz_m[0], s->platform_offset_max_xyz_m[1],
+                                  s->platform_offset_max_xyz_m[2]));
+    json_object_set_new(o, "sas_displacement_max_m", json_real(s->sas_displacement_max_m));
+    json_object_set_new(o, "leg_force_max_N", json_real(s->leg_force_max_N));
+    json_object_set_new(o, "leg_force_deviation_max_N", json_real(s->leg_force_deviation_max_N));
+    json_object_set_new(o, "cable_slack_steps", json_integer(s->cable_slack_steps));
+    json_object_set_new(o, "workspace_violations", json_integer(s->workspace_violations));
+    json_object_set_new(o, "diverged", json_boolean(s->diverged));
+    json_object_set_new(o, "diverged_at_s", s->diverged ? json_real(s->diverged_at_s) : json_null());
+    json_object_set_new(o, "steps", json_integer(s->steps));
+    json_object_set_new(o, "t_end_s", json_real(s->t_end_s));
+    return o;
+}
+
+json_t *fss_sim_summary_object(const fss_model *m, const fss_sim_summary *s)
+{
+    json_t *o = fss_sim_stats_object(s);
+    json_object_set_new(o, "control", json_string(fss_control_name(m->def.control.kind)));
+    json_object_set_new(o, "gain", json_real(m->def.control.gain));
+    json_object_set_new(o, "gain_rot", json_real(m->def.control.gain_rot));
+    json_object_set_new(o, "provenance", fss_provenance_object(m));
+    return o;
+}
+
+char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s)
+{
+    return fss_json_print_text(fss_sim_summary_object(m, s));
+}
+
+/* ---- the CSV columns: one table for the header, the rows and the bindings ---- */
+
+enum { COL_REAL, COL_TIME, COL_ARCMIN, COL_INT };
+
+typedef struct {
+    const char *name;
+    size_t offset; /* into fss_sim_record */
+    int kind;
+} sim_column;
+
+#define REC(field, i) (offsetof(fss_sim_record, field) + (i) * sizeof(double))
+#define V3(n0, n1, n2, field) {n0, REC(field, 0), COL_REAL}, {n1, REC(field, 1), COL_REAL}, {n2, REC(field, 2), COL_REAL}
+#define V6(p, s, field)                                                                                              \
+    {p "1" s, REC(field, 0), COL_REAL}, {p "2" s, REC(field, 1), COL_REAL}, {p "3" s, REC(field, 2), COL_REAL},      \
+    {p "4" s, REC(field, 3), COL_REAL}, {p "5" s, REC(field, 4), COL_REAL}, {p "6" s, REC(field, 5), COL_REAL}
+
+static const sim_column columns[] = {
+    {"t_s", REC(t_s, 0), COL_TIME},
+    V3("xC_m", "yC_m", "zC_m", platform_offset_m),
+    V3("aC_rad", "bC_rad", "cC_rad", platform_phi_rad),
+    V3("axC_mps2", "ayC_mps2", "azC_mps2", platform_a_mps2),
+    V3("exC_radps2", "eyC_radps2", "ezC_radps2", platform_e_radps2),
+    V3("ex_m", "ey_m", "ez_m", terminal_error_m),
+    {"err_m", REC(terminal_error_norm_m, 0), COL_REAL},
+    {"point_arcmin", REC(pointing_error_rad, 0), COL_ARCMIN},
+    V3("ux_m", "uy_m", "uz_m", sas_disp_m),
+    V3("uax_mps2", "uay_mps2", "uaz_mps2", sas_cmd_a_mps2),
+    V6("F", "_N", leg_force_N),
+    V6("L", "_m", leg_length_m),
+    V6("T", "_N", cable_tension_N),
+    V3("sasfx_N", "sasfy_N", "sasfz_N", feedback_force_N),
+    V3("sasmx_Nm", "sasmy_Nm", "sasmz_Nm", feedback_moment_Nm),
+    {"TA_Nm", REC(TA_Nm, 0), COL_REAL},
+    {"TB_Nm", REC(TB_Nm, 0), COL_REAL},
+    {"wind_N", REC(wind_force_N, 0), COL_REAL},
+    {"slack", offsetof(fss_sim_record, slack_count), COL_INT},
+    {"limits", offsetof(fss_sim_record, limits), COL_INT},
+};
+enum { NCOLUMNS = (int)(sizeof columns / sizeof columns[0]) };
+
+int fss_sim_column_count(void) { return NCOLUMNS; }
+
+const char *fss_sim_column_name(int i) { return i >= 0 && i < NCOLUMNS ? columns[i].name : NULL; }
+
+static double column_value(const fss_sim_record *r, const sim_column *c)
+{
+    const char *p = (const char *)r + c->offset;
+    if (c->kind == COL_INT) return *(const int *)(const void *)p;
+    double v = *(const double *)(const void *)p;
+    return c->kind == COL_ARCMIN ? v * 180.0 * 60.0 / M_PI : v;
+}
+
+void fss_sim_record_values(const fss_sim_record *r, double *values)
+{
+    for (int i = 0; i < NCOLUMNS; i++) values[i] = column_value(r, &columns[i]);
+}
+
+int fss_sim_record_csv(const fss_sim_record *r, char *buf, size_t n)
+{
+    size_t k = 0;
+    for (int i = 0; i < NCOLUMNS; i++) {
+        const sim_column *c = &columns[i];
+        double v = column_value(r, c);
+        const char *sep = i ? "," : "";
+        int w;
+        if (c->kind == COL_TIME)
+            w = snprintf(buf + (k < n ? k : n), k < n ? n - k : 0, "%s%.4f", sep, v);
+        else if (c->kind == COL_INT)
+            w = snprintf(buf + (k < n ? k : n), k < n ? n - k : 0, "%s%d", sep, (int)v);
+        else
+            w = snprintf(buf + (k < n ? k : n), k < n ? n - k : 0, "%s%.9g", sep, v);
+        if (w < 0) return w;
+        k += (size_t)w;
+    }
+    return (int)k;
+}
