@@ -78,6 +78,8 @@ foreach(src ${FSS_SH_TESTS})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
     "FSS_BIN=$<TARGET_FILE:fss_cli>;FSS_SOURCE_DIR=${CMAKE_SOURCE_DIR};FSS_BUILD_DIR=${CMAKE_BINARY_DIR}")
 endforeach()
+# the Python package's test reports "skipped" where no Python with numpy and cffi exists
+set_tests_properties(test_python PROPERTIES SKIP_RETURN_CODE 77)
 
 # benchmarks are built but never run as tests
 file(GLOB FSS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)

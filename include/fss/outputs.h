@@ -46,10 +46,13 @@ char *fss_sweep_gains_json(const fss_model_def *base, const double *gains, int n
  * docs/sim.md): pointing in arcmin, counts and flags as integers. */
 int fss_sim_column_count(void);
 const char *fss_sim_column_name(int i); /* NULL outside [0, count) */
+/* The printf conversion of column i in the CSV: "%.4f" (t_s), "%d" (counts, flags: print the value
+ * as an int) or "%.9g"; NULL outside [0, count). */
+const char *fss_sim_column_format(int i);
 /* The values of r in column order (values[fss_sim_column_count()]). */
 void fss_sim_record_values(const fss_sim_record *r, double *values);
-/* One CSV row of r (no newline) into buf: t_s with 4 decimals, counts as integers, everything else
- * with 9 significant digits. Returns the length (as snprintf; >= n means truncated). */
+/* One CSV row of r (no newline) into buf, each column in its fss_sim_column_format. Returns the
+ * length (as snprintf; >= n means truncated). */
 int fss_sim_record_csv(const fss_sim_record *r, char *buf, size_t n);
 
 void fss_free(void *p);

@@ -90,6 +90,12 @@ int fss_sim_column_count(void) { return NCOLUMNS; }
 
 const char *fss_sim_column_name(int i) { return i >= 0 && i < NCOLUMNS ? columns[i].name : NULL; }
 
+const char *fss_sim_column_format(int i)
+{
+    if (i < 0 || i >= NCOLUMNS) return NULL;
+    return columns[i].kind == COL_TIME ? "%.4f" : columns[i].kind == COL_INT ? "%d" : "%.9g";
+}
+
 static double column_value(const fss_sim_record *r, const sim_column *c)
 {
     const char *p = (const char *)r + c->offset;

@@ -1,0 +1,375 @@
+"""fss — Python interface to libfss, the Feed Support System simulator (Shao et al. 2011).
+
+A thin layer over the C library (cffi, ABI mode): every number and every document comes from
+libfss, so a run here gives the same bits as the same run of the `fss` command line.
+
+    import fss
+    m = fss.Model("paper", overrides={"wind.v10_mps": 6})
+    r = fss.simulate(m, control="dynamic", gain=2.6, duration=60)
+    r.summary["terminal_error_rms_m"], r.series["t_s"], r.series["xC_m"]
+
+See docs/python.md.
+"""
+import json
+import math
+import numbers
+import os
+
+import numpy as np
+
+from . import _lib
+
+_ffi, _c, library_path = _lib.load()
+
+__all__ = ["Model", "SimResult", "FssError", "simulate", "modes", "sweep", "columns", "version", "library_path"]
+
+_ERRLEN = 2048
+
+
+class FssError(RuntimeError):
+    """A computation of the library failed (not a bad input: those raise ValueError)."""
+
+
+def version():
+    """(version, git revision) of the loaded libfss."""
+    return _ffi.string(_c.fss_version()).decode(), _ffi.string(_c.fss_git_revision()).decode()
+
+
+def _err():
+    return _ffi.new("char[]", _ERRLEN)
+
+
+def _text(err):
+    return _ffi.string(err).decode(errors="replace")
+
+
+def _take_string(p):
+    """A malloc'd string from the library as str (freed here)."""
+    if p == _ffi.NULL:
+        return None
+    try:
+        return _ffi.string(p).decode()
+    finally:
+        _c.fss_free(p)
+
+
+def _value_text(value):
+    """A Python value as the text `--set PATH=VALUE` takes (numbers round-trip exactly)."""
+    if isinstance(value, str):
+        return value
+    if isinstance(value, bool):
+        raise TypeError("booleans are not model values (use 0/1 or the enum's name)")
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return repr(float(value))
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return ",".join(_value_text(v) for v in np.asarray(value, dtype=float).ravel().tolist())
+    raise TypeError(f"cannot use {type(value).__name__} as a model value")
+
+
+def _set(d, path, value):
+    text = _value_text(value)
+    err = _err()
+    if _c.fss_model_def_set(d, path.encode(), text.encode(), err, _ERRLEN):
+        msg = _text(err)
+        raise ValueError(msg if path in msg else f"{path}={text}: {msg}")
+
+
+def _build(d):
+    err = _err()
+    m = _c.fss_model_new(d, err, _ERRLEN)
+    if m == _ffi.NULL:
+        raise ValueError("invalid model: " + _text(err))
+    return _ffi.gc(m, _c.fss_model_free)
+
+
+class Model:
+    """A validated, immutable model (fss_model), resolved as the command line does:
+    preset, then the model file, then the overrides.
+
+    preset     -- "paper" | "physical"; None: the model file's "preset", else "paper"
+    model_file -- a JSON model file overriding any subset of the preset (docs/model-file.md)
+    overrides  -- {"path": value} as `--set path=value`, e.g. {"wind.v10_mps": 6,
+                  "cable.nominal_position_m": [0, 0, 150.3]}
+
+    Bad input raises ValueError with the library's message (field, value, accepted range).
+    """
+
+    def __init__(self, preset=None, model_file=None, overrides=None):
+        err = _err()
+        preset_id = 0
+        if model_file is not None:
+            model_file = os.fspath(model_file)
+            fp = _c.fss_model_file_preset(model_file.encode(), err, _ERRLEN)
+            if fp == -2:
+                raise ValueError(_text(err))
+            if fp >= 0:
+                preset_id = fp
+        if preset is not None:
+            preset_id = _c.fss_preset_from_name(str(preset).encode())
+            if preset_id < 0:
+                raise ValueError(f"preset '{preset}': must be paper|physical")
+        d = _ffi.gc(_c.fss_model_def_new(preset_id), _c.fss_model_def_free)
+        if model_file is not None:
+            if _c.fss_model_def_load_file(d, model_file.encode(), err, _ERRLEN):
+                raise ValueError(_text(err))
+            _set(d, "preset", _ffi.string(_c.fss_preset_name(preset_id)).decode())
+        for path, value in (overrides or {}).items():
+            _set(d, path, value)
+        self._m = _build(d)
+
+    @classmethod
+    def _from_def(cls, d):
+        self = cls.__new__(cls)
+        self._m = _build(d)
+        return self
+
+    def _def_copy(self):
+        return _ffi.gc(_c.fss_model_def_clone(_c.fss_model_get_def(self._m)), _c.fss_model_def_free)
+
+    def derive(self, overrides):
+        """A new Model: this one with more overrides {"path": value}."""
+        d = self._def_copy()
+        for path, value in overrides.items():
+            _set(d, path, value)
+        return Model._from_def(d)
+
+    def get(self, path):
+        """One field as the text `fss params` prints."""
+        buf = _ffi.new("char[]", 4096)
+        if _c.fss_model_def_get_text(_c.fss_model_get_def(self._m), path.encode(), buf, 4096):
+            raise ValueError(f"unknown model field \"{path}\": see docs/model-file.md")
+        return _ffi.string(buf).decode()
+
+    def params(self):
+        """The resolved model as a dict: the same as `fss params --json` ("derived" and
+        "provenance" blocks included); itself a valid model file (json.dump it)."""
+        s = _take_string(_c.fss_params_json(self._m))
+        if s is None:
+            raise MemoryError("fss_params_json")
+        return json.loads(s)
+
+    @property
+    def dt_s(self):
+        return float(self.get("sim.dt_s"))
+
+    def __repr__(self):
+        return f"<fss.Model preset={self.get('preset')} hash={self.params()['provenance']['model_hash']}>"
+
+
+def columns():
+    """The time-series columns of `fss simulate --csv`: a list of (name, printf format)."""
+    return [(_ffi.string(_c.fss_sim_column_name(i)).decode(), _ffi.string(_c.fss_sim_column_format(i)).decode())
+            for i in range(_c.fss_sim_column_count())]
+
+
+class SimResult:
+    """The result of fss.simulate: .summary (dict, the document of `fss simulate --json`),
+    .series (dict of numpy arrays keyed by the CSV columns of `fss simulate --csv`, same rows;
+    empty with series=False), .model (the Model the run used)."""
+
+    def __init__(self, model, summary, series):
+        self.model, self.summary, self.series = model, summary, series
+
+    @property
+    def diverged(self):
+        return self.summary["diverged"]
+
+    def __repr__(self):
+        return (f"<fss.SimResult control={self.summary['control']} terminal_error_rms_m="
+                f"{self.summary['terminal_error_rms_m']:.6g} diverged={self.summary['diverged']}>")
+
+
+class _UserController:
+    """A Python callable behind fss_controller: called at every control tick (every step) through
+    a libffi closure — slow (tens of microseconds a step) but exact."""
+
+    def __init__(self, controller, model):
+        update = controller.update if hasattr(controller, "update") else controller
+        init = getattr(controller, "init", None)
+        if not callable(update):
+            raise TypeError("controller must be callable (meas) -> (a_mps2, e_radps2), or have .update(meas)")
+        self.error = None
+        self.model = model
+        ftype = "void(void *, const fss_model *, const fss_measurement *, fss_sas_command *)"
+
+        def on_update(ctx, m, meas, cmd):
+            if self.error is not None:
+                return
+            try:
+                out = update(meas)
+                if out is None:  # hold the last command, as the built-in controllers do
+                    return
+                a, e = out
+                for i in range(3):
+                    cmd.a_mps2[i] = float(a[i])
+                    cmd.e_radps2[i] = float(e[i])
+            except BaseException as exc:  # noqa: BLE001 -- re-raised after the step
+                self.error = exc
+
+        def on_init(ctx, m):
+            if init is None or self.error is not None:
+                return
+            try:
+                init(model)
+            except BaseException as exc:  # noqa: BLE001
+                self.error = exc
+
+        self._update = _ffi.callback(ftype, on_update)
+        self._init = _ffi.callback("void(void *, const fss_model *)", on_init)
+        self._name = _ffi.new("char[]", b"python")
+        self.c = _ffi.new("fss_controller *", {"name": self._name, "init": self._init, "update": self._update,
+                                                "ctx": _ffi.NULL})
+
+    def check(self):
+        if self.error is not None:
+            raise self.error
+
+
+def _wind_series(wind, dt):
+    """(t_s, values, is_speed) from an array of forces (N) sampled at dt, or a dict with
+    "force_N" or "v_mps" (and optionally "t_s"), as the columns of `--wind FILE.csv`."""
+    if isinstance(wind, dict):
+        if ("force_N" in wind) == ("v_mps" in wind):
+            raise ValueError("wind: give exactly one of the columns force_N, v_mps")
+        is_speed = "v_mps" in wind
+        v = np.ascontiguousarray(wind["v_mps" if is_speed else "force_N"], dtype=float)
+        t = wind.get("t_s")
+    else:
+        is_speed, v, t = False, np.ascontiguousarray(wind, dtype=float), None
+    if v.ndim != 1 or v.size < 1:
+        raise ValueError("wind: expected a 1-D array of samples")
+    t = np.arange(v.size) * dt if t is None else np.ascontiguousarray(t, dtype=float)
+    if t.shape != v.shape:
+        raise ValueError(f"wind: t_s has {t.size} samples but the values {v.size}")
+    if not np.all(np.isfinite(v)) or not np.all(np.isfinite(t)):
+        raise ValueError("wind: samples must be finite")
+    if v.size > 1 and not np.all(np.diff(t) > 0):
+        raise ValueError("wind: t_s must be strictly increasing")
+    return t, v, is_speed
+
+
+def simulate(model, control=None, gain=None, duration=None, seed=None, wind=None, every=1, gain_rot=None,
+             overrides=None, series=True):
+    """The coupled simulation of `fss simulate` (Sects. 7, 8).
+
+    control  -- "none" | "kinematic" | "dynamic" (None: the model's control.kind, "none" in the presets),
+                or a Python controller: a callable meas -> (a_mps2[3], e_radps2[3]) (the SAS end
+                effector's commanded acceleration relative to its base, in {B}; None holds the last
+                command), or an object with .update(meas) and optionally .init(model); meas has the
+                fields of fss_measurement (include/fss/control.h). Slow but exact.
+    gain     -- dynamic gain lambda; sets gain_rot too, as --gain does (None: the model's)
+    gain_rot -- rotational gain overriding gain
+    duration -- sim.duration_s (None: the model's, 600 s in the presets); seed -- sim.seed
+    wind     -- measured wind replacing the generator: a numpy array of forces (N) sampled at
+                sim.dt_s, or a dict {"force_N": ...} / {"v_mps": ...} (optionally with "t_s")
+    every    -- keep every N-th step in .series (as --every); series=False keeps none (faster)
+    overrides-- more {"path": value} for this run, as --set
+    """
+    if int(every) != every or every < 1:
+        raise ValueError(f"every={every}: must be an integer >= 1")
+    user = None
+    kind = control
+    if control is not None and not isinstance(control, str):
+        user, kind = control, "user"
+    d = model._def_copy()
+    if kind is not None:
+        _set(d, "control.kind", kind)
+    if duration is not None:
+        _set(d, "sim.duration_s", float(duration))
+    if seed is not None:
+        _set(d, "sim.seed", int(seed))
+    for path, value in (overrides or {}).items():
+        _set(d, path, value)
+    if gain is not None:
+        _set(d, "control.gain", float(gain))
+        _set(d, "control.gain_rot", float(gain))
+    if gain_rot is not None:
+        _set(d, "control.gain_rot", float(gain_rot))
+    run_model = Model._from_def(d)
+    m = run_model._m
+    if user is None and run_model.get("control.kind") == "user":
+        raise ValueError("control.kind=user: pass the controller itself as control=")
+    ctrl = _UserController(user, run_model) if user is not None else None
+    err = _err()
+    sp = _ffi.new("fss_sim **")
+    st = _c.fss_sim_create(m, ctrl.c if ctrl else _ffi.NULL, sp, err, _ERRLEN)
+    sim = _ffi.gc(sp[0], _c.fss_sim_free) if sp[0] != _ffi.NULL else None
+    if st:
+        raise ValueError(_text(err))
+    if wind is not None:
+        t, v, is_speed = _wind_series(wind, run_model.dt_s)
+        if _c.fss_sim_set_wind_series(sim, int(v.size), _ffi.cast("const double *", _ffi.from_buffer(t)),
+                                      _ffi.cast("const double *", _ffi.from_buffer(v)), int(is_speed), err, _ERRLEN):
+            raise ValueError("wind: " + _text(err))
+    ncol = _c.fss_sim_column_count()
+    every = int(every)
+    if series:
+        rows = np.empty((_c.fss_sim_total_steps(sim) // every + 2, ncol))
+        buf = _ffi.cast("double *", _ffi.from_buffer(rows))
+    else:
+        _c.fss_sim_set_detail(sim, 0)
+        rows = np.empty((0, ncol))
+    step, last, values = _c.fss_sim_step, _c.fss_sim_last, _c.fss_sim_record_values
+    k = n = 0
+    if series and ctrl is None:
+        while step(sim):
+            if k % every == 0:
+                values(last(sim), buf + n * ncol)
+                n += 1
+            k += 1
+    else:
+        while step(sim):
+            if ctrl is not None and ctrl.error is not None:
+                break
+            if series and k % every == 0:
+                values(last(sim), buf + n * ncol)
+                n += 1
+            k += 1
+        if ctrl is not None:
+            ctrl.check()
+    s = _ffi.new("fss_sim_summary *")
+    _c.fss_sim_get_summary(sim, s)
+    if s.diverged and series:  # the state that exceeded the bound, as the CSV has it
+        values(last(sim), buf + n * ncol)
+        n += 1
+    summary = json.loads(_take_string(_c.fss_sim_summary_json(m, s)))
+    out = {}
+    for i, (name, fmt) in enumerate(columns()):
+        col = rows[:n, i].copy()
+        out[name] = col.astype(np.int64) if fmt == "%d" else col
+    return SimResult(run_model, summary, out)
+
+
+def modes(model):
+    """Modes of the cable platform carrying the cabin: the dict of `fss modes --json`."""
+    err = _err()
+    s = _take_string(_c.fss_modes_json(model._m, err, _ERRLEN))
+    if s is None:
+        raise FssError("modes: " + _text(err))
+    return json.loads(s)
+
+
+def sweep(model, gains, seeds=1, jobs=None, gain_rot=None):
+    """Gain sweep of the dynamic controller (Fig. 20): the dict of `fss sweep --json`.
+
+    gains -- the gains lambda (a sequence); seeds -- wind seeds per gain: the model's sim.seed,
+    +1, ...; jobs -- threads (results are identical for any number; None: all CPUs);
+    gain_rot -- fix the rotational gain (None: equal to each gain).
+    """
+    g = np.ascontiguousarray(gains, dtype=float)
+    if g.ndim != 1 or g.size < 1 or not np.all(np.isfinite(g)):
+        raise ValueError("gains: expected a non-empty 1-D sequence of finite numbers")
+    if int(seeds) != seeds or not 1 <= seeds <= 10000:
+        raise ValueError(f"seeds={seeds}: must be an integer in [1, 10000]")
+    jobs = (os.cpu_count() or 1) if jobs is None else int(jobs)
+    if not 1 <= jobs <= 1024:
+        raise ValueError(f"jobs={jobs}: must be in [1, 1024]")
+    fixed = math.nan if gain_rot is None else float(gain_rot)
+    err = _err()
+    s = _take_string(_c.fss_sweep_gains_json(_c.fss_model_get_def(model._m), _ffi.cast("const double *",
+                                             _ffi.from_buffer(g)), int(g.size), int(seeds), fixed, jobs, err, _ERRLEN))
+    if s is None:
+        raise ValueError("sweep: " + _text(err))
+    return json.loads(s)

@@ -1,0 +1,155 @@
+"""Loading libfss with cffi in ABI mode (dlopen): no compiler, no second build system.
+
+The declarations below restate the parts of include/fss/*.h the package uses. Opaque types
+(fss_model_def, fss_model, fss_sim, fss_sim_record) are handled through pointers only; the
+structs whose layout Python touches are checked against the library's fss_sizeof() at import.
+"""
+import ctypes.util
+import os
+import subprocess
+
+import cffi
+
+CDEF = r"""
+typedef struct fss_model_def fss_model_def;
+typedef struct fss_model fss_model;
+typedef struct fss_sim fss_sim;
+typedef struct fss_sim_record fss_sim_record;
+typedef struct fss_sweep_run fss_sweep_run;
+
+typedef struct {
+    long steps;
+    double t_end_s;
+    double terminal_error_rms_m;
+    double terminal_error_max_m;
+    double terminal_error_rms_xyz_m[3];
+    double pointing_error_rms_arcmin;
+    double pointing_error_max_arcmin;
+    double platform_offset_max_m;
+    double platform_offset_max_xyz_m[3];
+    double sas_displacement_max_m;
+    double leg_force_max_N;
+    double leg_force_deviation_max_N;
+    long cable_slack_steps;
+    long workspace_violations;
+    int diverged;
+    double diverged_at_s;
+} fss_sim_summary;
+
+typedef struct {
+    double t_s;
+    int pose_new;
+    double pose_t_m[3];
+    double pose_phi_rad[3];
+    double pose_time_s;
+    int accel_new;
+    double accel_mps2[3];
+    double accel_radps2[3];
+    double R_GB[3][3];
+    double thA_rad, thB_rad;
+    double sas_t_m[3], sas_v_mps[3];
+    double sas_rho_rad[3], sas_w_radps[3];
+} fss_measurement;
+
+typedef struct {
+    double a_mps2[3];
+    double e_radps2[3];
+} fss_sas_command;
+
+typedef struct {
+    const char *name;
+    void (*init)(void *ctx, const fss_model *m);
+    void (*update)(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd);
+    void *ctx;
+} fss_controller;
+
+const char *fss_version(void);
+const char *fss_git_revision(void);
+const char *fss_preset_name(int preset);
+int fss_preset_from_name(const char *name);
+const char *fss_status_string(int status);
+
+fss_model_def *fss_model_def_new(int preset);
+fss_model_def *fss_model_def_clone(const fss_model_def *def);
+void fss_model_def_free(fss_model_def *def);
+fss_model *fss_model_new(const fss_model_def *def, char *err, size_t errlen);
+void fss_model_free(fss_model *m);
+const fss_model_def *fss_model_get_def(const fss_model *m);
+size_t fss_sizeof(const char *type_name);
+
+int fss_model_file_preset(const char *path, char *err, size_t errlen);
+int fss_model_def_load_file(fss_model_def *def, const char *path, char *err, size_t errlen);
+int fss_model_def_set(fss_model_def *def, const char *path, const char *value, char *err, size_t errlen);
+int fss_model_def_get_text(const fss_model_def *def, const char *path, char *buf, size_t n);
+
+int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim **out, char *err, size_t errlen);
+void fss_sim_free(fss_sim *s);
+int fss_sim_set_wind_series(fss_sim *s, int n, const double *t_s, const double *value, int is_speed, char *err,
+                            size_t errlen);
+int fss_sim_step(fss_sim *s);
+const fss_sim_record *fss_sim_last(const fss_sim *s);
+void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *out);
+long fss_sim_total_steps(const fss_sim *s);
+void fss_sim_set_detail(fss_sim *s, int detail);
+
+char *fss_params_json(const fss_model *m);
+char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s);
+char *fss_modes_json(const fss_model *m, char *err, size_t errlen);
+char *fss_sweep_gains_json(const fss_model_def *base, const double *gains, int ngains, int nseeds,
+                           double fixed_gain_rot, int jobs, char *err, size_t errlen);
+int fss_sim_column_count(void);
+const char *fss_sim_column_name(int i);
+const char *fss_sim_column_format(int i);
+void fss_sim_record_values(const fss_sim_record *r, double *values);
+void fss_free(void *p);
+"""
+
+# structs whose layout the declarations above must match
+CHECKED_STRUCTS = ("fss_sim_summary", "fss_measurement", "fss_sas_command", "fss_controller")
+
+
+def _repo_build_lib():
+    """build/libfss.so of the source tree this package sits in (python/fss/ -> repo root)."""
+    root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    path = os.path.join(root, "build", "libfss.so")
+    return path if os.path.exists(path) else None
+
+
+def _pkgconfig_lib():
+    try:
+        out = subprocess.run(["pkg-config", "--variable=libdir", "fss"], capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    path = os.path.join(out.stdout.strip(), "libfss.so")
+    return path if out.returncode == 0 and os.path.exists(path) else None
+
+
+def library_candidates():
+    """Where libfss is looked for, in order: $FSS_LIB, build/libfss.so of the source tree,
+    pkg-config's libdir of an installed fss, the dynamic loader's search path."""
+    env = os.environ.get("FSS_LIB")
+    if env:
+        return [env]
+    found = [_repo_build_lib(), _pkgconfig_lib(), ctypes.util.find_library("fss"), "libfss.so.0"]
+    return [p for p in found if p]
+
+
+def load():
+    ffi = cffi.FFI()
+    ffi.cdef(CDEF)
+    errors = []
+    for path in library_candidates():
+        try:
+            lib = ffi.dlopen(path)
+            break
+        except OSError as e:
+            errors.append(f"{path}: {e}")
+    else:
+        raise ImportError("fss: cannot load libfss (" + "; ".join(errors) + "); build it (README: cmake -S . -B build "
+                          "&& cmake --build build) or set FSS_LIB to the path of libfss.so")
+    for name in CHECKED_STRUCTS:
+        want = lib.fss_sizeof(name.encode())
+        if want != ffi.sizeof(name):
+            raise ImportError(f"fss: {name} is {want} bytes in {path} but {ffi.sizeof(name)} in the Python declarations "
+                              "(python/fss/_lib.py): the binding and the library disagree")
+    return ffi, lib, path

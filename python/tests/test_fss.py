@@ -1,0 +1,245 @@
+"""Tests of the Python package against the fss command line (run by ctest: tests/test_python.sh).
+
+Environment: FSS_BIN the fss executable, FSS_LIB the libfss it links (the same build).
+"""
+import csv
+import io
+import json
+import math
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+import fss
+
+FSS_BIN = os.environ.get("FSS_BIN", os.path.join(os.path.dirname(__file__), "..", "..", "build", "fss"))
+
+
+def cli(*args):
+    out = subprocess.run([FSS_BIN, *args], capture_output=True, text=True)
+    if out.returncode:
+        raise AssertionError(f"fss {' '.join(args)} failed ({out.returncode}): {out.stderr}")
+    return out.stdout
+
+
+def cli_json(*args):
+    return json.loads(cli(*args, "--json"))
+
+
+def read_csv(path):
+    """(header, rows as lists of the printed strings) of a CSV with # comment lines."""
+    with open(path) as f:
+        lines = [ln for ln in f if not ln.startswith("#")]
+    rows = list(csv.reader(io.StringIO("".join(lines))))
+    return rows[0], rows[1:]
+
+
+class Summary(unittest.TestCase):
+    def check_same(self, cli_args, **kw):
+        want = cli_json("simulate", *cli_args)
+        got = fss.simulate(fss.Model(), **kw)
+        self.assertEqual(got.summary, want)  # dict equality: every float bit-identical
+        return got
+
+    def test_dynamic(self):
+        r = self.check_same(["--duration", "20", "--control", "dynamic", "--gain", "2.2"],
+                            control="dynamic", gain=2.2, duration=20)
+        self.assertEqual(r.summary["gain_rot"], 2.2)  # gain= sets the rotational gain too
+
+    def test_gain_rot_and_seed(self):
+        self.check_same(["--duration", "15", "--control", "dynamic", "--gain", "3.1", "--gain-rot", "0.7", "--seed", "7"],
+                        control="dynamic", gain=3.1, gain_rot=0.7, duration=15, seed=7)
+
+    def test_none_without_series(self):
+        self.check_same(["--duration", "20"], duration=20, series=False)
+
+    def test_diverged_kinematic(self):
+        r = self.check_same(["--duration", "100", "--control", "kinematic", "--seed", "3"],
+                            control="kinematic", duration=100, seed=3)
+        self.assertTrue(r.diverged)
+        self.assertAlmostEqual(r.series["t_s"][-1], r.summary["diverged_at_s"], places=9)
+
+    def test_overrides(self):
+        want = cli_json("simulate", "--duration", "10", "--set", "wind.v10_mps=6.5", "--preset", "physical",
+                        "--control", "dynamic")
+        got = fss.simulate(fss.Model("physical", overrides={"wind.v10_mps": 6.5}), control="dynamic", duration=10)
+        self.assertEqual(got.summary, want)
+
+
+class Series(unittest.TestCase):
+    def compare_csv(self, path, r):
+        header, rows = read_csv(path)
+        cols = fss.columns()
+        self.assertEqual(header, [c for c, _ in cols])
+        self.assertEqual(list(r.series), header)
+        self.assertEqual(len(rows), len(r.series["t_s"]))
+        for j, (name, fmt) in enumerate(cols):
+            printed = [fmt % (int(v) if fmt == "%d" else v) for v in r.series[name]]
+            self.assertEqual(printed, [row[j] for row in rows], name)
+
+    def test_every(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "s.csv")
+            cli("simulate", "--csv", path, "--every", "3", "--duration", "10", "--control", "dynamic")
+            self.compare_csv(path, fss.simulate(fss.Model(), control="dynamic", duration=10, every=3))
+
+    def test_diverged_rows(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "s.csv")
+            subprocess.run([FSS_BIN, "simulate", "--csv", path, "--every", "7", "--duration", "100", "--control",
+                            "kinematic", "--seed", "3"], check=True, capture_output=True)
+            self.compare_csv(path, fss.simulate(fss.Model(), control="kinematic", duration=100, seed=3, every=7))
+
+    def test_measured_wind(self):
+        """A measured force series: the CLI's --wind CSV and Python's array give the same run."""
+        m = fss.Model()
+        force = fss.simulate(m, duration=12, seed=5).series["wind_N"] * 1.5
+        with tempfile.TemporaryDirectory() as d:
+            wpath, spath = os.path.join(d, "w.csv"), os.path.join(d, "s.csv")
+            with open(wpath, "w") as f:
+                f.write("t_s,force_N\n")
+                for i, v in enumerate(force):
+                    f.write(f"{repr(i * m.dt_s)},{repr(float(v))}\n")
+            want = cli_json("simulate", "--wind", wpath, "--duration", "10", "--control", "dynamic", "--csv", spath)
+            got = fss.simulate(m, control="dynamic", duration=10, wind=force)
+            self.assertEqual(got.summary, want)
+            self.compare_csv(spath, got)
+            np.testing.assert_array_equal(got.series["wind_N"], force[:len(got.series["wind_N"])])
+
+
+class Documents(unittest.TestCase):
+    def test_params_equal_cli(self):
+        self.assertEqual(fss.Model().params(), cli_json("params"))
+        self.assertEqual(fss.Model("physical", overrides={"wind.v10_mps": 6, "cable.nominal_position_m": [0, 0.5, 150.3]}).params(),
+                         cli_json("params", "--preset", "physical", "--set", "wind.v10_mps=6",
+                                  "--set", "cable.nominal_position_m=0,0.5,150.3"))
+
+    def test_params_round_trip(self):
+        m = fss.Model("physical", overrides={"wind.v10_mps": 7.25, "sim.seed": 11, "control.kind": "dynamic",
+                                             "cabin.framework.mass_kg": 8000.5})
+        p = m.params()
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "model.json")
+            with open(path, "w") as f:
+                json.dump(p, f)
+            again = fss.Model(model_file=path)
+            self.assertEqual(again.params(), p)  # derived block and model hash included
+            self.assertEqual(again.get("preset"), "physical")
+            self.assertNotEqual(fss.Model(model_file=path, preset="paper").params()["provenance"]["preset"], "physical")
+
+    def test_modes_equal_cli(self):
+        self.assertEqual(fss.modes(fss.Model()), cli_json("modes"))
+        self.assertEqual(fss.modes(fss.Model("physical")), cli_json("modes", "--preset", "physical"))
+
+    def test_sweep_equal_cli(self):
+        want = cli_json("sweep", "--duration", "20", "--gain-from", "0", "--gain-to", "4", "--gain-step", "1",
+                        "--seeds", "2", "--jobs", "2")
+        got = fss.sweep(fss.Model(overrides={"sim.duration_s": 20}), [0 + i * 1.0 for i in range(5)], seeds=2, jobs=1)
+        self.assertEqual(got, want)
+        want = cli_json("sweep", "--duration", "10", "--gain-from", "1", "--gain-to", "2", "--gain-step", "0.5",
+                        "--gain-rot", "0.3")
+        got = fss.sweep(fss.Model(overrides={"sim.duration_s": 10}), [1 + i * 0.5 for i in range(3)], gain_rot=0.3)
+        self.assertEqual(got, want)
+
+
+class BadInput(unittest.TestCase):
+    def assert_names(self, field, fn):
+        with self.assertRaises(ValueError) as cm:
+            fn()
+        self.assertIn(field, str(cm.exception))
+        return str(cm.exception)
+
+    def test_out_of_range(self):
+        msg = self.assert_names("wind.v10_mps", lambda: fss.Model(overrides={"wind.v10_mps": -1}))
+        self.assertIn("100", msg)  # the accepted range
+        out = subprocess.run([FSS_BIN, "params", "--set", "wind.v10_mps=-1"], capture_output=True, text=True)
+        self.assertEqual(out.returncode, 2)
+        self.assertIn(msg, out.stderr)  # the library's message, as the CLI prints it
+
+    def test_unknown_field(self):
+        self.assert_names("wind.v10_mph", lambda: fss.Model(overrides={"wind.v10_mph": 4}))
+
+    def test_wrong_type(self):
+        self.assert_names("sim.seed", lambda: fss.Model(overrides={"sim.seed": "many"}))
+        self.assert_names("cable.nominal_position_m", lambda: fss.Model(overrides={"cable.nominal_position_m": [1, 2]}))
+
+    def test_bad_run_arguments(self):
+        self.assert_names("control.kind", lambda: fss.simulate(fss.Model(), control="fuzzy", duration=1))
+        self.assert_names("sim.duration_s", lambda: fss.simulate(fss.Model(), duration=-3))
+        self.assert_names("every", lambda: fss.simulate(fss.Model(), duration=1, every=0))
+        self.assertRaises(ValueError, fss.Model, preset="optimistic")
+        self.assertRaises(ValueError, fss.Model, model_file="/nonexistent/model.json")
+
+
+class UserController(unittest.TestCase):
+    def test_python_dynamic_equals_builtin(self):
+        """The dynamic controller (Sect. 8.2) written in Python gives the built-in's bits."""
+        m = fss.Model(overrides={"control.frame": "measured", "control.gain": 2.6, "control.gain_rot": 1.3})
+
+        def dynamic(meas):
+            if not meas.accel_new:
+                return None  # hold
+            R, a, e = meas.R_GB, meas.accel_mps2, meas.accel_radps2
+            ta = [R[0][i] * a[0] + R[1][i] * a[1] + R[2][i] * a[2] for i in range(3)]
+            te = [R[0][i] * e[0] + R[1][i] * e[1] + R[2][i] * e[2] for i in range(3)]
+            return [2.6 * x for x in ta], [1.3 * x for x in te]
+
+        want = fss.simulate(m, control="dynamic", duration=8)
+        got = fss.simulate(m, control=dynamic, duration=8)
+        self.assertEqual(got.summary["control"], "user")
+        for k in want.summary:
+            if k not in ("control", "provenance"):
+                self.assertEqual(got.summary[k], want.summary[k], k)
+        for k in want.series:
+            np.testing.assert_array_equal(got.series[k], want.series[k], k)
+        self.assertGreater(want.summary["sas_displacement_max_m"], 1e-3)  # the SAS did move
+
+    def test_exception_propagates(self):
+        calls = []
+
+        class Broken:
+            def init(self, model):
+                calls.append("init")
+
+            def update(self, meas):
+                if meas.t_s > 0.5:
+                    raise KeyError("boom")
+                return (0, 0, 0), (0, 0, 0)
+
+        with self.assertRaises(KeyError):
+            fss.simulate(fss.Model(), control=Broken(), duration=2)
+        self.assertEqual(calls, ["init"])
+
+
+class Lifetime(unittest.TestCase):
+    def test_thousand_simulations(self):
+        """1,000 created and freed simulations (with series, JSON and a Python controller now and
+        then): no crash, and the resident memory does not keep growing (under ASan, LeakSanitizer
+        checks the C allocations too)."""
+        m = fss.Model(overrides={"sim.duration_s": 0.2})
+
+        def rss_kb():
+            with open("/proc/self/statm") as f:
+                return int(f.read().split()[1]) * (os.sysconf("SC_PAGE_SIZE") // 1024)
+
+        ref = None
+        for i in range(1000):
+            if i % 10 == 0:
+                r = fss.simulate(m, control=lambda meas: ((0, 0, 0), (0, 0, 0)), seed=i)
+            else:
+                r = fss.simulate(m, control="dynamic" if i % 2 else "none", seed=i, series=i % 3 == 0)
+            self.assertEqual(r.summary["steps"], 20)
+            fss.modes(m) if i % 100 == 0 else None
+            if i == 200:
+                ref = rss_kb()
+        growth = rss_kb() - ref
+        self.assertLess(growth, 4096, f"resident memory grew by {growth} kB over 800 simulations")
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)

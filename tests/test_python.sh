@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The Python package (python/fss) against the CLI: python/tests/test_fss.py (summary bit-identical,
+# series to the CSV's precision, params round trip, bad input, 1,000 simulations), the import from
+# the repository root and `pip install` into a virtual environment. Skipped (exit 77) only when no
+# interpreter with numpy and cffi exists. Under the ASan build libasan is preloaded into Python.
+set -euo pipefail
+: "${FSS_BIN:?}" "${FSS_SOURCE_DIR:?}" "${FSS_BUILD_DIR:?}"
+# an interpreter that has numpy and cffi: $FSS_PYTHON, Debian's, then the one on PATH
+py=
+for c in ${FSS_PYTHON:-} /usr/bin/python3 python3; do
+  if command -v "$c" >/dev/null 2>&1 && "$c" -c "import numpy, cffi" 2>/dev/null; then py=$(command -v "$c"); break; fi
+done
+if [ -z "$py" ]; then
+  echo "SKIP: no Python 3 with numpy and cffi (Debian: apt-get install python3-numpy python3-cffi; or set FSS_PYTHON)"
+  exit 77
+fi
+lib="$FSS_BUILD_DIR/libfss.so"
+export FSS_LIB="$lib" PYTHONDONTWRITEBYTECODE=1
+asan=$(ldd "$lib" | awk '/libasan/ {print $3}')
+if [ -n "$asan" ]; then
+  # Python is not built with ASan: preload the runtime; LeakSanitizer reports only what is
+  # unreachable at exit and interpreter allocations are suppressed (python/tests/lsan.supp)
+  export LD_PRELOAD="$asan" PYTHONMALLOC=malloc
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=1:abort_on_error=1"
+  export LSAN_OPTIONS="suppressions=$FSS_SOURCE_DIR/python/tests/lsan.supp:print_suppressions=0"
+fi
+echo "python: $py ($("$py" --version 2>&1)), FSS_LIB=$lib${asan:+, LD_PRELOAD=$asan}"
+cd "$FSS_SOURCE_DIR"
+# 1. from the repository root, as the README says (the package finds build/libfss.so itself when
+#    the build folder is build/; FSS_LIB points at this test's build folder)
+PYTHONPATH=python "$py" -c "import fss; assert fss.library_path == '$lib', fss.library_path"
+# 2. the tests
+FSS_BIN="$FSS_BIN" PYTHONPATH=python "$py" python/tests/test_fss.py
+# 3. pip install into a virtual environment that uses the system's numpy and cffi (offline:
+#    Debian's setuptools builds it)
+if [ -z "$asan" ] && "$py" -c "import venv, ensurepip" 2>/dev/null; then
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+  cp -r python "$tmp/src"
+  "$py" -m venv --system-site-packages "$tmp/venv"
+  "$tmp/venv/bin/pip" install --no-build-isolation --no-index -q "$tmp/src" >"$tmp/pip.log" 2>&1 || { cat "$tmp/pip.log"; exit 1; }
+  (cd "$tmp" && "$tmp/venv/bin/python" -c "
+import fss
+assert fss.__file__.startswith('$tmp/venv'), fss.__file__
+r = fss.simulate(fss.Model(), control='dynamic', duration=5)
+print('pip-installed fss', fss.version()[0], 'from', fss.library_path, ': terminal error %.3f mm RMS' % (r.summary['terminal_error_rms_m'] * 1e3))")
+else
+  echo "pip install into a venv: not tried (${asan:+ASan build}${asan:-no venv/ensurepip module})"
+fi
