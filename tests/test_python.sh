@@ -17,25 +17,44 @@ fi
 lib="$FSS_BUILD_DIR/libfss.so"
 export FSS_LIB="$lib" PYTHONDONTWRITEBYTECODE=1
 asan=$(ldd "$lib" | awk '/libasan/ {print $3}')
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
 if [ -n "$asan" ]; then
-  # Python is not built with ASan: preload the runtime; LeakSanitizer reports only what is
-  # unreachable at exit and interpreter allocations are suppressed (python/tests/lsan.supp)
-  export LD_PRELOAD="$asan" PYTHONMALLOC=malloc
-  export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=1:abort_on_error=1"
-  export LSAN_OPTIONS="suppressions=$FSS_SOURCE_DIR/python/tests/lsan.supp:print_suppressions=0"
+  # Python is not built with ASan: preload the runtime. The interpreter keeps allocations to its
+  # exit that LeakSanitizer reports; the leak reports are logged and only those with a frame in
+  # libfss (a function fss_*) fail the test (lsan_check below). Memory errors abort at once.
+  export LD_PRELOAD="$asan" PYTHONMALLOC=malloc FSS_ASAN=1
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0:log_path=$tmp/asan"
+  export LSAN_OPTIONS="exitcode=0"
 fi
+lsan_check() { # fail on a leak report that names a libfss function
+  [ -n "$asan" ] || return 0
+  local ours
+  ours=$(cat "$tmp"/asan.* 2>/dev/null | awk 'BEGIN {RS = ""} / in fss_/' || true)
+  if [ -n "$ours" ]; then echo "LeakSanitizer: leaks in libfss:"; echo "$ours"; exit 1; fi
+  if cat "$tmp"/asan.* 2>/dev/null | grep -q "ERROR: AddressSanitizer"; then cat "$tmp"/asan.*; exit 1; fi
+  rm -f "$tmp"/asan.*
+}
 echo "python: $py ($("$py" --version 2>&1)), FSS_LIB=$lib${asan:+, LD_PRELOAD=$asan}"
 cd "$FSS_SOURCE_DIR"
 # 1. from the repository root, as the README says (the package finds build/libfss.so itself when
 #    the build folder is build/; FSS_LIB points at this test's build folder)
 PYTHONPATH=python "$py" -c "import fss; assert fss.library_path == '$lib', fss.library_path"
+lsan_check
 # 2. the tests
-FSS_BIN="$FSS_BIN" PYTHONPATH=python "$py" python/tests/test_fss.py
+FSS_BIN="$FSS_BIN" PYTHONPATH=python "$py" python/tests/test_fss.py || { cat "$tmp"/asan.* 2>/dev/null; exit 1; }
+lsan_check
+if [ -n "$asan" ]; then
+  echo "LeakSanitizer: no leak in libfss"
+  # the check can fail: 100 handles never freed are reported as a leak in fss_model_def_new
+  PYTHONPATH=python "$py" -c "import fss; [fss._c.fss_model_def_new(0) for i in range(100)]"
+  cat "$tmp"/asan.* | awk 'BEGIN {RS = ""} / in fss_model_def_new/' | grep -q "leak of" \
+    || { echo "LeakSanitizer did not see a deliberate leak: the leak check is blind"; exit 1; }
+  rm -f "$tmp"/asan.*
+fi
 # 3. pip install into a virtual environment that uses the system's numpy and cffi (offline:
 #    Debian's setuptools builds it)
 if [ -z "$asan" ] && "$py" -c "import venv, ensurepip" 2>/dev/null; then
-  tmp=$(mktemp -d)
-  trap 'rm -rf "$tmp"' EXIT
   cp -r python "$tmp/src"
   "$py" -m venv --system-site-packages "$tmp/venv"
   "$tmp/venv/bin/pip" install --no-build-isolation --no-index -q "$tmp/src" >"$tmp/pip.log" 2>&1 || { cat "$tmp/pip.log"; exit 1; }

@@ -140,7 +140,8 @@ def load():
     errors = []
     for path in library_candidates():
         try:
-            lib = ffi.dlopen(path)
+            # RTLD_NODELETE: stays mapped to the end (leak reports under ASan can name its functions)
+            lib = ffi.dlopen(path, ffi.RTLD_NOW | getattr(ffi, "RTLD_NODELETE", 0))
             break
         except OSError as e:
             errors.append(f"{path}: {e}")

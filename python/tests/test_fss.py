@@ -238,6 +238,8 @@ class Lifetime(unittest.TestCase):
             if i == 200:
                 ref = rss_kb()
         growth = rss_kb() - ref
+        if os.environ.get("FSS_ASAN"):  # ASan's quarantine keeps freed memory: LeakSanitizer checks at exit
+            return
         self.assertLess(growth, 4096, f"resident memory grew by {growth} kB over 800 simulations")
 
 
