@@ -40,6 +40,9 @@ cd "$FSS_SOURCE_DIR"
 # 1. from the repository root, as the README says (the package finds build/libfss.so itself when
 #    the build folder is build/; FSS_LIB points at this test's build folder)
 PYTHONPATH=python "$py" -c "import fss; assert fss.library_path == '$lib', fss.library_path"
+if [ "$(cd "$FSS_BUILD_DIR" && pwd -P)" = "$(cd "$FSS_SOURCE_DIR" && pwd -P)/build" ]; then # found without FSS_LIB
+  (unset FSS_LIB; PYTHONPATH=python "$py" -c "import fss, os; assert os.path.samefile(fss.library_path, 'build/libfss.so'), fss.library_path")
+fi
 lsan_check
 # 2. the tests
 FSS_BIN="$FSS_BIN" PYTHONPATH=python "$py" python/tests/test_fss.py || { cat "$tmp"/asan.* 2>/dev/null; exit 1; }
@@ -52,7 +55,13 @@ if [ -n "$asan" ]; then
     || { echo "LeakSanitizer did not see a deliberate leak: the leak check is blind"; exit 1; }
   rm -f "$tmp"/asan.*
 fi
-# 3. pip install into a virtual environment that uses the system's numpy and cffi (offline:
+# 3. the Bode example (it checks its linear model against the simulation and fails beyond 5 %)
+if [ -z "$asan" ] && "$py" -c "import scipy, matplotlib" 2>/dev/null; then
+  PYTHONPATH=python "$py" examples/python/bode_wind_to_error.py -o "$tmp/bode.png"
+else
+  echo "examples/python/bode_wind_to_error.py: not run ($([ -n "$asan" ] && echo "ASan build" || echo "no scipy/matplotlib"))"
+fi
+# 4. pip install into a virtual environment that uses the system's numpy and cffi (offline:
 #    Debian's setuptools builds it)
 if [ -z "$asan" ] && "$py" -c "import venv, ensurepip" 2>/dev/null; then
   cp -r python "$tmp/src"
@@ -64,5 +73,5 @@ assert fss.__file__.startswith('$tmp/venv'), fss.__file__
 r = fss.simulate(fss.Model(), control='dynamic', duration=5)
 print('pip-installed fss', fss.version()[0], 'from', fss.library_path, ': terminal error %.3f mm RMS' % (r.summary['terminal_error_rms_m'] * 1e3))")
 else
-  echo "pip install into a venv: not tried (${asan:+ASan build}${asan:-no venv/ensurepip module})"
+  echo "pip install into a venv: not tried ($([ -n "$asan" ] && echo "ASan build" || echo "no venv/ensurepip module"))"
 fi

@@ -92,3 +92,5 @@ fig.tight_layout()
 fig.savefig(args.output, dpi=120)
 print(f"static compliance |ex/F| at 1 mHz: {10 ** (mag[0] / 20) * 1e3:.4g} mm/N; peak at "
       f"{f[np.argmax(mag)]:.3f} Hz; linear vs nonlinear ex: RMS difference {rel * 100:.2f} %; wrote {args.output}")
+if rel > 0.05:
+    raise SystemExit(f"the linear model misses the simulation by {rel * 100:.1f} % (more than 5 %)")

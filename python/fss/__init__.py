@@ -14,6 +14,7 @@ import json
 import math
 import numbers
 import os
+import warnings
 
 import numpy as np
 
@@ -107,9 +108,14 @@ class Model:
             if fp >= 0:
                 preset_id = fp
         if preset is not None:
+            file_preset = preset_id if model_file is not None and fp >= 0 else None
             preset_id = _c.fss_preset_from_name(str(preset).encode())
             if preset_id < 0:
                 raise ValueError(f"preset '{preset}': must be paper|physical")
+            if file_preset is not None and file_preset != preset_id:
+                warnings.warn(f"preset {preset}, but {model_file} says \"preset\": "
+                              f"\"{_ffi.string(_c.fss_preset_name(file_preset)).decode()}\"; the file's values "
+                              f"override the {preset} preset wherever it sets them", stacklevel=2)
         d = _ffi.gc(_c.fss_model_def_new(preset_id), _c.fss_model_def_free)
         if model_file is not None:
             if _c.fss_model_def_load_file(d, model_file.encode(), err, _ERRLEN):

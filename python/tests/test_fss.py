@@ -130,7 +130,8 @@ class Documents(unittest.TestCase):
             again = fss.Model(model_file=path)
             self.assertEqual(again.params(), p)  # derived block and model hash included
             self.assertEqual(again.get("preset"), "physical")
-            self.assertNotEqual(fss.Model(model_file=path, preset="paper").params()["provenance"]["preset"], "physical")
+            with self.assertWarns(UserWarning):  # as the CLI warns: --preset contradicts the file
+                self.assertEqual(fss.Model(model_file=path, preset="paper").get("preset"), "paper")
 
     def test_modes_equal_cli(self):
         self.assertEqual(fss.modes(fss.Model()), cli_json("modes"))
