@@ -32,7 +32,7 @@ lsan_check() { # fail on a leak report that names a libfss function
   local ours
   ours=$(cat "$tmp"/asan.* 2>/dev/null | awk 'BEGIN {RS = ""} / in fss_/' || true)
   if [ -n "$ours" ]; then echo "LeakSanitizer: leaks in libfss:"; echo "$ours"; exit 1; fi
-  if cat "$tmp"/asan.* 2>/dev/null | grep -q "ERROR: AddressSanitizer"; then cat "$tmp"/asan.*; exit 1; fi
+  if grep -qs "ERROR: AddressSanitizer" "$tmp"/asan.*; then cat "$tmp"/asan.*; exit 1; fi
   rm -f "$tmp"/asan.*
 }
 echo "python: $py ($("$py" --version 2>&1)), FSS_LIB=$lib${asan:+, LD_PRELOAD=$asan}"
@@ -51,8 +51,9 @@ if [ -n "$asan" ]; then
   echo "LeakSanitizer: no leak in libfss"
   # the check can fail: 100 handles never freed are reported as a leak in fss_model_def_new
   PYTHONPATH=python "$py" -c "import fss; [fss._c.fss_model_def_new(0) for i in range(100)]"
-  cat "$tmp"/asan.* | awk 'BEGIN {RS = ""} / in fss_model_def_new/' | grep -q "leak of" \
-    || { echo "LeakSanitizer did not see a deliberate leak: the leak check is blind"; exit 1; }
+  seen=$(cat "$tmp"/asan.* 2>/dev/null | awk 'BEGIN {RS = ""} / in fss_model_def_new/')
+  [[ "$seen" == *"leak of"* ]] || { echo "LeakSanitizer did not see a deliberate leak: the leak check is blind"; exit 1; }
+  echo "LeakSanitizer sees a deliberate leak: ${seen%%$'\n'*}"
   rm -f "$tmp"/asan.*
 fi
 # 3. the Bode example (it checks its linear model against the simulation and fails beyond 5 %)
