@@ -22,6 +22,12 @@
  * rotational one (either may be NULL). Returns non-zero (message printed) on a bad value. */
 int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gain_rot);
 
+/* --gain / --gain-rot (from the command line, --set or the model file) with a controller that does
+ * not use them: message naming the source, returns 2; 0 otherwise. */
+int cli_check_gain_use(const char *cmd, const cli_model_opts *mo, const fss_model *m);
+
+#include "fss/linear.h"
+
 /* Read a wind CSV for --wind; returns non-zero (message printed) on bad input. */
 int cli_read_wind_csv(const char *path, double **t, double **v, int *n, int *is_speed);
 

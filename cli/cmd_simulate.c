@@ -105,6 +105,29 @@ static void write_row(FILE *fp, const fss_sim_record *r)
     fputc('\n', fp);
 }
 
+/* Why a run stopped, in words. */
+static const char *diverged_text(const fss_sim_summary *sum, const fss_model *m)
+{
+    static char buf[160];
+    switch (sum->diverged_reason) {
+    case FSS_DIVERGED_NON_FINITE: return "a state became non-finite";
+    case FSS_DIVERGED_TERMINAL_ERROR:
+        snprintf(buf, sizeof buf, "terminal error beyond sim.divergence_bound_m = %g m", m->def.sim.divergence_bound_m);
+        return buf;
+    case FSS_DIVERGED_PLATFORM_OFFSET:
+        snprintf(buf, sizeof buf, "platform offset beyond sim.platform_offset_bound_m = %g m", m->def.sim.platform_offset_bound_m);
+        return buf;
+    case FSS_DIVERGED_SAS_WORKSPACE:
+        snprintf(buf, sizeof buf, "the SAS left its workspace (sas.workspace_radius_m = %g m)", m->def.sas.workspace_radius_m);
+        return buf;
+    case FSS_DIVERGED_LEG_STROKE:
+        snprintf(buf, sizeof buf, "a SAS leg beyond its stroke (sas.leg_stroke_m = %g m)", m->def.sas.leg_stroke_m);
+        return buf;
+    case FSS_DIVERGED_SINGULAR: return "the equations could not be evaluated (singular pose)";
+    default: return "unknown";
+    }
+}
+
 int cmd_simulate(int argc, char **argv)
 {
     const char *csv = NULL, *wind_file = NULL, *gain = NULL, *gain_rot = NULL, *ab_file = NULL;
@@ -136,7 +159,7 @@ int cmd_simulate(int argc, char **argv)
     }
     if (cli_add_gain_overrides(&mo, gain, gain_rot)) return 2;
     fss_model *m = malloc(sizeof *m);
-    if (!m || cli_resolve_model(&mo, m)) {
+    if (!m || cli_resolve_model(&mo, m) || cli_check_gain_use("simulate", &mo, m)) {
         free(m);
         return 2;
     }
@@ -183,6 +206,11 @@ int cmd_simulate(int argc, char **argv)
     } else {
         fss_sim_set_detail(s, 0);
     }
+    /* the linear stability of this run's sampled loop (about the unloaded equilibrium; cheap) */
+    char serr[512];
+    fss_stability stab;
+    int have_stab = fss_closed_loop_stability(m, &stab, serr, sizeof serr) == 0;
+    if (!have_stab) fprintf(stderr, "fss simulate: warning: no closed-loop stability: %s\n", serr);
     int tty = isatty(2);
     long total = fss_sim_total_steps(s), k = 0;
     while (fss_sim_step(s)) {
@@ -195,25 +223,36 @@ int cmd_simulate(int argc, char **argv)
     fss_sim_get_summary(s, &sum);
     if (sum.diverged) {
         if (csv) write_row(out.fp, fss_sim_last(s)); /* the state that exceeded the bound */
-        fprintf(stderr, "fss simulate: warning: the run diverged at t = %.2f s (terminal error beyond %g m or non-finite); "
-                        "outputs cover the run up to then\n", sum.diverged_at_s, m->def.sim.divergence_bound_m);
+        fprintf(stderr, "fss simulate: warning: the run diverged at t = %.2f s (%s); outputs cover the run up to then\n",
+                sum.diverged_at_s, diverged_text(&sum, m));
     }
     if (csv && cli_output_commit(&out)) {
+        if (have_stab) fss_stability_free(&stab);
         fss_sim_free(s);
         free(m);
         return 2;
     }
     if (as_json) {
-        json_t *o = fss_sim_summary_object(m, &sum); /* control, gain, gain_rot, provenance included */
+        json_t *o = fss_sim_summary_object(m, &sum, have_stab ? &stab : NULL); /* with control, gains, provenance */
         cli_print_json(o);
         json_decref(o);
     } else if (!csv) {
         printf("terminal error %.2f mm RMS (max %.2f mm), pointing %.2f arcmin RMS, platform offset max %.2f mm, "
-               "SAS displacement max %.2f mm, leg force max %.0f N%s\n",
+               "SAS displacement max %.2f mm, leg force max %.0f N",
                sum.terminal_error_rms_m * 1e3, sum.terminal_error_max_m * 1e3, sum.pointing_error_rms_arcmin,
-               sum.platform_offset_max_m * 1e3, sum.sas_displacement_max_m * 1e3, sum.leg_force_max_N,
-               sum.diverged ? " (diverged)" : "");
+               sum.platform_offset_max_m * 1e3, sum.sas_displacement_max_m * 1e3, sum.leg_force_max_N);
+        static const char *const limit_text[3] = {"SAS workspace", "leg stroke", "leg force"};
+        for (int q = 0; q < 3; q++)
+            if (sum.limit_steps[q])
+                printf("; %s limit exceeded in %ld steps from t = %.2f s", limit_text[q], sum.limit_steps[q],
+                       sum.first_limit_at_s[q]);
+        if (sum.diverged) printf("; DIVERGED at t = %.2f s: %s", sum.diverged_at_s, diverged_text(&sum, m));
+        if (have_stab && !stab.stable)
+            printf("; closed loop NOT STABLE (growth %.3g 1/s at %.3g Hz%s)", stab.max_growth_rate_per_s,
+                   stab.critical_frequency_hz, stab.excited_integrators ? ", drifting integrator" : "");
+        printf("\n");
     }
+    if (have_stab) fss_stability_free(&stab);
     fss_sim_free(s);
     free(m);
     return 0;

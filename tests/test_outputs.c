@@ -140,7 +140,7 @@ static void test_lifetime(void)
             }
             fss_sim_summary sum;
             fss_sim_get_summary(s, &sum);
-            char *js = fss_sim_summary_json(m, &sum);
+            char *js = fss_sim_summary_json(m, &sum, NULL);
             ok += js && strstr(js, "\"steps\": 10") != NULL;
             fss_free(js);
         }

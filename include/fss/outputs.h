@@ -9,6 +9,8 @@
 #include <stddef.h>
 
 #include "fss/cable_analysis.h"
+#include "fss/linear.h"
+#include "fss/lumped.h"
 #include "fss/model.h"
 #include "fss/sim.h"
 #include "fss/sweep.h"
@@ -21,24 +23,29 @@ extern "C" {
  * "derived" block (composite cabin, nominal cables and legs) and "provenance". */
 char *fss_params_json(const fss_model *m);
 
-/* `fss simulate --json`: the summary's statistics, then "control", "gain", "gain_rot" (of m) and
- * "provenance". Numbers are printed with 12 significant digits, as by the CLI. */
-char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s);
+/* `fss simulate --json`: the summary's statistics, then "control", "gain", "gain_rot" (of m), the
+ * closed loop's stability from stab (fss_closed_loop_stability of m; NULL: null fields, as when it
+ * could not be computed) and "provenance". Numbers are printed with 12 significant digits. */
+char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s, const fss_stability *stab);
+
+/* `fss stability --json`: computes fss_closed_loop_stability(m); NULL with a message in err. */
+char *fss_stability_json(const fss_model *m, char *err, size_t errlen);
 
 /* `fss modes --json`: modes about the unloaded equilibrium, the K, M, C matrices, the axis
- * stiffness. Returns NULL with a message in err when the modes cannot be computed. */
-char *fss_modes_json(const fss_model *m, char *err, size_t errlen);
+ * stiffness; with cable.model = lumped also the ncoupled lowest coupled modes of platform and
+ * cables (1..1000; `--coupled-modes`, 24 by default). NULL with a message in err on failure. */
+char *fss_modes_json(const fss_model *m, int ncoupled, char *err, size_t errlen);
 /* Stiffness along each axis as a step response sees it: 1 / (K^-1)_ii (0 if K is singular). */
 void fss_modes_axis_stiffness(const fss_modes *md, double k[6]);
 
 /* `fss sweep --json` of finished runs (fss_sweep_gains with the same gains, nseeds and
  * fixed_gain_rot; m the base model with control.kind dynamic): per gain the mean and standard
  * deviation of the terminal RMS error over the seeds that did not diverge, diverged counts, the
- * best gain among those without any diverged run. */
+ * best gain among those without any diverged run; then how it ran: jobs, ranks, wall_s. */
 char *fss_sweep_json(const fss_model *m, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
-                     const fss_sweep_run *runs);
-/* Run the sweep (control.kind forced to dynamic, as `fss sweep` does) and return its JSON; NULL
- * with a message in err when base is invalid or memory runs out. */
+                     const fss_sweep_run *runs, int jobs, int ranks, double wall_s);
+/* Run the sweep on jobs threads of this process (control.kind forced to dynamic, as `fss sweep`
+ * does) and return its JSON; NULL with a message in err when base is invalid or memory runs out. */
 char *fss_sweep_gains_json(const fss_model_def *base, const double *gains, int ngains, int nseeds,
                            double fixed_gain_rot, int jobs, char *err, size_t errlen);
 

@@ -22,7 +22,8 @@ from . import _lib
 
 _ffi, _c, library_path = _lib.load()
 
-__all__ = ["Model", "SimResult", "FssError", "simulate", "modes", "sweep", "columns", "version", "library_path"]
+__all__ = ["Model", "SimResult", "LinearModel", "FssError", "simulate", "modes", "linearize", "stability", "sweep",
+           "columns", "version", "library_path"]
 
 _ERRLEN = 2048
 
@@ -256,8 +257,39 @@ def _wind_series(wind, dt):
     return t, v, is_speed
 
 
+def _run_model(model, control, gain, gain_rot, overrides, duration=None, seed=None):
+    """The model of one run: model with the run's options applied as the CLI applies them
+    (options, then --set, then --gain / --gain-rot)."""
+    d = model._def_copy()
+    if control is not None:
+        _set(d, "control.kind", control)
+    if duration is not None:
+        _set(d, "sim.duration_s", float(duration))
+    if seed is not None:
+        _set(d, "sim.seed", int(seed))
+    for path, value in (overrides or {}).items():
+        _set(d, path, value)
+    if gain is not None:
+        _set(d, "control.gain", float(gain))
+        _set(d, "control.gain_rot", float(gain))
+    if gain_rot is not None:
+        _set(d, "control.gain_rot", float(gain_rot))
+    return Model._from_def(d)
+
+
+def _stability_of(model):
+    """fss_closed_loop_stability of model in a buffer (freed with it), or None (warned) if it fails."""
+    buf = _ffi.new("char[]", _c.fss_sizeof(b"fss_stability"))
+    st = _ffi.cast("fss_stability *", buf)
+    err = _err()
+    if _c.fss_closed_loop_stability(model._m, st, err, _ERRLEN):
+        warnings.warn("no closed-loop stability: " + _text(err), stacklevel=3)
+        return None
+    return buf, _ffi.gc(st, _c.fss_stability_free)
+
+
 def simulate(model, control=None, gain=None, duration=None, seed=None, wind=None, every=1, gain_rot=None,
-             overrides=None, series=True):
+             overrides=None, series=True, stability=True):
     """The coupled simulation of `fss simulate` (Sects. 7, 8).
 
     control  -- "none" | "kinematic" | "dynamic" (None: the model's control.kind, "none" in the presets),
@@ -272,6 +304,8 @@ def simulate(model, control=None, gain=None, duration=None, seed=None, wind=None
                 sim.dt_s, or a dict {"force_N": ...} / {"v_mps": ...} (optionally with "t_s")
     every    -- keep every N-th step in .series (as --every); series=False keeps none (faster)
     overrides-- more {"path": value} for this run, as --set
+    stability-- compute the closed loop's linear stability for the summary's closed_loop_* fields,
+                as the CLI does (tens of ms); False leaves them None
     """
     if int(every) != every or every < 1:
         raise ValueError(f"every={every}: must be an integer >= 1")
@@ -279,21 +313,7 @@ def simulate(model, control=None, gain=None, duration=None, seed=None, wind=None
     kind = control
     if control is not None and not isinstance(control, str):
         user, kind = control, "user"
-    d = model._def_copy()
-    if kind is not None:
-        _set(d, "control.kind", kind)
-    if duration is not None:
-        _set(d, "sim.duration_s", float(duration))
-    if seed is not None:
-        _set(d, "sim.seed", int(seed))
-    for path, value in (overrides or {}).items():
-        _set(d, path, value)
-    if gain is not None:
-        _set(d, "control.gain", float(gain))
-        _set(d, "control.gain_rot", float(gain))
-    if gain_rot is not None:
-        _set(d, "control.gain_rot", float(gain_rot))
-    run_model = Model._from_def(d)
+    run_model = _run_model(model, kind, gain, gain_rot, overrides, duration, seed)
     m = run_model._m
     if user is None and run_model.get("control.kind") == "user":
         raise ValueError("control.kind=user: pass the controller itself as control=")
@@ -340,7 +360,8 @@ def simulate(model, control=None, gain=None, duration=None, seed=None, wind=None
     if s.diverged and series:  # the state that exceeded the bound, as the CSV has it
         values(last(sim), buf + n * ncol)
         n += 1
-    summary = json.loads(_take_string(_c.fss_sim_summary_json(m, s)))
+    stab = _stability_of(run_model) if stability and user is None else None
+    summary = json.loads(_take_string(_c.fss_sim_summary_json(m, s, stab[1] if stab else _ffi.NULL)))
     out = {}
     for i, (name, fmt) in enumerate(columns()):
         col = rows[:n, i].copy()
@@ -348,10 +369,12 @@ def simulate(model, control=None, gain=None, duration=None, seed=None, wind=None
     return SimResult(run_model, summary, out)
 
 
-def modes(model):
-    """Modes of the cable platform carrying the cabin: the dict of `fss modes --json`."""
+def modes(model, coupled_modes=24):
+    """Modes of the cable platform carrying the cabin: the dict of `fss modes --json`
+    (coupled_modes: with cable.model=lumped, the number of coupled platform + cable modes, as
+    --coupled-modes)."""
     err = _err()
-    s = _take_string(_c.fss_modes_json(model._m, err, _ERRLEN))
+    s = _take_string(_c.fss_modes_json(model._m, int(coupled_modes), err, _ERRLEN))
     if s is None:
         raise FssError("modes: " + _text(err))
     return json.loads(s)
@@ -378,4 +401,56 @@ def sweep(model, gains, seeds=1, jobs=None, gain_rot=None):
                                              _ffi.from_buffer(g)), int(g.size), int(seeds), fixed, jobs, err, _ERRLEN))
     if s is None:
         raise ValueError("sweep: " + _text(err))
+    return json.loads(s)
+
+
+class LinearModel:
+    """The coupled plant linearised about its unloaded equilibrium (fss_linearize, `fss linearize`):
+    x' = A x + B u, y = C x + D u (deviations, SI), numpy arrays at full precision; state_names,
+    input_names, output_names as in `fss linearize --json`; x0 the equilibrium. The controller is
+    not part of it: the SAS command is an input (docs/stability.md)."""
+
+    def __init__(self, A, B, C, D, x0, state_names, input_names, output_names):
+        self.A, self.B, self.C, self.D, self.x0 = A, B, C, D, x0
+        self.state_names, self.input_names, self.output_names = state_names, input_names, output_names
+
+    def index(self, kind, name):
+        """Position of a named state ("x"), input ("u") or output ("y")."""
+        names = {"x": self.state_names, "u": self.input_names, "y": self.output_names}[kind]
+        return names.index(name)
+
+    def __iter__(self):  # A, B, C, D = fss.linearize(m)
+        return iter((self.A, self.B, self.C, self.D))
+
+
+def linearize(model):
+    """The plant linearised (fss_linearize): a LinearModel with numpy A, B, C, D and the names."""
+    lm = _ffi.new("fss_linear_model *")
+    err = _err()
+    if _c.fss_linearize(model._m, lm, err, _ERRLEN):
+        raise FssError("linearize: " + _text(err))
+
+    def arr(field, rows, cols):
+        return np.frombuffer(_ffi.buffer(field), dtype=np.float64).reshape(rows, cols).copy()
+
+    def names(table, n):
+        return [_ffi.string(table[i]).decode() for i in range(n)]
+
+    nx, nu, ny = 24, 12, 18
+    return LinearModel(arr(lm.A, nx, nx), arr(lm.B, nx, nu), arr(lm.C, ny, nx), arr(lm.D, ny, nu),
+                       arr(lm.x0, 1, nx)[0], names(_c.fss_lin_state_names, nx), names(_c.fss_lin_input_names, nu),
+                       names(_c.fss_lin_output_names, ny))
+
+
+def stability(model, control=None, gain=None, gain_rot=None, overrides=None):
+    """Linear stability of the sampled closed loop exactly as fss.simulate runs it: the dict of
+    `fss stability --json` (every eigenvalue of the one-period map as growth rate and frequency).
+    control, gain (sets gain_rot too), gain_rot and overrides as in fss.simulate."""
+    if control is not None and not isinstance(control, str):
+        raise ValueError("stability: control must be none|kinematic|dynamic (a Python controller has no linear model)")
+    run_model = _run_model(model, control, gain, gain_rot, overrides)
+    err = _err()
+    s = _take_string(_c.fss_stability_json(run_model._m, err, _ERRLEN))
+    if s is None:
+        raise ValueError("stability: " + _text(err))
     return json.loads(s)

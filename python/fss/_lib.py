@@ -32,9 +32,26 @@ typedef struct {
     double leg_force_deviation_max_N;
     long cable_slack_steps;
     long workspace_violations;
+    long limit_steps[3];
+    double first_limit_at_s[3];
     int diverged;
+    int diverged_reason;
     double diverged_at_s;
 } fss_sim_summary;
+
+typedef struct fss_stability fss_stability;
+
+typedef struct {
+    double A[24][24], B[24][12];
+    double C[18][24], D[18][12];
+    double x0[24];
+} fss_linear_model;
+extern const char *const fss_lin_state_names[24];
+extern const char *const fss_lin_input_names[12];
+extern const char *const fss_lin_output_names[18];
+int fss_linearize(const fss_model *m, fss_linear_model *out, char *err, size_t errlen);
+int fss_closed_loop_stability(const fss_model *m, fss_stability *out, char *err, size_t errlen);
+void fss_stability_free(fss_stability *st);
 
 typedef struct {
     double t_s;
@@ -93,8 +110,9 @@ long fss_sim_total_steps(const fss_sim *s);
 void fss_sim_set_detail(fss_sim *s, int detail);
 
 char *fss_params_json(const fss_model *m);
-char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s);
-char *fss_modes_json(const fss_model *m, char *err, size_t errlen);
+char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s, const fss_stability *stab);
+char *fss_stability_json(const fss_model *m, char *err, size_t errlen);
+char *fss_modes_json(const fss_model *m, int ncoupled, char *err, size_t errlen);
 char *fss_sweep_gains_json(const fss_model_def *base, const double *gains, int ngains, int nseeds,
                            double fixed_gain_rot, int jobs, char *err, size_t errlen);
 int fss_sim_column_count(void);
@@ -105,7 +123,7 @@ void fss_free(void *p);
 """
 
 # structs whose layout the declarations above must match
-CHECKED_STRUCTS = ("fss_sim_summary", "fss_measurement", "fss_sas_command", "fss_controller")
+CHECKED_STRUCTS = ("fss_sim_summary", "fss_measurement", "fss_sas_command", "fss_controller", "fss_linear_model")
 
 
 def _repo_build_lib():

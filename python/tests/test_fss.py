@@ -141,11 +141,52 @@ class Documents(unittest.TestCase):
         want = cli_json("sweep", "--duration", "20", "--gain-from", "0", "--gain-to", "4", "--gain-step", "1",
                         "--seeds", "2", "--jobs", "2")
         got = fss.sweep(fss.Model(overrides={"sim.duration_s": 20}), [0 + i * 1.0 for i in range(5)], seeds=2, jobs=1)
+        self.assertEqual((got.pop("jobs"), got.pop("ranks")), (1, 1))
+        self.assertGreater(got.pop("wall_s"), 0)
+        for k in ("jobs", "wall_s"):  # how it ran, not what it found
+            want.pop(k)
+        want.pop("ranks")
         self.assertEqual(got, want)
         want = cli_json("sweep", "--duration", "10", "--gain-from", "1", "--gain-to", "2", "--gain-step", "0.5",
-                        "--gain-rot", "0.3")
-        got = fss.sweep(fss.Model(overrides={"sim.duration_s": 10}), [1 + i * 0.5 for i in range(3)], gain_rot=0.3)
+                        "--gain-rot", "0.3", "--jobs", "2")
+        got = fss.sweep(fss.Model(overrides={"sim.duration_s": 10}), [1 + i * 0.5 for i in range(3)], gain_rot=0.3,
+                        jobs=2)
+        got.pop("wall_s"), want.pop("wall_s")
         self.assertEqual(got, want)
+
+    def test_modes_lumped_equal_cli(self):
+        m = fss.Model("physical", overrides={"cable.model": "lumped"})
+        self.assertEqual(fss.modes(m, coupled_modes=8),
+                         cli_json("modes", "--preset", "physical", "--set", "cable.model=lumped", "--coupled-modes", "8"))
+
+    def test_stability_equal_cli(self):
+        for args, kw in ((["--control", "dynamic", "--gain", "2.2"], dict(control="dynamic", gain=2.2)),
+                         (["--control", "dynamic", "--gain", "1.5", "--set", "control.delay_compensation=extrapolate"],
+                          dict(control="dynamic", gain=1.5, overrides={"control.delay_compensation": "extrapolate"})),
+                         ([], {})):
+            self.assertEqual(fss.stability(fss.Model(), **kw), cli_json("stability", *args))
+        # and the summary of a run carries the same verdict
+        st = fss.stability(fss.Model(), control="dynamic", gain=2.2)
+        r = fss.simulate(fss.Model(), control="dynamic", gain=2.2, duration=1, series=False)
+        self.assertEqual(r.summary["closed_loop_stable"], st["stable"])
+        self.assertEqual(r.summary["closed_loop_growth_rate_per_s"], st["max_growth_rate_per_s"])
+
+    def test_linearize_equal_cli(self):
+        """numpy A, B, C, D at full precision; the CLI prints 12 significant digits."""
+        lin, want = fss.linearize(fss.Model()), cli_json("linearize")
+        for k in "ABCD":
+            got = np.vectorize(lambda v: float("%.12g" % v))(getattr(lin, k))
+            np.testing.assert_array_equal(got, np.array(want[k]), k)
+        self.assertEqual(lin.state_names, want["state_names"])
+        self.assertEqual(lin.input_names, want["input_names"])
+        self.assertEqual(lin.output_names, want["output_names"])
+        A, B, C, D = lin
+        self.assertEqual((A.shape, B.shape, C.shape, D.shape), ((24, 24), (24, 12), (18, 24), (18, 12)))
+        # the platform block of A is the -M^-1 K of fss modes (two formulations of the same plant)
+        md = fss.modes(fss.Model())
+        MK = -np.linalg.solve(np.array(md["mass_matrix"]), np.array(md["stiffness_matrix"]))
+        i = lin.index("x", "platform_x_m")
+        np.testing.assert_allclose(A[i + 6:i + 12, i:i + 6], MK, rtol=1e-4, atol=1e-6 * np.abs(MK).max())
 
 
 class BadInput(unittest.TestCase):
@@ -193,8 +234,8 @@ class UserController(unittest.TestCase):
         want = fss.simulate(m, control="dynamic", duration=8)
         got = fss.simulate(m, control=dynamic, duration=8)
         self.assertEqual(got.summary["control"], "user")
-        for k in want.summary:
-            if k not in ("control", "provenance"):
+        for k in want.summary:  # a Python controller has no linear model: closed_loop_* are None
+            if k not in ("control", "provenance") and not k.startswith("closed_loop_"):
                 self.assertEqual(got.summary[k], want.summary[k], k)
         for k in want.series:
             np.testing.assert_array_equal(got.series[k], want.series[k], k)
@@ -233,7 +274,8 @@ class Lifetime(unittest.TestCase):
             if i % 10 == 0:
                 r = fss.simulate(m, control=lambda meas: ((0, 0, 0), (0, 0, 0)), seed=i)
             else:
-                r = fss.simulate(m, control="dynamic" if i % 2 else "none", seed=i, series=i % 3 == 0)
+                r = fss.simulate(m, control="dynamic" if i % 2 else "none", seed=i, series=i % 3 == 0,
+                                 stability=i % 100 == 1)
             self.assertEqual(r.summary["steps"], 20)
             fss.modes(m) if i % 100 == 0 else None
             if i == 200:

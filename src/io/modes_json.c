@@ -1,4 +1,6 @@
 /* The JSON of `fss modes --json`: modes of the cable platform carrying the cabin (Sect. 6). */
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "io/outputs_json.h"
@@ -33,7 +35,7 @@ void fss_modes_axis_stiffness(const fss_modes *md, double k[6])
         for (int i = 0; i < 6; i++) k[i] = 1.0 / Ki.a[i][i];
 }
 
-json_t *fss_modes_object(const fss_model *m, const fss_modes *md)
+json_t *fss_modes_object(const fss_model *m, const fss_modes *md, const fss_lumped_mode *lm, int nlm)
 {
     double axis_k[6];
     fss_modes_axis_stiffness(md, axis_k);
@@ -66,13 +68,39 @@ json_t *fss_modes_object(const fss_model *m, const fss_modes *md)
     json_object_set_new(root, "platform_equation",
                         json_string(m->def.cable.platform_equation == FSS_EQ_PRINTED ? "printed" : "complete"));
     json_object_set_new(root, "reference_point", json_string("cable-platform centre O_C, global axes"));
+    if (lm) {
+        json_t *cm = json_array();
+        for (int k = 0; k < nlm; k++)
+            json_array_append_new(cm, json_pack("{s:f,s:f,s:i,s:s}", "frequency_hz", lm[k].frequency_hz, "platform_share",
+                                                lm[k].platform_share, "cable", lm[k].cable, "label", lm[k].label));
+        json_object_set_new(root, "coupled_modes", cm);
+        json_object_set_new(root, "lumped_elements", json_integer(m->def.cable.lumped_elements));
+    }
     json_object_set_new(root, "provenance", fss_provenance_object(m));
     return root;
 }
 
-char *fss_modes_json(const fss_model *m, char *err, size_t errlen)
+char *fss_modes_json(const fss_model *m, int ncoupled, char *err, size_t errlen)
 {
+    fss_lumped_mode *lm = NULL;
+    int nlm = 0;
+    if (m->def.cable.model == FSS_CABLE_LUMPED) { /* the coupled modes of platform + chains */
+        if (ncoupled < 1 || ncoupled > 1000) {
+            if (err) snprintf(err, errlen, "coupled modes: %d: must be in 1..1000", ncoupled);
+            return NULL;
+        }
+        char e2[512];
+        if (!(lm = malloc(sizeof *lm * (size_t)ncoupled))) return NULL;
+        nlm = fss_lumped_modes_about(m, NULL, ncoupled, lm, e2, sizeof e2);
+        if (nlm < 0) {
+            if (err) snprintf(err, errlen, "lumped cables: %s", e2);
+            free(lm);
+            return NULL;
+        }
+    }
     fss_modes md;
-    if (fss_cable_modes(m, NULL, &md, err, errlen)) return NULL;
-    return fss_json_print_text(fss_modes_object(m, &md));
+    char *t = NULL;
+    if (fss_cable_modes(m, NULL, &md, err, errlen) == 0) t = fss_json_print_text(fss_modes_object(m, &md, lm, nlm));
+    free(lm);
+    return t;
 }

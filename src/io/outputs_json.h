@@ -16,11 +16,15 @@ json_t *fss_provenance_object(const fss_model *m);
 json_t *fss_derived_object(const fss_model *m);
 /* the summary's statistics alone (the keys of docs/cli.md) */
 json_t *fss_sim_stats_object(const fss_sim_summary *s);
-/* the whole `fss simulate --json` document */
-json_t *fss_sim_summary_object(const fss_model *m, const fss_sim_summary *s);
-json_t *fss_modes_object(const fss_model *m, const fss_modes *md);
+/* the whole `fss simulate --json` document (stab NULL: the closed-loop fields are null) */
+json_t *fss_sim_summary_object(const fss_model *m, const fss_sim_summary *s, const fss_stability *stab);
+/* lm: the nlm coupled modes of lumped cables, or NULL */
+json_t *fss_modes_object(const fss_model *m, const fss_modes *md, const fss_lumped_mode *lm, int nlm);
 json_t *fss_sweep_object(const fss_model *m, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
-                         const fss_sweep_run *runs);
+                         const fss_sweep_run *runs, int jobs, int ranks, double wall_s);
+/* the stability block (with_modes: every eigenvalue), and the whole `fss stability --json` document */
+json_t *fss_stability_object(const fss_stability *s, int with_modes);
+json_t *fss_stability_doc_object(const fss_model *m, const fss_stability *s);
 /* json_dumps with FSS_JSON_PRINT_FLAGS; takes ownership of v (decref'd, may be NULL) */
 char *fss_json_print_text(json_t *v);
 

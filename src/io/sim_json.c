@@ -25,25 +25,38 @@ json_t *fss_sim_stats_object(const fss_sim_summary *s)
     json_object_set_new(o, "cable_slack_steps", json_integer(s->cable_slack_steps));
     json_object_set_new(o, "workspace_violations", json_integer(s->workspace_violations));
     json_object_set_new(o, "diverged", json_boolean(s->diverged));
+    json_object_set_new(o, "diverged_reason", json_string(fss_diverged_reason_name(s->diverged_reason)));
     json_object_set_new(o, "diverged_at_s", s->diverged ? json_real(s->diverged_at_s) : json_null());
+    json_t *lim = json_object();
+    for (int k = 0; k < 3; k++) {
+        json_t *e = json_object();
+        json_object_set_new(e, "steps", json_integer(s->limit_steps[k]));
+        json_object_set_new(e, "first_at_s", s->limit_steps[k] ? json_real(s->first_limit_at_s[k]) : json_null());
+        json_object_set_new(lim, fss_limit_name(k), e);
+    }
+    json_object_set_new(o, "limits", lim);
     json_object_set_new(o, "steps", json_integer(s->steps));
     json_object_set_new(o, "t_end_s", json_real(s->t_end_s));
     return o;
 }
 
-json_t *fss_sim_summary_object(const fss_model *m, const fss_sim_summary *s)
+json_t *fss_sim_summary_object(const fss_model *m, const fss_sim_summary *s, const fss_stability *stab)
 {
     json_t *o = fss_sim_stats_object(s);
     json_object_set_new(o, "control", json_string(fss_control_name(m->def.control.kind)));
     json_object_set_new(o, "gain", json_real(m->def.control.gain));
     json_object_set_new(o, "gain_rot", json_real(m->def.control.gain_rot));
+    json_object_set_new(o, "closed_loop_stable", stab ? json_boolean(stab->stable) : json_null());
+    json_object_set_new(o, "closed_loop_growth_rate_per_s",
+                        stab && isfinite(stab->max_growth_rate_per_s) ? json_real(stab->max_growth_rate_per_s) : json_null());
+    json_object_set_new(o, "closed_loop_frequency_hz", stab ? json_real(stab->critical_frequency_hz) : json_null());
     json_object_set_new(o, "provenance", fss_provenance_object(m));
     return o;
 }
 
-char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s)
+char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s, const fss_stability *stab)
 {
-    return fss_json_print_text(fss_sim_summary_object(m, s));
+    return fss_json_print_text(fss_sim_summary_object(m, s, stab));
 }
 
 /* ---- the CSV columns: one table for the header, the rows and the bindings ---- */

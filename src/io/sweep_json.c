@@ -2,12 +2,13 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 #include "fss/handles.h"
 #include "io/outputs_json.h"
 
 json_t *fss_sweep_object(const fss_model *m, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
-                         const fss_sweep_run *runs)
+                         const fss_sweep_run *runs, int jobs, int ranks, double wall_s)
 {
     json_t *jg = json_array(), *jmean = json_array(), *jstd = json_array(), *jdiv = json_array(), *jsas = json_array();
     double best_rms = INFINITY, best_gain = NAN;
@@ -52,13 +53,23 @@ json_t *fss_sweep_object(const fss_model *m, const double *gains, int ngains, in
     json_object_set_new(o, "best_gain", isfinite(best_gain) ? json_real(best_gain) : json_null());
     json_object_set_new(o, "best_rms_m", isfinite(best_gain) ? json_real(best_rms) : json_null());
     json_object_set_new(o, "provenance", fss_provenance_object(m));
+    json_object_set_new(o, "jobs", json_integer(jobs));
+    json_object_set_new(o, "ranks", json_integer(ranks));
+    json_object_set_new(o, "wall_s", json_real(wall_s));
     return o;
 }
 
 char *fss_sweep_json(const fss_model *m, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
-                     const fss_sweep_run *runs)
+                     const fss_sweep_run *runs, int jobs, int ranks, double wall_s)
 {
-    return fss_json_print_text(fss_sweep_object(m, gains, ngains, nseeds, fixed_gain_rot, runs));
+    return fss_json_print_text(fss_sweep_object(m, gains, ngains, nseeds, fixed_gain_rot, runs, jobs, ranks, wall_s));
+}
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
 char *fss_sweep_gains_json(const fss_model_def *base, const double *gains, int ngains, int nseeds,
@@ -73,8 +84,9 @@ char *fss_sweep_gains_json(const fss_model_def *base, const double *gains, int n
     fss_model *m = fss_model_new(&def, err, errlen);
     fss_sweep_run *runs = malloc((size_t)ngains * (size_t)nseeds * sizeof *runs);
     char *s = NULL;
+    double t0 = wall_now();
     if (m && runs && fss_sweep_gains(&def, gains, ngains, nseeds, fixed_gain_rot, jobs, runs, NULL, NULL) == FSS_OK)
-        s = fss_sweep_json(m, gains, ngains, nseeds, fixed_gain_rot, runs);
+        s = fss_sweep_json(m, gains, ngains, nseeds, fixed_gain_rot, runs, jobs, 1, wall_now() - t0);
     if (m && !s && err) snprintf(err, errlen, "sweep: out of memory");
     free(runs);
     fss_model_free(m);

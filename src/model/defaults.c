@@ -91,6 +91,9 @@ static fss_cable_def default_cable(void)
     k.platform_equation = FSS_EQ_COMPLETE;
     set3(k.nominal_position_m, 0, 0, 150.3); /* Sect. 2 */
     set3(k.nominal_rotation_rad, 0, 0, 0);
+    k.model = FSS_CABLE_STRAIGHT; /* the paper's massless cables, both presets */
+    k.density_kgpm3 = 7850;       /* assumed: steel */
+    k.lumped_elements = 8;        /* assumed: static tensions within 0.3 % of the catenary (test_lumped) */
     return k;
 }
 
@@ -187,6 +190,8 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.sim.start = FSS_START_REST; /* Sect. 8: at rest when the wind starts */
     d.sim.stats_from_s = 0.0;
     d.sim.divergence_bound_m = 1.0;
+    d.sim.platform_offset_bound_m = 1.0; /* assumed: 30x the uncontrolled operational offset */
+    d.sim.stop_at_limits = 1;            /* assumed: a run past the SAS's limits has no physical meaning */
 
     if (preset == FSS_PRESET_PAPER) {
         /* the paper read literally: white noise of unit standard deviation per sample (Sect. 3.2),

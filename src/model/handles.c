@@ -50,6 +50,7 @@ size_t fss_sizeof(const char *type_name)
         {"fss_sim_summary", sizeof(fss_sim_summary)}, {"fss_sim_record", sizeof(fss_sim_record)},
         {"fss_measurement", sizeof(fss_measurement)}, {"fss_sas_command", sizeof(fss_sas_command)},
         {"fss_controller", sizeof(fss_controller)},   {"fss_sweep_run", sizeof(fss_sweep_run)},
+        {"fss_stability", sizeof(fss_stability)},     {"fss_linear_model", sizeof(fss_linear_model)},
     };
     for (size_t i = 0; i < sizeof sizes / sizeof sizes[0]; i++)
         if (type_name && !strcmp(sizes[i].name, type_name)) return sizes[i].size;

@@ -8,23 +8,29 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cabin/cabin_eval.h"
 #include "fss/cable_analysis.h"
 #include "fss/wind.h"
 #include "math/lin6.h"
 #include "math/rotation.h"
 #include "sim/compensation.h"
 #include "sim/series.h"
+#include "sim/sim_internal.h"
 
 enum { NY = 28 }; /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping, A-B drives */
 
 /* Everything one evaluation of the equations of motion produces. */
 typedef struct {
     double R[3][3];
+    double Jinv[3][3];      /* rot_left_jacobian_inv of the platform's rotation vector */
     fss_cable_forces cable;
-    fss_cabin_motion mo;
+    fss_cabin_motion mo;    /* angP_rad only with the continuous compensation */
+    double BRP[3][3];       /* B R_P of the SAS state */
     fss_cabin_kin kin;
     fss_cabin_forces cab;   /* with the platform acceleration set to zero */
     fss_cabin_forces cabf;  /* at the solved platform acceleration (leg forces, joint forces, torques) */
+    cabin_hcache hc;        /* H of Eq. (29) for kin */
+    cabin_loads loads;      /* the bodies' loads at zero platform acceleration (coupling model) */
     double power[4];        /* wind, SAS actuators (sum F_i Ldot_i), cable damping loss, A-B drives (W) */
     double wind_wrench[6];
     double acc[6];          /* platform {a; eps} */
@@ -42,6 +48,14 @@ struct fss_sim {
     fss_builtin_ctx bctx;
     fss_comp_frame comp;
     fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
+    /* locked cabin (control none, constant rotator): platform + cabin is one rigid body */
+    int locked;
+    cabin_locked lk;
+    mat6 lk_Minv;            /* inverse of its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
+    double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
+    double lk_I[3][3];       /* inertia about O_C in {C} */
+    double Rnom[3][3];       /* exp(cable.nominal_rotation_rad) */
+    int Rnom_identity;
     fss_wind_gen *wind;
     fss_series wind_series;  /* a measured wind replacing the generator (n = 0: none) */
     int wind_is_speed;
@@ -68,10 +82,12 @@ struct fss_sim {
     /* statistics */
     long ns;
     double sum_e2, sum_exyz2[3], sum_p2, max_e, max_p, max_off, max_off_xyz[3], max_sas, max_F, max_dF;
-    long slack_steps, limit_steps;
-    int stopped, diverged;
+    long slack_steps, limit_steps, limit_kind_steps[3];
+    double first_limit_at[3];
+    int stopped, diverged, diverged_reason;
     double diverged_at;
     int detail; /* 1: compute the feedback force for every record */
+    double ext_wrench[6]; /* an external wrench added to the wind's (linear analysis, sim_internal.h) */
 };
 
 static void platform_of(const double y[NY], fss_platform_state *p) { fss_platform_state_unpack(y, p); }
@@ -79,7 +95,7 @@ static void platform_of(const double y[NY], fss_platform_state *p) { fss_platfor
 /* The cabin motion for platform state p (zero platform acceleration), SAS state y[12..23] and
  * the SAS's relative acceleration sas_acc. */
 static void fill_motion(const fss_sim *s, const fss_platform_state *p, const double R[3][3], const double *sy,
-                        const double sas_acc[6], fss_cabin_motion *mo)
+                        const double sas_acc[6], fss_cabin_motion *mo, double BRP[3][3])
 {
     const fss_model *m = s->m;
     memset(mo, 0, sizeof *mo);
@@ -96,7 +112,8 @@ static void fill_motion(const fss_sim *s, const fss_platform_state *p, const dou
     mo->thB_radps2 = s->ab_now[5];
     memcpy(mo->tP_m, sy, 3 * sizeof(double));
     m3 Rrel = m3_mul(rot_exp(v3_make(sy[3], sy[4], sy[5])), s->comp.RP0);
-    rot_zyx_angles(Rrel, mo->angP_rad);
+    m3_store(Rrel, BRP);
+    if (s->continuous) rot_zyx_angles(Rrel, mo->angP_rad); /* the full inverse dynamics reads the angles */
     memcpy(mo->vP_mps, sy + 6, 3 * sizeof(double));
     memcpy(mo->wP_radps, sy + 9, 3 * sizeof(double));
     memcpy(mo->aP_mps2, sas_acc, 3 * sizeof(double));
@@ -127,18 +144,73 @@ static void rotator_at(fss_sim *s, double t)
     fss_comp_frame_at(s->m, s->ab_now[0], s->ab_now[3], &s->comp);
 }
 
+/* G R_C of the platform state: fss_platform_rotation with the nominal rotation kept (the
+ * product with an identity nominal rotation is exact, so it is skipped). */
+static void platform_R(const fss_sim *s, const double phi[3], eval_out *o)
+{
+    m3 Re, J;
+    rot_exp_jlinv(v3_load(phi), &Re, &J);
+    m3_store(s->Rnom_identity ? Re : m3_mul(Re, m3_load(CM33(s->Rnom))), o->R);
+    m3_store(J, o->Jinv);
+}
+
+/* The locked cabin: the evaluation of the same equations with the cabin as one rigid body of
+ * the platform, solved in {C} where its spatial inertia is constant (tests/test_sim.c compares
+ * it with the full evaluation). Leg forces are left to record() (cabin_locked_forces). */
+static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o)
+{
+    const fss_model *m = s->m;
+    const double *tv = y, *phi = y + 3, *v = y + 6, *w = y + 9;
+    platform_R(s, phi, o);
+    fss_cable_wrench(m, tv, CM33(o->R), v, w, &o->cable);
+    double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
+    m3 R = m3_load(CM33(o->R));
+    v3 pw = m3_mulv(R, v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
+    v3_store(v3_load(Fv), o->wind_wrench);
+    v3_store(v3_cross(pw, v3_load(Fv)), o->wind_wrench + 3);
+    double wg[6];
+    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    /* external wrench: cables + wind + platform gravity - the static reaction subtracted */
+    const double *cf = o->cable.force_N, *cm = o->cable.moment_Nm, *ww = o->wind_wrench, *ws = s->w_static;
+    v3 fext = v3_make(cf[0] + ww[0] + wg[0] - ws[0], cf[1] + ww[1] + wg[1] - ws[1], cf[2] + ww[2] + wg[2] - ws[2]);
+    v3 mext = v3_make(cm[0] + ww[3] + wg[3] - ws[3], cm[1] + ww[4] + wg[4] - ws[4], cm[2] + ww[5] + wg[5] - ws[5]);
+    v3 wb = m3_tmulv(R, v3_load(w)), h = v3_load(s->lk_h);
+    v3 fb = v3_sub(m3_tmulv(R, fext), v3_cross(wb, v3_cross(wb, h)));
+    v3 mb = v3_sub(m3_tmulv(R, mext), v3_cross(wb, m3_mulv(m3_load(CM33(s->lk_I)), wb)));
+    if (s->coupling_gravity) { /* the cabin's weight at its mass centre */
+        v3 gb = m3_tmulv(R, v3_load(m->def.gravity_mps2)), hc = v3_load(s->lk.moment_kgm);
+        fb = v3_add(fb, v3_scale(gb, s->lk.mass_kg));
+        mb = v3_add(mb, v3_cross(hc, gb));
+    }
+    double rhs[6] = {fb.x, fb.y, fb.z, mb.x, mb.y, mb.z}, ab[6];
+    mat6_mulv(&s->lk_Minv, rhs, ab);
+    v3_store(m3_mulv(R, v3_load(ab)), o->acc);
+    v3_store(m3_mulv(R, v3_load(ab + 3)), o->acc + 3);
+    memset(o->sas_acc, 0, sizeof o->sas_acc);
+    v3 vpt = v3_add(v3_load(v), v3_cross(v3_load(w), pw));
+    o->power[0] = v3_dot(v3_load(Fv), vpt);
+    o->power[1] = 0; /* the legs do not move */
+    o->power[2] = 0;
+    o->power[3] = 0; /* nor the rotator */
+    for (int i = 0; i < 6; i++)
+        if (s->perturbation || o->cable.tension_N[i] > 0) o->power[2] += m->def.cable.damping_nspm * o->cable.rate_mps[i] * o->cable.rate_mps[i];
+    return FSS_OK;
+}
+
 /* One evaluation of the coupled equations of motion at y with SAS command cmd and wind force F.
  * Returns FSS_OK or an error status (singular pose). */
 static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_command *cmd, double F, eval_out *o)
 {
+    if (s->locked) return evaluate_locked(s, y, F, o);
     const fss_model *m = s->m;
     rotator_at(s, t);
     fss_platform_state p;
     platform_of(y, &p);
-    fss_platform_rotation(m, p.phi_rad, o->R);
+    platform_R(s, p.phi_rad, o);
     fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
+    for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
     double wg[6];
     fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     double Mp[6][6], bias[6];
@@ -155,12 +227,21 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         memcpy(o->sas_acc, cmd->a_mps2, 3 * sizeof(double));
         memcpy(o->sas_acc + 3, cmd->e_radps2, 3 * sizeof(double));
     }
-    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo);
-    int st = fss_cabin_kinematics(&s->mc, &o->mo, &o->kin);
-    if (!st) st = fss_cabin_dynamics(&s->mc, &o->kin, &o->cab);
+    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo, o->BRP);
+    o->hc.have = 0;
+    int st = cabin_kinematics_rp(&s->mc, &o->mo, CM33(o->BRP), &o->kin);
     if (st) return st;
     mat6 A;
-    if (s->continuous) {
+    if (!s->continuous) {
+        /* the reaction inertia and the cabin's wrench at zero platform acceleration, both sums over its bodies */
+        double w0[6];
+        cabin_kin_loads(&s->mc, &o->kin, 0, &o->loads);
+        cabin_kin_platform_terms(&o->kin, &o->loads, A.a, w0);
+        memcpy(o->cab.cab_force_N, w0, 3 * sizeof(double));
+        memcpy(o->cab.cab_moment_Nm, w0 + 3, 3 * sizeof(double));
+    } else {
+        st = cabin_dynamics_ex(&s->mc, &o->kin, NULL, &o->hc, &o->cab);
+        if (st) return st;
         /* the SAS's relative acceleration depends on the platform's: the cabin reaction is still
          * affine in {a; eps}; its columns by six exact evaluations */
         for (int k = 0; k < 6; k++) {
@@ -180,8 +261,6 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
                 A.a[i + 3][k] = o->cab.cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
             }
         }
-    } else {
-        fss_cabin_kin_reaction_inertia(&o->kin, A.a);
     }
     /* (M_platform + A_cabin) [a; eps] = W_cables + W_wind + W_gravity + W_cabin(0) - bias */
     double rhs[6];
@@ -198,14 +277,20 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         fss_compensation_motion(&s->comp, m, &p, o->acc, d3, d3, ap, d3, d3, ep);
         memcpy(o->sas_acc, ap, sizeof ap);
         memcpy(o->sas_acc + 3, ep, sizeof ep);
+        /* the cabin's forces at the solved platform and SAS accelerations */
+        s->mo2 = o->mo;
+        memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
+        memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
+        memcpy(s->mo2.aP_mps2, o->sas_acc, 3 * sizeof(double));
+        memcpy(s->mo2.eP_radps2, o->sas_acc + 3, 3 * sizeof(double));
+        st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &o->cabf);
+    } else {
+        /* the cabin's forces at the solved platform acceleration: the same kinematics with the
+         * platform's rigid acceleration field added (the SAS's relative motion is the command) */
+        cabin_loads L;
+        cabin_loads_shift(&o->kin, &o->loads, o->acc, o->acc + 3, &L);
+        st = cabin_dynamics_loads(&o->kin, &L, &o->hc, &o->cabf);
     }
-    /* the cabin's forces at the solved platform acceleration (they are affine in it too) */
-    s->mo2 = o->mo;
-    memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
-    memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
-    memcpy(s->mo2.aP_mps2, o->sas_acc, 3 * sizeof(double));
-    memcpy(s->mo2.eP_radps2, o->sas_acc + 3, 3 * sizeof(double));
-    st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &o->cabf);
     if (st) return st;
     /* power flows: wind at its point, the SAS actuators, the cable dampers */
     v3 w = v3_load(p.w_radps);
@@ -226,7 +311,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
 /* dy/dt from an evaluation. */
 static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, double dy[NY])
 {
-    m3 Jp = rot_left_jacobian_inv(v3_make(y[3], y[4], y[5]));
+    m3 Jp = m3_load(CM33(o->Jinv)); /* from the evaluation at the same y */
     v3 dphi = m3_mulv(Jp, v3_make(y[9], y[10], y[11]));
     for (int i = 0; i < 3; i++) {
         dy[i] = y[6 + i];
@@ -236,6 +321,10 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
     v3_store(dphi, dy + 3);
     for (int i = 0; i < 4; i++) dy[24 + i] = o->power[i];
     if (s->continuous) { /* the SAS pose follows the platform: not integrated */
+        memset(dy + 12, 0, 12 * sizeof(double));
+        return;
+    }
+    if (s->locked) { /* the SAS rests at its initial pose */
         memset(dy + 12, 0, 12 * sizeof(double));
         return;
     }
@@ -267,6 +356,31 @@ static void set_initial_state(fss_sim *s)
     memset(s->y, 0, sizeof s->y);
     fss_platform_state_pack(&p, s->y);
     memcpy(s->y + 12, m->def.sas.nominal_position_m, 3 * sizeof(double));
+}
+
+/* The locked cabin's maps and the composite's spatial inertia in {C}, at the initial SAS state. */
+static int locked_init(fss_sim *s)
+{
+    const fss_model *m = s->m;
+    fss_platform_state p0;
+    memset(&p0, 0, sizeof p0);
+    double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, zero6[6] = {0};
+    fss_cabin_motion rel;
+    double BRP[3][3];
+    fill_motion(s, &p0, CM33(I3), s->y + 12, zero6, &rel, BRP);
+    rot_zyx_angles(m3_load(CM33(BRP)), rel.angP_rad);
+    int st = cabin_locked_init(m, &rel, &s->lk);
+    if (st) return st;
+    mat6 M;
+    fss_platform_mass_matrix(m, &s->platform, CM33(I3), M.a);
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) M.a[i][j] += s->lk.reaction[i][j];
+    if (mat6_inverse(&M, &s->lk_Minv)) return FSS_ERR_SINGULAR;
+    int printed = m->def.cable.platform_equation == FSS_EQ_PRINTED;
+    v3 hp = printed ? v3_zero() : v3_scale(v3_load(s->platform.com_m), s->platform.mass_kg);
+    v3_store(v3_add(hp, v3_load(s->lk.moment_kgm)), s->lk_h);
+    m3_store(m3_add(m3_load(CM33(s->platform.inertia_kgm2)), m3_load(CM33(s->lk.inertia_kgm2))), s->lk_I);
+    return FSS_OK;
 }
 
 int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim **out, char *err, size_t errlen)
@@ -308,6 +422,11 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     } else {
         s->ctrl = fss_builtin_controller(m, &s->bctx);
     }
+    m3_store(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), s->Rnom);
+    s->Rnom_identity = 1;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            if (s->Rnom[i][j] != (i == j ? 1.0 : 0.0)) s->Rnom_identity = 0;
     if (s->ctrl.init) s->ctrl.init(s->ctrl.ctx, m);
     s->total = (long)floor(m->def.sim.duration_s / m->def.sim.dt_s + 0.5);
     int st = fss_wind_gen_create(m, m->def.sim.seed, m->def.sim.dt_s, m->def.sim.duration_s, &s->wind);
@@ -325,6 +444,14 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     }
     gsl_rng_set(s->rng, (unsigned long)(m->def.sim.seed * 2654435761u + 12345u));
     set_initial_state(s);
+    /* the built-in 'none' controller never moves the SAS and the rotator stays put (until a
+     * trajectory is set): the cabin is locked, one rigid body with the platform */
+    s->locked = !controller && m->def.control.kind == FSS_CONTROL_NONE && !s->continuous;
+    if (s->locked && (st = locked_init(s))) {
+        if (err) snprintf(err, errlen, "the locked cabin: %s", fss_status_string(st));
+        fss_sim_free(s);
+        return st;
+    }
     if (m->def.sim.start == FSS_START_EQUILIBRIUM) {
         /* the mean-wind static equilibrium with the SAS at nominal (the rigid composite) */
         fss_rigid_body b = fss_cabin_rigid_body(m);
@@ -346,6 +473,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
         memcpy(s->hist[k] + 3, s->y + 3, 3 * sizeof(double));
     }
     s->diverged_at = NAN;
+    for (int k = 0; k < 3; k++) s->first_limit_at[k] = NAN;
     s->detail = 1;
     *out = s;
     return FSS_OK;
@@ -370,6 +498,7 @@ int fss_sim_set_rotator_trajectory(fss_sim *s, int n, const double *t_s, const d
     }
     int st = fss_series_set(&s->ab, n, 6, t_s, &ab[0][0], "rotator trajectory", err, errlen);
     if (!st) rotator_at(s, fss_sim_time(s));
+    if (!st) s->locked = 0; /* the rotator moves: the full cabin from now on */
     return st;
 }
 
@@ -445,6 +574,12 @@ static int sense(fss_sim *s, double t)
     return FSS_OK;
 }
 
+/* The SAS's rotation vector relative to nominal as the cabin sees it (through its Z-Y-X angles). */
+static v3 sas_rotation(const fss_sim *s, const eval_out *o)
+{
+    return rot_log(m3_mul(m3_load(CM33(o->BRP)), m3_transpose(s->comp.RP0)));
+}
+
 /* Fill the record of time t from the evaluation at the step's start. */
 static int record(fss_sim *s, double t, const eval_out *o)
 {
@@ -452,66 +587,87 @@ static int record(fss_sim *s, double t, const eval_out *o)
     fss_sim_record *r = &s->rec;
     memset(r, 0, sizeof *r);
     r->t_s = t;
+    /* the cabin's side: terminal, SAS pose, legs and drives */
+    double tP[3], zP[3], F[6], TA, TB;
+    if (s->locked) {
+        m3 R = m3_load(CM33(o->R));
+        v3_store(v3_add(v3_load(s->y), m3_mulv(R, v3_load(s->lk.terminal_m))), tP);
+        v3_store(m3_mulv(R, m3_col(m3_load(CM33(s->lk.RP)), 2)), zP);
+        const double *g = m->def.gravity_mps2;
+        double Fg[6];
+        cabin_locked_forces(&s->lk, CM33(o->R), s->y + 9, o->acc, g, F, &TA, &TB, Fg);
+        for (int i = 0; i < 6; i++) {
+            r->leg_length_m[i] = s->lk.L_m[i];
+            r->leg_force_N[i] = F[i];
+            /* the coupling's share: without gravity when the coupling has none */
+            r->leg_force_coupling_N[i] = s->coupling_gravity ? F[i] : F[i] - Fg[i];
+        }
+        /* feedback force: the SAS is the locked one at nominal, so it is zero */
+    } else {
+        memcpy(tP, o->kin.tP_m, sizeof tP);
+        v3_store(m3_col(m3_load(o->kin.RP), 2), zP);
+        for (int i = 0; i < 6; i++) {
+            r->leg_length_m[i] = o->kin.L_m[i];
+            r->leg_rate_mps[i] = o->kin.Ldot_mps[i];
+            r->leg_force_coupling_N[i] = o->cabf.F_N[i];
+            F[i] = o->cabf.F_N[i];
+        }
+        TA = o->cabf.TA_Nm;
+        TB = o->cabf.TB_Nm;
+        if (!s->coupling_gravity) {
+            /* leg forces and drive torques with gravity: add the static gravity part at this
+             * configuration (every body at rest, same pose) */
+            cabin_motion_shift rest = {.statics = 1};
+            cabin_hcache hc = o->hc;
+            int st = cabin_dynamics_ex(m, &o->kin, &rest, &hc, &s->cab2);
+            if (st) return st;
+            for (int i = 0; i < 6; i++) F[i] += s->cab2.F_N[i];
+            TA += s->cab2.TA_Nm;
+            TB += s->cab2.TB_Nm;
+        }
+        for (int i = 0; i < 6; i++) r->leg_force_N[i] = F[i];
+        /* feedback force: the reaction minus that of a SAS locked at nominal, same platform motion */
+        if (s->detail) {
+            const fss_cabin_forces *actual = &o->cabf;
+            s->mo2 = o->mo;
+            memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
+            memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
+            v3_store(s->comp.tP0, s->mo2.tP_m);
+            rot_zyx_angles(s->comp.RP0, s->mo2.angP_rad);
+            memset(s->mo2.vP_mps, 0, sizeof s->mo2.vP_mps);
+            memset(s->mo2.aP_mps2, 0, sizeof s->mo2.aP_mps2);
+            memset(s->mo2.wP_radps, 0, sizeof s->mo2.wP_radps);
+            memset(s->mo2.eP_radps2, 0, sizeof s->mo2.eP_radps2);
+            int st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &s->cab2);
+            if (st) return st;
+            for (int i = 0; i < 3; i++) {
+                r->feedback_force_N[i] = actual->cab_force_N[i] - s->cab2.cab_force_N[i];
+                r->feedback_moment_Nm[i] = actual->cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
+            }
+        }
+    }
+    r->TA_Nm = TA;
+    r->TB_Nm = TB;
     for (int i = 0; i < 3; i++) {
         r->platform_offset_m[i] = s->y[i] - m->def.cable.nominal_position_m[i];
         r->platform_phi_rad[i] = s->y[3 + i];
         r->platform_a_mps2[i] = o->acc[i];
         r->platform_e_radps2[i] = o->acc[3 + i];
-        r->terminal_m[i] = o->kin.tP_m[i];
-        r->terminal_error_m[i] = o->kin.tP_m[i] - v3_get(s->comp.target, i);
-        r->sas_disp_m[i] = o->mo.tP_m[i] - m->def.sas.nominal_position_m[i];
+        r->terminal_m[i] = tP[i];
+        r->terminal_error_m[i] = tP[i] - v3_get(s->comp.target, i);
+        r->sas_disp_m[i] = (s->locked ? s->y[12 + i] : o->mo.tP_m[i]) - m->def.sas.nominal_position_m[i];
         r->sas_cmd_a_mps2[i] = o->sas_acc[i];
     }
-    m3 Rrel = m3_mul(rot_zyx(o->mo.angP_rad[0], o->mo.angP_rad[1], o->mo.angP_rad[2]), m3_transpose(s->comp.RP0));
-    v3_store(rot_log(Rrel), r->sas_rot_rad);
+    /* the SAS's rotation relative to nominal: the state's rotation vector (B R_P = exp(rho) R_P0) */
+    v3_store(s->locked ? v3_zero() : sas_rotation(s, o), r->sas_rot_rad);
     r->terminal_error_norm_m = v3_norm(v3_load(r->terminal_error_m));
-    v3 z = m3_col(m3_load(o->kin.RP), 2), z0 = m3_col(s->comp.RP_target, 2);
+    v3 z = v3_load(zP), z0 = m3_col(s->comp.RP_target, 2);
     r->pointing_error_rad = atan2(v3_norm(v3_cross(z, z0)), v3_dot(z, z0));
     for (int i = 0; i < 6; i++) {
-        r->leg_length_m[i] = o->kin.L_m[i];
-        r->leg_rate_mps[i] = o->kin.Ldot_mps[i];
-        r->leg_force_coupling_N[i] = o->cabf.F_N[i];
-        r->leg_force_N[i] = o->cabf.F_N[i];
         r->cable_tension_N[i] = o->cable.tension_N[i];
         r->cable_rate_mps[i] = o->cable.rate_mps[i];
     }
-    r->TA_Nm = o->cabf.TA_Nm;
-    r->TB_Nm = o->cabf.TB_Nm;
     for (int i = 0; i < 4; i++) r->work_J[i] = s->y[24 + i];
-    if (!s->coupling_gravity) {
-        /* leg forces and drive torques with gravity: add the static gravity part at this configuration */
-        s->mo2 = o->mo;
-        memset(s->mo2.vC_mps, 0, sizeof s->mo2.vC_mps);
-        memset(s->mo2.wC_radps, 0, sizeof s->mo2.wC_radps);
-        memset(s->mo2.vP_mps, 0, sizeof s->mo2.vP_mps);
-        memset(s->mo2.wP_radps, 0, sizeof s->mo2.wP_radps);
-        memset(s->mo2.aP_mps2, 0, sizeof s->mo2.aP_mps2);
-        memset(s->mo2.eP_radps2, 0, sizeof s->mo2.eP_radps2);
-        int st = fss_cabin_inverse_dynamics(m, &s->mo2, &s->cab2);
-        if (st) return st;
-        for (int i = 0; i < 6; i++) r->leg_force_N[i] += s->cab2.F_N[i];
-        r->TA_Nm += s->cab2.TA_Nm;
-        r->TB_Nm += s->cab2.TB_Nm;
-    }
-    /* feedback force: the reaction minus that of a SAS locked at nominal, same platform motion */
-    if (s->detail) {
-        const fss_cabin_forces *actual = &o->cabf;
-        s->mo2 = o->mo;
-        memcpy(s->mo2.aC_mps2, o->acc, 3 * sizeof(double));
-        memcpy(s->mo2.eC_radps2, o->acc + 3, 3 * sizeof(double));
-        v3_store(s->comp.tP0, s->mo2.tP_m);
-        rot_zyx_angles(s->comp.RP0, s->mo2.angP_rad);
-        memset(s->mo2.vP_mps, 0, sizeof s->mo2.vP_mps);
-        memset(s->mo2.aP_mps2, 0, sizeof s->mo2.aP_mps2);
-        memset(s->mo2.wP_radps, 0, sizeof s->mo2.wP_radps);
-        memset(s->mo2.eP_radps2, 0, sizeof s->mo2.eP_radps2);
-        int st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &s->cab2);
-        if (st) return st;
-        for (int i = 0; i < 3; i++) {
-            r->feedback_force_N[i] = actual->cab_force_N[i] - s->cab2.cab_force_N[i];
-            r->feedback_moment_Nm[i] = actual->cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
-        }
-    }
     r->wind_force_N = s->wind_force;
     {
         v3 w = v3_make(s->y[9], s->y[10], s->y[11]);
@@ -528,29 +684,42 @@ static int record(fss_sim *s, double t, const eval_out *o)
     return FSS_OK;
 }
 
+/* Limit hits of the record just made: counted (whole run) and their first times. */
+static void count_limits(fss_sim *s)
+{
+    const fss_sim_record *r = &s->rec;
+    if (r->limits) s->limit_steps++;
+    for (int k = 0; k < 3; k++)
+        if (r->limits & (1 << k)) {
+            if (!s->limit_kind_steps[k]++) s->first_limit_at[k] = r->t_s;
+        }
+}
+
+/* fmax without the library call; same results (a NaN candidate leaves the running value) */
+static inline double max_of(double acc, double x) { return x > acc ? x : acc; }
+
 static void accumulate(fss_sim *s)
 {
     const fss_sim_record *r = &s->rec;
     if (s->n == 0) memcpy(s->F0, r->leg_force_N, sizeof s->F0);
     if (r->slack_count) s->slack_steps++;
-    if (r->limits) s->limit_steps++;
     if (r->t_s + 1e-9 < s->m->def.sim.stats_from_s) return;
     s->ns++;
     double e = r->terminal_error_norm_m;
     s->sum_e2 += e * e;
-    s->max_e = fmax(s->max_e, e);
+    s->max_e = max_of(s->max_e, e);
     double p = r->pointing_error_rad * (180.0 * 60.0 / M_PI);
     s->sum_p2 += p * p;
-    s->max_p = fmax(s->max_p, p);
-    s->max_off = fmax(s->max_off, v3_norm(v3_load(r->platform_offset_m)));
+    s->max_p = max_of(s->max_p, p);
+    s->max_off = max_of(s->max_off, v3_norm(v3_load(r->platform_offset_m)));
     for (int i = 0; i < 3; i++) {
         s->sum_exyz2[i] += r->terminal_error_m[i] * r->terminal_error_m[i];
-        s->max_off_xyz[i] = fmax(s->max_off_xyz[i], fabs(r->platform_offset_m[i]));
+        s->max_off_xyz[i] = max_of(s->max_off_xyz[i], fabs(r->platform_offset_m[i]));
     }
-    s->max_sas = fmax(s->max_sas, v3_norm(v3_load(r->sas_disp_m)));
+    s->max_sas = max_of(s->max_sas, v3_norm(v3_load(r->sas_disp_m)));
     for (int i = 0; i < 6; i++) {
-        s->max_F = fmax(s->max_F, fabs(r->leg_force_N[i]));
-        s->max_dF = fmax(s->max_dF, fabs(r->leg_force_N[i] - s->F0[i]));
+        s->max_F = max_of(s->max_F, fabs(r->leg_force_N[i]));
+        s->max_dF = max_of(s->max_dF, fabs(r->leg_force_N[i] - s->F0[i]));
     }
 }
 
@@ -561,11 +730,38 @@ static int all_finite(const double *y, int n)
     return 1;
 }
 
-static void stop_diverged(fss_sim *s, double t)
+static void stop_diverged(fss_sim *s, double t, int reason)
 {
     s->diverged = 1;
+    s->diverged_reason = reason;
     s->diverged_at = t;
     s->stopped = 1;
+}
+
+/* Why the state of the record just made ends the run (FSS_DIVERGED_NONE: it does not). */
+static int divergence_of(const fss_sim *s)
+{
+    const fss_sim_def *sd = &s->m->def.sim;
+    const fss_sim_record *r = &s->rec;
+    if (!all_finite(s->y, NY) || !isfinite(r->terminal_error_norm_m)) return FSS_DIVERGED_NON_FINITE;
+    if (!(r->terminal_error_norm_m <= sd->divergence_bound_m)) return FSS_DIVERGED_TERMINAL_ERROR;
+    if (!(v3_norm(v3_load(r->platform_offset_m)) <= sd->platform_offset_bound_m)) return FSS_DIVERGED_PLATFORM_OFFSET;
+    if (sd->stop_at_limits && (r->limits & 1)) return FSS_DIVERGED_SAS_WORKSPACE;
+    if (sd->stop_at_limits && (r->limits & 2)) return FSS_DIVERGED_LEG_STROKE;
+    return FSS_DIVERGED_NONE;
+}
+
+const char *fss_diverged_reason_name(int reason)
+{
+    static const char *const names[] = {"none",        "non_finite",    "terminal_error", "platform_offset",
+                                        "sas_workspace", "leg_stroke", "singular"};
+    return reason >= 0 && reason <= FSS_DIVERGED_SINGULAR ? names[reason] : "unknown";
+}
+
+const char *fss_limit_name(int index)
+{
+    static const char *const names[] = {"sas_workspace", "leg_stroke", "leg_force"};
+    return index >= 0 && index < 3 ? names[index] : "unknown";
 }
 
 int fss_sim_step(fss_sim *s)
@@ -578,20 +774,23 @@ int fss_sim_step(fss_sim *s)
     double h = m->def.sim.dt_s, t = (double)s->n * h;
     s->wind_force = wind_at(s, t); /* held over the step */
     rotator_at(s, t);
-    if (sense(s, t)) {
-        stop_diverged(s, t);
+    /* the built-in 'none' of a locked cabin reads no sensor and commands zero */
+    if (!s->locked && sense(s, t)) {
+        stop_diverged(s, t, FSS_DIVERGED_SINGULAR);
         return 0;
     }
-    if (s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
+    if (!s->locked && s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
 
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
     if (evaluate(s, t, s->y, &s->cmd, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
-        stop_diverged(s, t);
+        stop_diverged(s, t, all_finite(s->y, NY) ? FSS_DIVERGED_SINGULAR : FSS_DIVERGED_NON_FINITE);
         return 0;
     }
-    if (!all_finite(s->y, NY) || !(s->rec.terminal_error_norm_m <= m->def.sim.divergence_bound_m)) {
-        stop_diverged(s, t);
+    count_limits(s);
+    int why = divergence_of(s);
+    if (why) {
+        stop_diverged(s, t, why);
         return 0;
     }
     accumulate(s);
@@ -614,7 +813,7 @@ int fss_sim_step(fss_sim *s)
         fss_compensation_motion(&s->comp, m, &p, zero6, s->y + 12, s->y + 18, ap, s->y + 15, s->y + 21, ep);
     }
     if (st || !all_finite(s->y, NY)) {
-        stop_diverged(s, (double)s->n * h);
+        stop_diverged(s, (double)s->n * h, all_finite(s->y, NY) ? FSS_DIVERGED_SINGULAR : FSS_DIVERGED_NON_FINITE);
         return 0;
     }
     if (s->n >= s->total) s->stopped = 1;
@@ -643,7 +842,12 @@ void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *o)
     o->leg_force_deviation_max_N = s->max_dF;
     o->cable_slack_steps = s->slack_steps;
     o->workspace_violations = s->limit_steps;
+    for (int k = 0; k < 3; k++) {
+        o->limit_steps[k] = s->limit_kind_steps[k];
+        o->first_limit_at_s[k] = s->first_limit_at[k];
+    }
     o->diverged = s->diverged;
+    o->diverged_reason = s->diverged_reason;
     o->diverged_at_s = s->diverged ? s->diverged_at : NAN;
 }
 
@@ -709,4 +913,58 @@ int fss_sim_run(const fss_model *m, const fss_controller *controller, fss_sim_su
     if (summary) fss_sim_get_summary(s, summary);
     fss_sim_free(s);
     return FSS_OK;
+}
+
+/* ---- hooks for the linear analysis (sim_internal.h) ---- */
+
+int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double sas_acc[6], const double W[6],
+                        double dy[FSS_SIM_NPLANT], double *out)
+{
+    double yy[NY] = {0}, d[NY];
+    memcpy(yy, y, FSS_SIM_NPLANT * sizeof(double));
+    fss_sas_command c;
+    memcpy(c.a_mps2, sas_acc, sizeof c.a_mps2);
+    memcpy(c.e_radps2, sas_acc + 3, sizeof c.e_radps2);
+    double keep[6];
+    memcpy(keep, s->ext_wrench, sizeof keep);
+    memcpy(s->ext_wrench, W, sizeof keep);
+    int st = evaluate(s, fss_sim_time(s), yy, &c, 0.0, &s->ev2);
+    memcpy(s->ext_wrench, keep, sizeof keep);
+    if (st) return st;
+    derivative(s, yy, &s->ev2, d);
+    memcpy(dy, d, FSS_SIM_NPLANT * sizeof(double));
+    if (out) {
+        const fss_model *m = s->m;
+        for (int i = 0; i < 3; i++) out[i] = s->ev2.kin.tP_m[i] - v3_get(s->comp.target, i);
+        v3 z = m3_col(m3_load(CM33(s->ev2.kin.RP)), 2), z0 = m3_col(s->comp.RP_target, 2);
+        v3_store(v3_cross(z0, z), out + 3);
+        memcpy(out + 6, s->ev2.acc, 6 * sizeof(double));
+        for (int i = 0; i < 3; i++) out[12 + i] = y[i] - m->def.cable.nominal_position_m[i];
+        memcpy(out + 15, y + 3, 3 * sizeof(double));
+    }
+    return FSS_OK;
+}
+
+void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wrench, W, sizeof s->ext_wrench); }
+
+int fss_sim_loop_size_(const fss_sim *s) { return FSS_SIM_NPLANT + 6 + 6 + 6 + 6 * s->hist_n; }
+
+void fss_sim_loop_get_(const fss_sim *s, double *x)
+{
+    memcpy(x, s->y, FSS_SIM_NPLANT * sizeof(double));
+    memcpy(x + FSS_SIM_NPLANT, s->cmd.a_mps2, 3 * sizeof(double));
+    memcpy(x + FSS_SIM_NPLANT + 3, s->cmd.e_radps2, 3 * sizeof(double));
+    memcpy(x + FSS_SIM_NPLANT + 6, s->v_prev, 6 * sizeof(double));
+    memcpy(x + FSS_SIM_NPLANT + 12, s->bctx.a_prev, 6 * sizeof(double)); /* the built-in controller's memory */
+    for (int k = 0; k < s->hist_n; k++) memcpy(x + FSS_SIM_NPLANT + 18 + 6 * k, s->hist[k], 6 * sizeof(double));
+}
+
+void fss_sim_loop_set_(fss_sim *s, const double *x)
+{
+    memcpy(s->y, x, FSS_SIM_NPLANT * sizeof(double));
+    memcpy(s->cmd.a_mps2, x + FSS_SIM_NPLANT, 3 * sizeof(double));
+    memcpy(s->cmd.e_radps2, x + FSS_SIM_NPLANT + 3, 3 * sizeof(double));
+    memcpy(s->v_prev, x + FSS_SIM_NPLANT + 6, 6 * sizeof(double));
+    memcpy(s->bctx.a_prev, x + FSS_SIM_NPLANT + 12, 6 * sizeof(double));
+    for (int k = 0; k < s->hist_n; k++) memcpy(s->hist[k], x + FSS_SIM_NPLANT + 18 + 6 * k, 6 * sizeof(double));
 }
