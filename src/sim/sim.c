@@ -947,6 +947,8 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
 
 void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wrench, W, sizeof s->ext_wrench); }
 
+void fss_sim_unlock_(fss_sim *s) { s->locked = 0; }
+
 int fss_sim_loop_size_(const fss_sim *s) { return FSS_SIM_NPLANT + 6 + 6 + 6 + 6 * s->hist_n; }
 
 void fss_sim_loop_get_(const fss_sim *s, double *x)
