@@ -109,5 +109,7 @@ fig.savefig(args.output, dpi=120)
 print(f"static compliance |ex/F| at 1 mHz: {10 ** (mag[0] / 20) * 1e3:.4g} mm/N; peak at "
       f"{f[np.argmax(mag)]:.3f} Hz; fss.modes model deviates by at most {dev * 100:.2g} %; linear vs nonlinear ex: "
       f"RMS difference {rel * 100:.2f} %; wrote {args.output}")
+if dev > 0.01:
+    raise SystemExit(f"fss.linearize and the model from fss.modes differ by {dev * 100:.2g} % (more than 1 %)")
 if rel > 0.05:
     raise SystemExit(f"the linear model misses the simulation by {rel * 100:.1f} % (more than 5 %)")

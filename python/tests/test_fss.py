@@ -187,6 +187,13 @@ class Documents(unittest.TestCase):
         MK = -np.linalg.solve(np.array(md["mass_matrix"]), np.array(md["stiffness_matrix"]))
         i = lin.index("x", "platform_x_m")
         np.testing.assert_allclose(A[i + 6:i + 12, i:i + 6], MK, rtol=1e-4, atol=1e-6 * np.abs(MK).max())
+        # a wind force along X at O_C accelerates the platform by M^-1 e_x; the terminal error's rows
+        # of C are [I, -[r_T]x] with r_T the terminal in {C} (the derived block of params)
+        Mi_ex = np.linalg.solve(np.array(md["mass_matrix"]), np.eye(6)[:, 0])
+        np.testing.assert_allclose(B[i + 6:i + 12, lin.index("u", "wind_fx_N")], Mi_ex, rtol=1e-6, atol=1e-12)
+        rT = fss.Model().params()["derived"]["terminal_m"]
+        iy = lin.index("y", "terminal_error_x_m")
+        np.testing.assert_allclose(C[iy, 0:6], [1, 0, 0, 0, rT[2], -rT[1]], atol=1e-6)
 
 
 class BadInput(unittest.TestCase):
