@@ -10,6 +10,7 @@
 
 #include "cabin/cabin_eval.h"
 #include "fss/cable_analysis.h"
+#include "fss/lumped.h"
 #include "fss/wind.h"
 #include "math/lin6.h"
 #include "math/rotation.h"
@@ -49,7 +50,9 @@ struct fss_sim {
     fss_comp_frame comp;
     fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
     /* locked cabin (control none, constant rotator): platform + cabin is one rigid body */
+    int platform_gravity;    /* gravity acts on the platform (fss_cable_gravity_acts) */
     int locked;
+    double lock_sas[12];     /* the SAS state it is locked in (y[12..23] at the start) */
     cabin_locked lk;
     mat6 lk_Minv;            /* inverse of its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
     double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
@@ -69,6 +72,7 @@ struct fss_sim {
     double y[NY];
     fss_sas_command cmd;
     double wind_force;
+    double wind_gust; /* the gust speed of this step (m/s): the wind on lumped cables */
     long next_pose_k, next_accel_k;
     double v_prev[6]; /* platform {v; w} at the previous accelerometer sample (average sampling) */
     double t_prev;
@@ -88,6 +92,13 @@ struct fss_sim {
     double diverged_at;
     int detail; /* 1: compute the feedback force for every record */
     double ext_wrench[6]; /* an external wrench added to the wind's (linear analysis, sim_internal.h) */
+    /* lumped cables (cable.model = lumped; physics in src/cable/lumped.c): the chains' node state yc,
+     * advanced by the same RK4 stages as y. An evaluation reads the cable state yc_stage and writes
+     * the chains' derivative to dyc_stage (set by lumped_stage before each stage). NULL otherwise. */
+    fss_lumped *lumped;
+    double *yc, *yct, *kc[4];
+    const double *yc_stage;
+    double *dyc_stage;
 };
 
 static void platform_of(const double y[NY], fss_platform_state *p) { fss_platform_state_unpack(y, p); }
@@ -168,8 +179,9 @@ static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o
     v3 pw = m3_mulv(R, v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
     v3_store(v3_load(Fv), o->wind_wrench);
     v3_store(v3_cross(pw, v3_load(Fv)), o->wind_wrench + 3);
-    double wg[6];
-    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
+    double wg[6] = {0};
+    if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     /* external wrench: cables + wind + platform gravity - the static reaction subtracted */
     const double *cf = o->cable.force_N, *cm = o->cable.moment_Nm, *ww = o->wind_wrench, *ws = s->w_static;
     v3 fext = v3_make(cf[0] + ww[0] + wg[0] - ws[0], cf[1] + ww[1] + wg[1] - ws[1], cf[2] + ww[2] + wg[2] - ws[2]);
@@ -207,12 +219,16 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     fss_platform_state p;
     platform_of(y, &p);
     platform_R(s, p.phi_rad, o);
-    fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
+    if (s->lumped) { /* the chains' forces at their present node state (and their derivative), wind on them */
+        fss_lumped_set_wind(s->lumped, t, s->wind_gust);
+        fss_lumped_forces(s->lumped, &p, s->yc_stage, s->dyc_stage, &o->cable);
+    } else
+        fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
     for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
-    double wg[6];
-    fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
+    double wg[6] = {0};
+    if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
     double Mp[6][6], bias[6];
     platform_terms(s, CM33(o->R), p.w_radps, Mp, bias);
 
@@ -271,7 +287,10 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     }
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) A.a[i][j] += Mp[i][j];
-    if (mat6_solve(&A, rhs, o->acc)) return FSS_ERR_SINGULAR;
+    /* symmetric positive definite unless the platform's printed equation drops its moment coupling */
+    if ((s->m->def.cable.platform_equation == FSS_EQ_PRINTED || mat6_spd_solve(&A, rhs, o->acc)) &&
+        mat6_solve(&A, rhs, o->acc))
+        return FSS_ERR_SINGULAR;
     if (s->continuous) {
         double d3[3], ap[3], ep[3];
         fss_compensation_motion(&s->comp, m, &p, o->acc, d3, d3, ap, d3, d3, ep);
@@ -341,11 +360,19 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
 static double wind_at(fss_sim *s, double t)
 {
     const fss_model *m = s->m;
-    if (!s->wind_series.n) return fss_wind_force(m, t, fss_wind_gen_next(s->wind));
+    if (!s->wind_series.n) {
+        s->wind_gust = fss_wind_gen_next(s->wind); /* kept for the wind on lumped cables */
+        return fss_wind_force(m, t, s->wind_gust);
+    }
     double v;
-    fss_series_at(&s->wind_series, t, &v);
-    if (!s->wind_is_speed) return v;
     const fss_wind_def *w = &m->def.wind;
+    fss_series_at(&s->wind_series, t, &v);
+    if (!s->wind_is_speed) { /* a measured force: the speed it implies by Eq. (5), for the cables */
+        double sp = sqrt(2.0 * fabs(v) / (w->air_density_kgpm3 * w->area_m2));
+        s->wind_gust = (v < 0 ? -sp : sp) - fss_wind_mean_at(m, t);
+        return v;
+    }
+    s->wind_gust = v - fss_wind_mean_at(m, t);
     return 0.5 * w->air_density_kgpm3 * fabs(v) * v * w->area_m2; /* Eq. (5) */
 }
 
@@ -381,6 +408,61 @@ static int locked_init(fss_sim *s)
     v3_store(v3_add(hp, v3_load(s->lk.moment_kgm)), s->lk_h);
     m3_store(m3_add(m3_load(CM33(s->platform.inertia_kgm2)), m3_load(CM33(s->lk.inertia_kgm2))), s->lk_I);
     return FSS_OK;
+}
+
+/* lumped cables: allocate the chains' state and scratch, and start them in static equilibrium
+ * with the platform's initial pose. The chains' stiff axial modes are integrated by the same
+ * RK4 step h as the platform: stable while h omega_max <= 2.5 (RK4's limit is 2.8). */
+static int lumped_init(fss_sim *s, char *err, size_t errlen)
+{
+    const fss_model *m = s->m;
+    if (m->def.cable.model != FSS_CABLE_LUMPED) return FSS_OK;
+    int st = fss_lumped_create(m, &s->lumped, err, errlen);
+    if (st) return st;
+    double h = m->def.sim.dt_s, hw = 0.5 * h * fss_lumped_substeps(s->lumped, 1.0); /* h omega_max */
+    if (hw > 2.5) {
+        if (err)
+            snprintf(err, errlen, "cable.lumped_elements=%d with sim.dt_s=%g: the chains' axial modes need h omega_max <= 2.5 "
+                     "in the simulation's RK4 (here about %.2g); use fewer elements or sim.dt_s <= %.3g s",
+                     m->def.cable.lumped_elements, h, hw, h * 2.5 / hw);
+        return FSS_ERR_INVALID;
+    }
+    size_t n = fss_lumped_state_size(s->lumped);
+    if (!(s->yc = calloc(6 * n, sizeof *s->yc))) return FSS_ERR_NOMEM;
+    s->yct = s->yc + n;
+    for (int k = 0; k < 4; k++) s->kc[k] = s->yc + (2 + k) * n;
+    s->yc_stage = s->yc;
+    s->dyc_stage = s->kc[0];
+    fss_platform_state p;
+    platform_of(s->y, &p);
+    return fss_lumped_static(s->lumped, &p, s->yc, err, errlen);
+}
+
+/* lumped cables, RK4 stage k (0..3): the evaluation sees yc + c h kc[k-1] (k = 0: yc) and
+ * writes its derivative to kc[k] */
+static void lumped_stage(fss_sim *s, int k, double c, double h)
+{
+    if (!s->lumped) return;
+    size_t n = fss_lumped_state_size(s->lumped);
+    if (k == 0) {
+        s->yc_stage = s->yc;
+    } else {
+        for (size_t i = 0; i < n; i++) s->yct[i] = s->yc[i] + c * h * s->kc[k - 1][i];
+        s->yc_stage = s->yct;
+    }
+    s->dyc_stage = s->kc[k];
+}
+
+/* lumped cables: the RK4 update of the chains, and back to the state itself for evaluations
+ * outside a step (records, linear analysis: the chains are then held, not part of the plant) */
+static void lumped_update(fss_sim *s, double h)
+{
+    if (!s->lumped) return;
+    size_t n = fss_lumped_state_size(s->lumped);
+    double **k = s->kc;
+    for (size_t i = 0; i < n; i++) s->yc[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+    s->yc_stage = s->yc;
+    s->dyc_stage = s->kc[0];
 }
 
 int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim **out, char *err, size_t errlen)
@@ -422,6 +504,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     } else {
         s->ctrl = fss_builtin_controller(m, &s->bctx);
     }
+    s->platform_gravity = fss_cable_gravity_acts(m);
     m3_store(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), s->Rnom);
     s->Rnom_identity = 1;
     for (int i = 0; i < 3; i++)
@@ -446,7 +529,9 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     set_initial_state(s);
     /* the built-in 'none' controller never moves the SAS and the rotator stays put (until a
      * trajectory is set): the cabin is locked, one rigid body with the platform */
-    s->locked = !controller && m->def.control.kind == FSS_CONTROL_NONE && !s->continuous;
+    s->locked = !controller && m->def.control.kind == FSS_CONTROL_NONE && !s->continuous &&
+                m->def.cable.model != FSS_CABLE_LUMPED; /* the chains enter in evaluate() only */
+    memcpy(s->lock_sas, s->y + 12, sizeof s->lock_sas);
     if (s->locked && (st = locked_init(s))) {
         if (err) snprintf(err, errlen, "the locked cabin: %s", fss_status_string(st));
         fss_sim_free(s);
@@ -468,6 +553,10 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
         }
         fss_platform_state_pack(&eq, s->y);
     }
+    if ((st = lumped_init(s, err, errlen))) {
+        fss_sim_free(s);
+        return st;
+    }
     for (int k = 0; k < s->hist_n; k++) {
         memcpy(s->hist[k], s->y, 3 * sizeof(double));
         memcpy(s->hist[k] + 3, s->y + 3, 3 * sizeof(double));
@@ -487,6 +576,8 @@ void fss_sim_free(fss_sim *s)
     free(s->hist);
     fss_series_free(&s->wind_series);
     fss_series_free(&s->ab);
+    fss_lumped_free(s->lumped);
+    free(s->yc);
     free(s);
 }
 
@@ -774,15 +865,15 @@ int fss_sim_step(fss_sim *s)
     double h = m->def.sim.dt_s, t = (double)s->n * h;
     s->wind_force = wind_at(s, t); /* held over the step */
     rotator_at(s, t);
-    /* the built-in 'none' of a locked cabin reads no sensor and commands zero */
-    if (!s->locked && sense(s, t)) {
+    if (sense(s, t)) {
         stop_diverged(s, t, FSS_DIVERGED_SINGULAR);
         return 0;
     }
-    if (!s->locked && s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
+    if (s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd); /* a locked cabin's 'none': zero */
 
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
+    lumped_stage(s, 0, 0.0, h);
     if (evaluate(s, t, s->y, &s->cmd, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
         stop_diverged(s, t, all_finite(s->y, NY) ? FSS_DIVERGED_SINGULAR : FSS_DIVERGED_NON_FINITE);
         return 0;
@@ -796,15 +887,19 @@ int fss_sim_step(fss_sim *s)
     accumulate(s);
     derivative(s, s->y, &s->ev, k1);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k1[i];
+    lumped_stage(s, 1, 0.5, h);
     int st = evaluate(s, t + 0.5 * h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k2);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k2[i];
+    lumped_stage(s, 2, 0.5, h);
     st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k3);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + h * k3[i];
+    lumped_stage(s, 3, 1.0, h);
     st = st ? st : evaluate(s, t + h, yt, &s->cmd, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k4);
     for (int i = 0; i < NY; i++) s->y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    lumped_update(s, h);
     s->n++;
     if (s->continuous) { /* the SAS pose follows the platform exactly */
         fss_platform_state p;
@@ -892,7 +987,16 @@ int fss_sim_copy(fss_sim *dst, const fss_sim *src)
     gsl_rng *rng = dst->rng;
     double(*hist)[6] = dst->hist;
     int own_ctx = src->ctrl.ctx == &src->bctx;
+    fss_lumped *lumped = dst->lumped;
+    double *yc = dst->yc;
+    if (yc) memcpy(yc, src->yc, 6 * fss_lumped_state_size(lumped) * sizeof *yc); /* chains + scratch */
     *dst = *src;
+    if (yc) { /* dst keeps its own chain buffers (same layout) */
+        size_t n = fss_lumped_state_size(lumped);
+        dst->lumped = lumped, dst->yc = yc, dst->yct = yc + n;
+        for (int k = 0; k < 4; k++) dst->kc[k] = yc + (2 + k) * n;
+        dst->yc_stage = yc, dst->dyc_stage = dst->kc[0];
+    }
     dst->wind = wind;
     dst->rng = rng;
     dst->hist = hist;
@@ -920,6 +1024,9 @@ int fss_sim_run(const fss_model *m, const fss_controller *controller, fss_sim_su
 int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double sas_acc[6], const double W[6],
                         double dy[FSS_SIM_NPLANT], double *out)
 {
+    /* any SAS state and acceleration: the full cabin (its kinematics are read below too) */
+    int locked = s->locked;
+    s->locked = 0;
     double yy[NY] = {0}, d[NY];
     memcpy(yy, y, FSS_SIM_NPLANT * sizeof(double));
     fss_sas_command c;
@@ -930,6 +1037,7 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
     memcpy(s->ext_wrench, W, sizeof keep);
     int st = evaluate(s, fss_sim_time(s), yy, &c, 0.0, &s->ev2);
     memcpy(s->ext_wrench, keep, sizeof keep);
+    s->locked = locked;
     if (st) return st;
     derivative(s, yy, &s->ev2, d);
     memcpy(dy, d, FSS_SIM_NPLANT * sizeof(double));
@@ -963,6 +1071,9 @@ void fss_sim_loop_get_(const fss_sim *s, double *x)
 
 void fss_sim_loop_set_(fss_sim *s, const double *x)
 {
+    /* a state that moves the SAS from where it is locked (or commands it): the full cabin from now on */
+    static const double zero6[6] = {0};
+    if (memcmp(x + 12, s->lock_sas, sizeof s->lock_sas) || memcmp(x + FSS_SIM_NPLANT, zero6, sizeof zero6)) s->locked = 0;
     memcpy(s->y, x, FSS_SIM_NPLANT * sizeof(double));
     memcpy(s->cmd.a_mps2, x + FSS_SIM_NPLANT, 3 * sizeof(double));
     memcpy(s->cmd.e_radps2, x + FSS_SIM_NPLANT + 3, 3 * sizeof(double));
