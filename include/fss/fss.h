@@ -21,6 +21,8 @@
 #include "fss/sim.h"
 #include "fss/sweep.h"
 #include "fss/linear.h"
+#include "fss/outputs.h"
+#include "fss/handles.h"
 
 #ifdef __cplusplus
 extern "C" {
