@@ -115,7 +115,6 @@ typedef struct {
     report_stat kin_rms_mm, kin_point_arcmin, kin_diverge_s;
     int kin_diverged, kin_runs;
     double best_gain;
-    report_stat best_rms_mm; /* the sweep's mean at the best gain */
     report_stat dyn_rms_mm, dyn_point_arcmin, dyn_sas_mm, dyn_leg_N, dyn_corr;
     int dyn_diverged;
     report_stat rot_rms_mm, rot_point_arcmin, rot_sas_mm; /* gain_rot = -1 at the best gain */

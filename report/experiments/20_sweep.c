@@ -66,9 +66,6 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
     H->sweep_ngains = ng;
     H->sweep_seeds = S;
     H->best_gain = best >= 0 ? gains[best] : NAN;
-    for (int k = 0; k < S; k++)
-        v[k] = best >= 0 ? 1e3 * runs[best * S + k].summary.terminal_error_rms_m : NAN;
-    H->best_rms_mm = report_stats(v, S);
     /* the best gain of each seed alone */
     double bs[1000];
     for (int k = 0; k < S && k < 1000; k++) {
