@@ -16,10 +16,8 @@
 static void builtin_init(void *ctx, const fss_model *m)
 {
     fss_builtin_ctx *c = ctx;
+    (void)m;
     memset(c, 0, sizeof *c);
-    fss_comp_frame f;
-    fss_comp_frame_init(m, &f);
-    m3_store(m3_mul(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), f.RCB), c->R_GB0);
 }
 
 static void none_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
@@ -34,11 +32,32 @@ static void none_update(void *ctx, const fss_model *m, const fss_measurement *me
 static void dynamic_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
 {
     (void)ctx;
-    fss_builtin_ctx *c = ctx;
     if (!meas->accel_new) return; /* hold the last command */
-    m3 RGB = m3_load(m->def.control.frame == FSS_FRAME_NOMINAL ? CM33(c->R_GB0) : meas->R_GB);
-    v3 a = m3_tmulv(RGB, v3_load(meas->accel_mps2));
-    v3 e = m3_tmulv(RGB, v3_load(meas->accel_radps2));
+    m3 RGB;
+    if (m->def.control.frame == FSS_FRAME_NOMINAL) {
+        /* the platform at its nominal orientation, the rotator at its actual angles (encoders):
+         * G R_C(nominal) C R_B(thA, thB), Eq. (18) */
+        m3 RCB = m3_mul(m3_rot_y(meas->thB_rad), m3_rot_x(meas->thA_rad));
+        RGB = m3_mul(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), RCB);
+    } else {
+        RGB = m3_load(meas->R_GB);
+    }
+    double s6[6];
+    memcpy(s6, meas->accel_mps2, 3 * sizeof(double));
+    memcpy(s6 + 3, meas->accel_radps2, 3 * sizeof(double));
+    if (m->def.control.delay_compensation == FSS_DELAY_EXTRAPOLATE) {
+        /* the sample stands for the acceleration d before now (the averaging's centre, T/2, plus the
+         * hold's mean lag, T/2; instant: the hold's only): extrapolate the last two samples by d */
+        fss_builtin_ctx *c = ctx;
+        double f = m->def.sensors.accel_sampling == FSS_ACCEL_INSTANT ? 0.5 : 1.0;
+        for (int i = 0; i < 6; i++) {
+            double v = s6[i];
+            s6[i] = v + f * (v - c->a_prev[i]);
+            c->a_prev[i] = v;
+        }
+    }
+    v3 a = m3_tmulv(RGB, v3_load(s6));
+    v3 e = m3_tmulv(RGB, v3_load(s6 + 3));
     v3_store(v3_scale(a, m->def.control.gain), cmd->a_mps2);
     v3_store(v3_scale(e, m->def.control.gain_rot), cmd->e_radps2);
 }
