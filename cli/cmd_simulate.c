@@ -162,7 +162,6 @@ int cmd_simulate(int argc, char **argv)
     }
     if (as_json) {
         json_t *o = fss_sim_summary_object(m, &sum, have_stab ? &stab : NULL); /* with control, gains, provenance */
-        if (csv) json_object_set_new(o, "csv", json_string(csv));
         cli_print_json(o);
         json_decref(o);
     } else if (!out.is_stdout && sum.steps == 0) {

@@ -21,7 +21,7 @@ static void test_columns(void)
     int n = fss_sim_column_count();
     CHECK(n == 53);
     CHECK(fss_sim_column_name(n) == NULL && fss_sim_column_name(-1) == NULL && fss_sim_column_format(n) == NULL);
-    CHECK(!strcmp(fss_sim_column_name(0), "t_s") && !strcmp(fss_sim_column_name(n - 1), "limits"));
+    CHECK(!strcmp(fss_sim_column_name(0), "t_s") && !strcmp(fss_sim_column_name(n - 1), "limit_flags"));
     for (int i = 0; i < n; i++) /* units in every name but the two counts */
         CHECK_MSG(strchr(fss_sim_column_name(i), '_') || !strcmp(fss_sim_column_format(i), "%d"), "%s", fss_sim_column_name(i));
     double v[64];
