@@ -213,13 +213,13 @@ static void test_drag(void)
     printf("lumped drag: still air, 20 s: %.3g of the kinetic energy dissipated\n", (E0 - E) / (0.5 * b.mass_kg * 0.01));
     free(yc);
     fss_lumped_free(L);
-    /* mean x offset over 100..200 s at v10 = 8 m/s, the same gusts, with and without drag on the cables */
+    /* mean x offset over the second half (100..200 s) at v10 = 8 m/s, the same gusts, with and without drag on the cables */
     double off[2];
     for (int k = 0; k < 2; k++) {
         fss_model_def dw = d;
         dw.wind.v10_mps = 8;
         dw.wind.mean_ramp_s = 30;
-        dw.sim.duration_s = 200;
+        dw.sim.duration_s = getenv("FSS_SANITIZED") ? 120 : 200; /* sanitizers: shorter, same check */
         dw.sim.stats_from_s = 0;
         dw.cable.damping_nspm = 200;
         dw.cable.drag_coefficient = k ? 1.2 : 0.0;
@@ -230,7 +230,7 @@ static void test_drag(void)
         double sx = 0;
         int cnt = 0;
         while (fss_sim_step(sm)) {
-            if (fss_sim_time(sm) > 100) {
+            if (fss_sim_time(sm) > dw.sim.duration_s / 2) {
                 fss_platform_state p;
                 fss_sim_platform(sm, &p);
                 sx += p.t_m[0] - mw.def.cable.nominal_position_m[0], cnt++;
