@@ -64,7 +64,13 @@ static void test_no_wind_equilibrium(void)
 }
 
 /* ---- with the SAS locked, the coupled model is the rigid composite of the cable robot ---- */
-static void short_run(fss_model_def *d) { d->sim.duration_s = 20; }
+static void short_run(fss_model_def *d)
+{
+    d->sim.duration_s = 20;
+    /* the rigid reference has the cables only: no structural or aerodynamic damping */
+    d->cable.structural_damping_ratio = 0;
+    d->wind.relative_velocity = 0;
+}
 
 static void test_locked_equals_rigid(void)
 {

@@ -23,13 +23,16 @@ typedef struct {
     double pose_phi_rad[3];     /* last measured orientation offset (rotation vector) */
     double pose_time_s;         /* when that measurement was taken (t minus latency) */
     int accel_new;              /* 1 when a new accelerometer sample arrived at this update */
-    double accel_mps2[3];       /* last sampled linear acceleration of the platform centre (gravity excluded) */
-    double accel_radps2[3];     /* last sampled angular acceleration of the platform */
+    double accel_mps2[3];       /* last sampled linear acceleration of the platform centre: global frame, gravity
+                                   excluded; with sensors.accel_specific_force the specific force a - g in {C} */
+    double accel_radps2[3];     /* last sampled angular acceleration of the platform (global frame) */
     double R_GB[3][3];          /* G R_C * C R_B from the last pose measurement (rotates {B} to global) */
     double thA_rad, thB_rad;    /* A-B rotator angles now (from its encoders; exact) */
     /* the SAS's own state (from its encoders; exact): relative to its base, in {B} */
     double sas_t_m[3], sas_v_mps[3];     /* B t_P and its rate */
     double sas_rho_rad[3], sas_w_radps[3]; /* orientation offset from nominal (rotation vector, {B}) and B w_P */
+    double gyro_radps[3];       /* last sampled rate-gyro reading: platform angular velocity in {C} (same samples
+                                   as the accelerometer, accel_new) */
 } fss_measurement;
 
 /* Command: SAS end-effector acceleration relative to its base, in {B}, held until the next update. */
@@ -52,6 +55,7 @@ typedef struct {
     double t_switch_s;               /* when it starts */
     int phase;                       /* 1 during the first half-cycle */
     double R_GB0[3][3];            /* G R_C C R_B at the nominal initial state */
+    double R_CB[3][3];             /* C R_B (the rotator's rotation at its initial angles) */
 } fss_builtin_ctx;
 
 /* "none", "kinematic", "dynamic", "user" */

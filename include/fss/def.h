@@ -74,6 +74,9 @@ typedef struct {
     double direction[3];        /* direction of the wind force, global frame, default X (Sect. 7) */
     double application_point_m[3]; /* point where the force acts, in {C} (Sect. 7: platform centre) */
     double mean_ramp_s;         /* 0: mean wind switched on at t = 0; > 0: linear ramp of the mean over this time */
+    int relative_velocity;      /* 1: Eq. (5) with the wind relative to the application point,
+                                   F = 1/2 rho A |v - u| (v - u), u = its velocity along the wind (aerodynamic
+                                   damping); 0: the paper's F = 1/2 rho A |v| v */
 } fss_wind_def;
 
 /* Cable-driven Stewart manipulator: Sect. 4, Eqs. (6)-(11), Appendix B. */
@@ -90,6 +93,8 @@ typedef struct {
                                        its value at the static initial state (minus-static) */
     double nominal_position_m[3];   /* G t_C at the initial state, [0, 0, 150.3] m (Sect. 2) */
     double nominal_rotation_rad[3]; /* G R_C at the initial state as a rotation vector, 0 (Sect. 2) */
+    double structural_damping_ratio; /* modal damping ratio added to every cable-platform mode by a modal damping
+                                        matrix (wrench -C_s [v; w] on the platform); 0: none (the paper) */
 } fss_cable_def;
 
 /* Feed cabin: cable platform, A-B rotator, SAS base (Sect. 5.1, App. B). */
@@ -116,6 +121,8 @@ typedef struct {
     double workspace_radius_m;        /* SAS workspace sphere radius, 0.25 m (Sect. 8.2) */
     double leg_stroke_m;              /* allowed leg length change from nominal, +/-, assumed 0.35 m */
     double leg_force_max_n;           /* actuator force limit, assumed 5e4 N */
+    double servo_bandwidth_hz;        /* SAS servo: first-order lag (corner frequency) between the commanded and the
+                                         executed relative acceleration; 0: ideal (the paper) */
 } fss_sas_def;
 
 /* Sensors for the controllers (Sect. 8). */
@@ -129,6 +136,14 @@ typedef struct {
                                    velocity increment / T) | instant (the acceleration at the sample time) */
     double accel_noise_mps2;    /* linear acceleration noise std, 0 */
     double accel_noise_radps2;  /* angular acceleration noise std, 0 */
+    int accel_specific_force;   /* 1: the accelerometer measures the specific force a - g in the platform frame {C}
+                                   (gravity seen through the tilt); 0: a in the global frame, gravity excluded */
+    double accel_bias_mps2[3];  /* accelerometer bias at t = 0 (in its frame), 0 */
+    double accel_bias_walk_mps2_per_rts; /* bias random walk: std of the bias change over 1 s, 0 */
+    double accel_bandwidth_hz;  /* first-order anti-alias filter on the accelerometer and gyro samples; 0: none */
+    double gyro_noise_radps;    /* rate gyro (platform angular velocity in {C}, at accel_rate_hz): noise std, 0 */
+    double gyro_bias_radps[3];  /* rate gyro bias at t = 0, 0 */
+    double gyro_bias_walk_radps_per_rts; /* its random walk: std of the change over 1 s, 0 */
 } fss_sensor_def;
 
 /* Vibration controller (Sect. 8). */
@@ -141,6 +156,8 @@ typedef struct {
                             arriving at rest at the end of the cycle) */
     int frame;           /* fss_control_frame of the dynamic law's rotation (G R_C C R_B)^T: measured (the
                             platform's measured orientation, as printed) | nominal (its initial orientation) */
+    double delay_s;      /* digital computation delay: a command acts this long after the measurements it was
+                            computed from (rounded to steps); 0 (the paper) */
 } fss_control_def;
 
 /* Simulation settings. */

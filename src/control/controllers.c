@@ -20,6 +20,7 @@ static void builtin_init(void *ctx, const fss_model *m)
     fss_comp_frame f;
     fss_comp_frame_init(m, &f);
     m3_store(m3_mul(rot_exp(v3_load(m->def.cable.nominal_rotation_rad)), f.RCB), c->R_GB0);
+    m3_store(f.RCB, c->R_CB);
 }
 
 static void none_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
@@ -37,7 +38,14 @@ static void dynamic_update(void *ctx, const fss_model *m, const fss_measurement 
     fss_builtin_ctx *c = ctx;
     if (!meas->accel_new) return; /* hold the last command */
     m3 RGB = m3_load(m->def.control.frame == FSS_FRAME_NOMINAL ? CM33(c->R_GB0) : meas->R_GB);
-    v3 a = m3_tmulv(RGB, v3_load(meas->accel_mps2));
+    v3 a = v3_load(meas->accel_mps2);
+    if (m->def.sensors.accel_specific_force) {
+        /* a specific force f = R_GC^T (a - g) in {C}: a = R_GC f + g with the law's rotation (the tilt's
+         * gravity leaks in as g x tilt) */
+        m3 RGC = m3_mul(RGB, m3_transpose(m3_load(CM33(c->R_CB))));
+        a = v3_add(m3_mulv(RGC, a), v3_load(m->def.gravity_mps2));
+    }
+    a = m3_tmulv(RGB, a);
     v3 e = m3_tmulv(RGB, v3_load(meas->accel_radps2));
     v3_store(v3_scale(a, m->def.control.gain), cmd->a_mps2);
     v3_store(v3_scale(e, m->def.control.gain_rot), cmd->e_radps2);

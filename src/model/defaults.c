@@ -198,6 +198,25 @@ fss_model_def fss_default_model_def(fss_preset preset)
         d.wind.noise = FSS_NOISE_PSD;
         d.wind.generator = FSS_GEN_SPECTRAL; /* exact Davenport at any mean speed */
         d.cable.convention = FSS_CABLE_PRETENSIONED;
+        /* Davenport's spectrum in its standard form, with the 10 m speed (Davenport 1961) */
+        d.wind.spectrum_speed = FSS_SPEED_V10;
+        /* realistic operation (issue 10; sources in docs/assumptions.md) */
+        d.wind.relative_velocity = 1;             /* aerodynamic damping, Eq. (5) with v - u */
+        d.cable.structural_damping_ratio = 0.004; /* FAST's lowest modes: >= 0.004 (Li et al., Universe 2024) */
+        d.sas.servo_bandwidth_hz = 5.0;           /* assumed: hydraulic/electric Stewart servo */
+        d.control.delay_s = 0.01;                 /* assumed: one control cycle of computation */
+        d.sensors.pose_latency_s = 0.24;          /* FAST total stations (Zhu, Nan, Zhai, SPIE 6723, 2008) */
+        d.sensors.pose_noise_m = 0.002;           /* assumed: a few mm in operation */
+        d.sensors.pose_noise_rad = 1.75e-4;       /* assumed: 0.01 deg */
+        d.sensors.accel_specific_force = 1;       /* a real accelerometer senses gravity through the tilt */
+        d.sensors.accel_noise_mps2 = 1e-4;        /* assumed: servo accelerometer, 1e-5 m/s^2/sqrt(Hz) at 100 Hz */
+        d.sensors.accel_noise_radps2 = 1e-5;
+        set3(d.sensors.accel_bias_mps2, 1e-4, -1e-4, 1e-4);
+        d.sensors.accel_bias_walk_mps2_per_rts = 1e-5;
+        d.sensors.accel_bandwidth_hz = 30.0;
+        d.sensors.gyro_noise_radps = 1e-5;
+        set3(d.sensors.gyro_bias_radps, 1e-6, -1e-6, 1e-6);
+        d.sensors.gyro_bias_walk_radps_per_rts = 1e-7;
     }
     return d;
 }

@@ -1,6 +1,7 @@
 /* The coupled FSS simulation (Sects. 7, 8): see fss/sim.h and docs/sim.md. */
 #include "fss/sim.h"
 
+#include <gsl/gsl_eigen.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <math.h>
@@ -14,6 +15,8 @@
 #include "math/rotation.h"
 #include "sim/compensation.h"
 #include "sim/series.h"
+
+#define CM66(a) ((const double(*)[6])(a))
 
 enum { NY = 28 }; /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping, A-B drives */
 
@@ -50,10 +53,18 @@ struct fss_sim {
     gsl_rng *rng;            /* sensor noise */
     int hist_n;              /* pose history for the measurement latency */
     double (*hist)[6];
+    int has_cs;              /* structural damping: the modal damping matrix C_s (about O_C, global) */
+    double Cs[6][6];
+    int cmd_hist_n;          /* commands of the last control.delay_s (ring; 1: no delay) */
+    fss_sas_command *cmd_hist;
     /* state */
     long n, total;
     double y[NY];
     fss_sas_command cmd;
+    fss_sas_command exec;    /* the command the SAS executes: cmd after the computation delay and the servo lag */
+    double acc_bias[6];      /* accelerometer and gyro biases (random walks) */
+    double sens_filt[9];     /* anti-alias filter states: accelerometer, angular accelerometer, gyro */
+    int sens_filt_started;
     double wind_force;
     long next_pose_k, next_accel_k;
     double v_prev[6]; /* platform {v; w} at the previous accelerometer sample (average sampling) */
@@ -127,6 +138,34 @@ static void rotator_at(fss_sim *s, double t)
     fss_comp_frame_at(s->m, s->ab_now[0], s->ab_now[3], &s->comp);
 }
 
+/* Eq. (5) with the relative wind (wind.relative_velocity): the force F of the wind alone is turned
+ * back into its speed v = sgn(F) sqrt(2 |F| / (rho A)) and the force recomputed from v - u, u the
+ * velocity of the application point along the wind direction: aerodynamic damping. */
+static double wind_force_relative(const fss_sim *s, double F, const fss_platform_state *p, const double R[3][3])
+{
+    const fss_model *m = s->m;
+    const fss_wind_def *w = &m->def.wind;
+    double rhoA = w->air_density_kgpm3 * w->area_m2;
+    if (!w->relative_velocity || !(rhoA > 0)) return F;
+    double v = (F >= 0 ? 1.0 : -1.0) * sqrt(2.0 * fabs(F) / rhoA);
+    v3 vpt = v3_add(v3_load(p->v_mps), v3_cross(v3_load(p->w_radps), m3_mulv(m3_load(R), v3_load(w->application_point_m))));
+    double vr = v - v3_dot(vpt, v3_load(m->wind.direction));
+    return 0.5 * rhoA * fabs(vr) * vr;
+}
+
+/* Structural damping: the wrench -C_s [v; w] of the modal damping matrix and its power loss. */
+static void structural_damping(const fss_sim *s, const fss_platform_state *p, double W[6], double *loss_W)
+{
+    double q[6] = {p->v_mps[0], p->v_mps[1], p->v_mps[2], p->w_radps[0], p->w_radps[1], p->w_radps[2]};
+    *loss_W = 0;
+    for (int i = 0; i < 6; i++) {
+        W[i] = 0;
+        if (!s->has_cs) continue;
+        for (int j = 0; j < 6; j++) W[i] -= s->Cs[i][j] * q[j];
+        *loss_W -= W[i] * q[i];
+    }
+}
+
 /* One evaluation of the coupled equations of motion at y with SAS command cmd and wind force F.
  * Returns FSS_OK or an error status (singular pose). */
 static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_command *cmd, double F, eval_out *o)
@@ -137,6 +176,9 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     platform_of(y, &p);
     fss_platform_rotation(m, p.phi_rad, o->R);
     fss_cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
+    F = wind_force_relative(s, F, &p, CM33(o->R));
+    double Ws[6], Ps;
+    structural_damping(s, &p, Ws, &Ps);
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
     double wg[6];
@@ -186,9 +228,9 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     /* (M_platform + A_cabin) [a; eps] = W_cables + W_wind + W_gravity + W_cabin(0) - bias */
     double rhs[6];
     for (int i = 0; i < 3; i++) {
-        rhs[i] = o->cable.force_N[i] + o->wind_wrench[i] + wg[i] + o->cab.cab_force_N[i] - s->w_static[i] - bias[i];
+        rhs[i] = o->cable.force_N[i] + o->wind_wrench[i] + wg[i] + o->cab.cab_force_N[i] - s->w_static[i] - bias[i] + Ws[i];
         rhs[i + 3] = o->cable.moment_Nm[i] + o->wind_wrench[i + 3] + wg[i + 3] + o->cab.cab_moment_Nm[i] -
-                     s->w_static[i + 3] - bias[i + 3];
+                     s->w_static[i + 3] - bias[i + 3] + Ws[i + 3];
     }
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) A.a[i][j] += Mp[i][j];
@@ -212,7 +254,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     v3 vpt = v3_add(v3_load(p.v_mps), v3_cross(w, m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m))));
     o->power[0] = v3_dot(v3_load(Fv), vpt);
     o->power[1] = 0;
-    o->power[2] = 0;
+    o->power[2] = Ps; /* structural damping, then the cable dampers */
     o->power[3] = o->cabf.TA_Nm * s->ab_now[1] + o->cabf.TB_Nm * s->ab_now[4];
     for (int i = 0; i < 6; i++) {
         o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
@@ -258,6 +300,68 @@ static double wind_at(fss_sim *s, double t)
     if (!s->wind_is_speed) return v;
     const fss_wind_def *w = &m->def.wind;
     return 0.5 * w->air_density_kgpm3 * fabs(v) * v * w->area_m2; /* Eq. (5) */
+}
+
+/* The modal damping matrix C_s = M Phi diag(2 zeta w_k) Phi^T M of the undamped modes K phi = w^2 M phi
+ * (K symmetrised) of the whole cabin on its cables at the nominal pose, Phi mass-normalised: every
+ * mode gets the damping ratio zeta = cable.structural_damping_ratio and the modes stay uncoupled. */
+static int structural_damping_matrix(const fss_model *m, double Cs[6][6], char *err, size_t errlen)
+{
+    (void)err;
+    (void)errlen;
+    struct {
+        double M[6][6], K[6][6];
+    } md;
+    int st = FSS_OK;
+    fss_rigid_body b = fss_cabin_rigid_body(m);
+    fss_platform_state p0 = fss_platform_nominal(m);
+    double R[3][3];
+    fss_platform_rotation(m, p0.phi_rad, R);
+    fss_platform_mass_matrix(m, &b, CM33(R), md.M);
+    fss_cable_stiffness(m, &b, p0.t_m, CM33(R), md.K);
+    gsl_matrix *K = gsl_matrix_alloc(6, 6), *M = gsl_matrix_alloc(6, 6), *V = gsl_matrix_alloc(6, 6);
+    gsl_vector *w2 = gsl_vector_alloc(6);
+    gsl_eigen_gensymmv_workspace *ws = gsl_eigen_gensymmv_alloc(6);
+    if (!K || !M || !V || !w2 || !ws) st = FSS_ERR_NOMEM;
+    if (!st) {
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++) {
+                gsl_matrix_set(K, i, j, 0.5 * (md.K[i][j] + md.K[j][i]));
+                gsl_matrix_set(M, i, j, 0.5 * (md.M[i][j] + md.M[j][i]));
+            }
+        if (gsl_eigen_gensymmv(K, M, w2, V, ws)) st = FSS_ERR_NOCONV;
+    }
+    for (int k = 0; !st && k < 6; k++) { /* unit modal mass: phi^T M phi = 1 (GSL gives unit length) */
+        double mk = 0;
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++) mk += gsl_matrix_get(V, i, k) * md.M[i][j] * gsl_matrix_get(V, j, k);
+        for (int i = 0; i < 6; i++) gsl_matrix_set(V, i, k, gsl_matrix_get(V, i, k) / sqrt(mk));
+    }
+    for (int k = 0; !st && k < 6; k++)
+        if (!(gsl_vector_get(w2, k) > 0)) {
+            if (err) snprintf(err, errlen, "cable.structural_damping_ratio: a cable-platform mode has no stiffness");
+
+            st = FSS_ERR_INVALID;
+        }
+    if (!st) {
+        double zeta = m->def.cable.structural_damping_ratio, Mphi[6][6]; /* Mphi[:, k] = M phi_k */
+        for (int i = 0; i < 6; i++)
+            for (int k = 0; k < 6; k++) {
+                Mphi[i][k] = 0;
+                for (int j = 0; j < 6; j++) Mphi[i][k] += md.M[i][j] * gsl_matrix_get(V, j, k);
+            }
+        for (int i = 0; i < 6; i++)
+            for (int j = 0; j < 6; j++) {
+                Cs[i][j] = 0;
+                for (int k = 0; k < 6; k++) Cs[i][j] += Mphi[i][k] * 2.0 * zeta * sqrt(gsl_vector_get(w2, k)) * Mphi[j][k];
+            }
+    }
+    gsl_eigen_gensymmv_free(ws);
+    gsl_vector_free(w2);
+    gsl_matrix_free(V);
+    gsl_matrix_free(M);
+    gsl_matrix_free(K);
+    return st;
 }
 
 static void set_initial_state(fss_sim *s)
@@ -324,6 +428,22 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
         return FSS_ERR_NOMEM;
     }
     gsl_rng_set(s->rng, (unsigned long)(m->def.sim.seed * 2654435761u + 12345u));
+    s->cmd_hist_n = (int)floor(m->def.control.delay_s / m->def.sim.dt_s + 0.5) + 1;
+    s->cmd_hist = calloc((size_t)s->cmd_hist_n, sizeof *s->cmd_hist);
+    if (!s->cmd_hist) {
+        fss_sim_free(s);
+        return FSS_ERR_NOMEM;
+    }
+    memcpy(s->acc_bias, m->def.sensors.accel_bias_mps2, 3 * sizeof(double));
+    memcpy(s->acc_bias + 3, m->def.sensors.gyro_bias_radps, 3 * sizeof(double));
+    if (m->def.cable.structural_damping_ratio > 0) {
+        st = structural_damping_matrix(m, s->Cs, err, errlen);
+        if (st) {
+            fss_sim_free(s);
+            return st;
+        }
+        s->has_cs = 1;
+    }
     set_initial_state(s);
     if (m->def.sim.start == FSS_START_EQUILIBRIUM) {
         /* the mean-wind static equilibrium with the SAS at nominal (the rigid composite) */
@@ -357,6 +477,7 @@ void fss_sim_free(fss_sim *s)
     fss_wind_gen_free(s->wind);
     if (s->rng) gsl_rng_free(s->rng);
     free(s->hist);
+    free(s->cmd_hist);
     fss_series_free(&s->wind_series);
     fss_series_free(&s->ab);
     free(s);
@@ -381,9 +502,10 @@ int fss_sim_set_wind_series(fss_sim *s, int n, const double *t_s, const double *
     return st;
 }
 
-/* Sensors at step n (Sect. 8): pose at pose_rate_hz with latency and noise; accelerometer at
- * accel_rate_hz, sample and hold, reading the platform's acceleration at t_n under the command
- * held until then (gravity excluded). */
+/* Sensors at step n (Sect. 8): pose at pose_rate_hz with latency and noise; accelerometer and rate
+ * gyro at accel_rate_hz, sample and hold, reading the platform's acceleration at t_n under the command
+ * held until then: a (global, gravity excluded) or the specific force R^T (a - g) in {C}
+ * (sensors.accel_specific_force); then a first-order anti-alias filter, bias (random walk) and noise. */
 static int sense(fss_sim *s, double t)
 {
     const fss_model *m = s->m;
@@ -414,26 +536,53 @@ static int sense(fss_sim *s, double t)
     if (t + 1e-9 * dt >= (double)s->next_accel_k / sd->accel_rate_hz) {
         s->next_accel_k++;
         double acc[6];
+        double T = t - s->t_prev; /* time since the last sample (0 at the first) */
         if (sd->accel_sampling == FSS_ACCEL_INSTANT) {
             /* the acceleration at t_n under the command held until then */
-            int st = evaluate(s, t, s->y, &s->cmd, s->wind_force, &s->ev2);
+            int st = evaluate(s, t, s->y, &s->exec, s->wind_force, &s->ev2);
             if (st) return st;
             memcpy(acc, s->ev2.acc, sizeof acc);
         } else {
             /* the mean acceleration over the last sample period: (v(t_n) - v(t_n - T)) / T; the
              * system was at rest before t = 0 */
-            double T = t - s->t_prev;
             for (int i = 0; i < 6; i++) {
                 double v = s->y[6 + i];
                 acc[i] = T > 0 ? (v - s->v_prev[i]) / T : 0.0;
                 s->v_prev[i] = v;
             }
-            s->t_prev = t;
         }
+        s->t_prev = t;
+        /* what the instruments sense: 0..2 accelerometer, 3..5 angular accelerometer, 6..8 gyro */
+        double R[3][3], u[9];
+        fss_platform_rotation(m, s->y + 3, R);
+        m3 Rm = m3_load(CM33(R));
+        v3 a = v3_load(acc);
+        if (sd->accel_specific_force) a = m3_tmulv(Rm, v3_sub(a, v3_load(m->def.gravity_mps2)));
+        v3_store(a, u);
+        memcpy(u + 3, acc + 3, 3 * sizeof(double));
+        v3_store(m3_tmulv(Rm, v3_load(s->y + 9)), u + 6);
+        if (sd->accel_bandwidth_hz > 0) {
+            /* first-order low-pass, discretised at the sample period (started at the first sample) */
+            double al = s->sens_filt_started ? 1.0 - exp(-2.0 * M_PI * sd->accel_bandwidth_hz * T) : 1.0;
+            for (int i = 0; i < 9; i++) s->sens_filt[i] += al * (u[i] - s->sens_filt[i]);
+            s->sens_filt_started = 1;
+            memcpy(u, s->sens_filt, sizeof u);
+        }
+        if (T > 0) /* bias random walks */
+            for (int i = 0; i < 3; i++) {
+                if (sd->accel_bias_walk_mps2_per_rts > 0)
+                    s->acc_bias[i] += gsl_ran_gaussian(s->rng, sd->accel_bias_walk_mps2_per_rts * sqrt(T));
+                if (sd->gyro_bias_walk_radps_per_rts > 0)
+                    s->acc_bias[3 + i] += gsl_ran_gaussian(s->rng, sd->gyro_bias_walk_radps_per_rts * sqrt(T));
+            }
         for (int i = 0; i < 3; i++) {
-            s->meas.accel_mps2[i] = acc[i] + (sd->accel_noise_mps2 > 0 ? gsl_ran_gaussian(s->rng, sd->accel_noise_mps2) : 0.0);
-            s->meas.accel_radps2[i] = acc[3 + i] + (sd->accel_noise_radps2 > 0 ? gsl_ran_gaussian(s->rng, sd->accel_noise_radps2) : 0.0);
+            s->meas.accel_mps2[i] = u[i] + s->acc_bias[i] +
+                                    (sd->accel_noise_mps2 > 0 ? gsl_ran_gaussian(s->rng, sd->accel_noise_mps2) : 0.0);
+            s->meas.accel_radps2[i] = u[3 + i] + (sd->accel_noise_radps2 > 0 ? gsl_ran_gaussian(s->rng, sd->accel_noise_radps2) : 0.0);
         }
+        for (int i = 0; i < 3; i++)
+            s->meas.gyro_radps[i] = u[6 + i] + s->acc_bias[3 + i] +
+                                    (sd->gyro_noise_radps > 0 ? gsl_ran_gaussian(s->rng, sd->gyro_noise_radps) : 0.0);
         s->meas.accel_new = 1;
     }
     s->meas.thA_rad = s->ab_now[0];
@@ -443,6 +592,33 @@ static int sense(fss_sim *s, double t)
     memcpy(s->meas.sas_v_mps, s->y + 18, 3 * sizeof(double));
     memcpy(s->meas.sas_w_radps, s->y + 21, 3 * sizeof(double));
     return FSS_OK;
+}
+
+/* The command the SAS executes over this step: the controller's, control.delay_s late (zero before),
+ * through the servo's first-order lag of corner sas.servo_bandwidth_hz, discretised exactly for a
+ * command held over the step (the executed acceleration is held over the step too). */
+static void actuate(fss_sim *s)
+{
+    const fss_model *m = s->m;
+    fss_sas_command c = s->cmd;
+    int L = s->cmd_hist_n;
+    if (L > 1) {
+        s->cmd_hist[s->n % L] = s->cmd;
+        if (s->n >= L - 1)
+            c = s->cmd_hist[(s->n + 1) % L];
+        else
+            memset(&c, 0, sizeof c);
+    }
+    double fc = m->def.sas.servo_bandwidth_hz;
+    if (!(fc > 0)) {
+        s->exec = c;
+        return;
+    }
+    double a = 1.0 - exp(-2.0 * M_PI * fc * m->def.sim.dt_s);
+    for (int i = 0; i < 3; i++) {
+        s->exec.a_mps2[i] += a * (c.a_mps2[i] - s->exec.a_mps2[i]);
+        s->exec.e_radps2[i] += a * (c.e_radps2[i] - s->exec.e_radps2[i]);
+    }
 }
 
 /* Fill the record of time t from the evaluation at the step's start. */
@@ -513,6 +689,7 @@ static int record(fss_sim *s, double t, const eval_out *o)
         }
     }
     r->wind_force_N = s->wind_force;
+    if (m->def.wind.relative_velocity) r->wind_force_N = v3_dot(v3_load(o->wind_wrench), v3_load(m->wind.direction));
     {
         v3 w = v3_make(s->y[9], s->y[10], s->y[11]);
         v3 rp = m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m));
@@ -583,10 +760,11 @@ int fss_sim_step(fss_sim *s)
         return 0;
     }
     if (s->ctrl.update) s->ctrl.update(s->ctrl.ctx, m, &s->meas, &s->cmd);
+    actuate(s);
 
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
-    if (evaluate(s, t, s->y, &s->cmd, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
+    if (evaluate(s, t, s->y, &s->exec, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
         stop_diverged(s, t);
         return 0;
     }
@@ -597,13 +775,13 @@ int fss_sim_step(fss_sim *s)
     accumulate(s);
     derivative(s, s->y, &s->ev, k1);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k1[i];
-    int st = evaluate(s, t + 0.5 * h, yt, &s->cmd, s->wind_force, &s->ev2);
+    int st = evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k2);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + 0.5 * h * k2[i];
-    st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->cmd, s->wind_force, &s->ev2);
+    st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k3);
     for (int i = 0; i < NY; i++) yt[i] = s->y[i] + h * k3[i];
-    st = st ? st : evaluate(s, t + h, yt, &s->cmd, s->wind_force, &s->ev2);
+    st = st ? st : evaluate(s, t + h, yt, &s->exec, s->wind_force, &s->ev2);
     derivative(s, yt, &s->ev2, k4);
     for (int i = 0; i < NY; i++) s->y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     s->n++;
@@ -667,7 +845,7 @@ void fss_sim_set_detail(fss_sim *s, int detail) { s->detail = detail; }
 
 int fss_sim_copy(fss_sim *dst, const fss_sim *src)
 {
-    if (dst->m != src->m || dst->hist_n != src->hist_n) return FSS_ERR_INVALID;
+    if (dst->m != src->m || dst->hist_n != src->hist_n || dst->cmd_hist_n != src->cmd_hist_n) return FSS_ERR_INVALID;
     /* owned memory first: input series, wind generator, RNG, pose history */
     fss_series ws = {0}, ab = {0};
     int st = src->wind_series.n ? fss_series_set(&ws, src->wind_series.n, 1, src->wind_series.t, src->wind_series.v,
@@ -681,17 +859,20 @@ int fss_sim_copy(fss_sim *dst, const fss_sim *src)
     }
     gsl_rng_memcpy(dst->rng, src->rng);
     memcpy(dst->hist, src->hist, (size_t)src->hist_n * sizeof *src->hist);
+    memcpy(dst->cmd_hist, src->cmd_hist, (size_t)src->cmd_hist_n * sizeof *src->cmd_hist);
     fss_series_free(&dst->wind_series);
     fss_series_free(&dst->ab);
     /* then every plain member */
     fss_wind_gen *wind = dst->wind;
     gsl_rng *rng = dst->rng;
     double(*hist)[6] = dst->hist;
+    fss_sas_command *cmd_hist = dst->cmd_hist;
     int own_ctx = src->ctrl.ctx == &src->bctx;
     *dst = *src;
     dst->wind = wind;
     dst->rng = rng;
     dst->hist = hist;
+    dst->cmd_hist = cmd_hist;
     dst->wind_series = ws;
     dst->ab = ab;
     if (own_ctx) dst->ctrl.ctx = &dst->bctx;
