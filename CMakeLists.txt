@@ -18,6 +18,8 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
+# SLICOT (Debian libslicot-dev): Riccati equations of the lqg controller (src/control/riccati.c)
+find_library(SLICOT_LIBRARY slicot REQUIRED)
 find_package(Threads REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
@@ -46,7 +48,7 @@ set_target_properties(fss PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJ
 target_include_directories(fss
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(fss PRIVATE PkgConfig::GSL PkgConfig::JANSSON PkgConfig::LAPACKE Threads::Threads m)
+target_link_libraries(fss PRIVATE PkgConfig::GSL PkgConfig::JANSSON PkgConfig::LAPACKE ${SLICOT_LIBRARY} Threads::Threads m)
 
 # the report module (report/, docs/report.md): layers core -> experiments -> figures -> documents.
 # Every report/experiments/NN_name.c is one experiment, run in the order of NN: the build gives

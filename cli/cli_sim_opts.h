@@ -13,7 +13,7 @@
 
 /* the controller choice (simulate) */
 #define CLI_SIM_OPTIONS                                                                                           \
-    {"--control", OPT_MODEL, NULL, "control.kind", "NAME", "vibration controller: none | kinematic | dynamic"},    \
+    {"--control", OPT_MODEL, NULL, "control.kind", "NAME", "vibration controller: none | kinematic | dynamic | lqg (model-based: Kalman filter + LQR, docs/lqg.md)"},    \
     {"--kinematic-mode", OPT_MODEL, NULL, "control.kinematic_mode", "NAME",                                        \
      "kinematic compensation: cycle (Sect. 8.1) | rest (arrive at rest) | continuous (ideal, exact)"},           \
     CLI_RUN_OPTIONS

@@ -57,7 +57,7 @@ typedef struct {
     double a_prev[6];                /* dynamic, delay compensation: the previous accelerometer sample {a; eps} */
 } fss_builtin_ctx;
 
-/* "none", "kinematic", "dynamic", "user" */
+/* "none", "kinematic", "dynamic", "user", "lqg" */
 const char *fss_control_name(int kind);
 
 /* The controller for m->def.control.kind (none | kinematic | dynamic); ctx must outlive the run. */

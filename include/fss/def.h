@@ -33,7 +33,7 @@ typedef enum { FSS_FILTER_START_STATIONARY = 0, FSS_FILTER_START_ZERO } fss_filt
 typedef enum { FSS_CABLE_PERTURBATION = 0, FSS_CABLE_PRETENSIONED } fss_cable_convention;
 typedef enum { FSS_EQ_COMPLETE = 0, FSS_EQ_PRINTED } fss_platform_equation;
 typedef enum { FSS_START_REST = 0, FSS_START_EQUILIBRIUM } fss_start_kind;
-typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER } fss_control_kind;
+typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER, FSS_CONTROL_LQG } fss_control_kind;
 typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS, FSS_KIN_REST } fss_kinematic_mode;
 typedef enum { FSS_ACCEL_AVERAGE = 0, FSS_ACCEL_INSTANT } fss_accel_sampling;
 typedef enum { FSS_FRAME_MEASURED = 0, FSS_FRAME_NOMINAL } fss_control_frame;
@@ -147,6 +147,19 @@ typedef struct {
     double gyro_bias_walk_radps_per_rts; /* its random walk: std of the change over 1 s, 0 */
 } fss_sensor_def;
 
+/* The lqg controller's design weights (Bryson's rule: each a scale whose square's inverse is the
+ * weight) and its estimator's wind model (issue 10; docs/lqg.md). */
+typedef struct {
+    double terminal_m;               /* terminal error scale, 1 mm */
+    double pointing_rad;             /* pointing error scale, 1 arcmin */
+    double sas_m;                    /* SAS displacement scale (workspace-aware weight), 0.25 m */
+    double sas_rad;                  /* SAS rotation scale, 0.05 rad */
+    double command_mps2;             /* commanded SAS acceleration scale, 1 m/s^2 */
+    double command_radps2;           /* commanded SAS angular acceleration scale, 0.2 rad/s^2 */
+    double wind_force_walk_n_per_rts; /* estimator: wind force random walk, std of its change over 1 s, 300 N */
+    double wind_force_tau_s;         /* wind force correlation time (first-order Gauss-Markov), 100 s */
+} fss_lqg_def;
+
 /* Vibration controller (Sect. 8). */
 typedef struct {
     int kind;            /* fss_control_kind: none | kinematic | dynamic */
@@ -164,6 +177,7 @@ typedef struct {
                                instant; cancels the sample-and-hold lag that destabilises the loop, docs/stability.md) */
     double delay_s;      /* digital computation delay: a command acts this long after the measurements it was
                             computed from (rounded to steps); 0 (the paper) */
+    fss_lqg_def lqg;     /* control.kind = lqg: weights and estimator model */
 } fss_control_def;
 
 /* Simulation settings. */

@@ -80,7 +80,7 @@ typedef struct {
     fss_loop_mode *modes;          /* n modes: the excited ones first, each group by growth rate, descending */
 } fss_stability;
 
-/* The stability of m's sampled closed loop (control.kind none | kinematic | dynamic) about the
+/* The stability of m's sampled closed loop (control.kind none | kinematic | dynamic | lqg) about the
  * unloaded equilibrium. Allocates out->modes (free with fss_stability_free). Returns FSS_OK,
  * FSS_ERR_INVALID (e.g. sampling rates without a common period within 1e5 steps), or an error. */
 int fss_closed_loop_stability(const fss_model *m, fss_stability *out, char *err, size_t errlen);

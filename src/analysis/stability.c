@@ -104,12 +104,19 @@ int fss_closed_loop_stability(const fss_model *m0, fss_stability *out, char *err
     fss_model *m = malloc(sizeof *m);
     if (!m) return FSS_ERR_NOMEM;
     fss_model_def d = m0->def;
-    d.sensors.pose_noise_m = d.sensors.pose_noise_rad = 0;
-    d.sensors.accel_noise_mps2 = d.sensors.accel_noise_radps2 = 0;
-    d.sensors.gyro_noise_radps = d.sensors.accel_bias_walk_mps2_per_rts = d.sensors.gyro_bias_walk_radps_per_rts = 0;
+    if (d.control.kind != FSS_CONTROL_LQG) {
+        /* (lqg keeps them: its Kalman filter is designed from the sensor noise; the draws are the
+         * same in both copies of a central difference and cancel) */
+        d.sensors.pose_noise_m = d.sensors.pose_noise_rad = 0;
+        d.sensors.accel_noise_mps2 = d.sensors.accel_noise_radps2 = 0;
+        d.sensors.gyro_noise_radps = d.sensors.accel_bias_walk_mps2_per_rts = d.sensors.gyro_bias_walk_radps_per_rts = 0;
+    }
     d.wind.generator = FSS_GEN_FILTER; /* unused (the wind is replaced by zero) but cheap to create */
     d.sim.start = FSS_START_REST;
-    d.sim.duration_s = d.sim.dt_s * (3.0 * P + 2.0);
+    /* warm-up: whole periods covering the pose latency, so that the analysed period sees poses that
+     * were taken after t = 0 (the lqg filter skips earlier ones) */
+    int lat = (int)floor(d.sensors.pose_latency_s / d.sim.dt_s + 0.5), warm = P * (1 + (lat + P - 1) / P);
+    d.sim.duration_s = d.sim.dt_s * (3.0 * P + 2.0 + warm);
     int st = fss_model_init(m, &d, err, errlen);
     loop_map L = {0};
     L.P = P;
@@ -123,7 +130,7 @@ int fss_closed_loop_stability(const fss_model *m0, fss_stability *out, char *err
     if (!st) {
         fss_sim_set_detail(L.base, 0);
         /* one period from rest so that every sampler has a past */
-        for (int k = 0; k < P && !st; k++)
+        for (int k = 0; k < warm && !st; k++)
             if (!fss_sim_step(L.base)) st = FSS_ERR_NOCONV;
     }
     if (!st) {

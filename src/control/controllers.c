@@ -110,8 +110,8 @@ static void kinematic_update(void *ctx, const fss_model *m, const fss_measuremen
 
 const char *fss_control_name(int kind)
 {
-    static const char *const names[] = {"none", "kinematic", "dynamic", "user"};
-    return kind >= 0 && kind < 4 ? names[kind] : "unknown";
+    static const char *const names[] = {"none", "kinematic", "dynamic", "user", "lqg"};
+    return kind >= 0 && kind < 5 ? names[kind] : "unknown";
 }
 
 fss_controller fss_builtin_controller(const fss_model *m, fss_builtin_ctx *ctx)

@@ -34,7 +34,7 @@ static const char *const filter_start_names[] = {"stationary", "zero", NULL};
 static const char *const convention_names[] = {"perturbation", "pretensioned", NULL};
 static const char *const equation_names[] = {"complete", "printed", NULL};
 static const char *const start_names[] = {"rest", "equilibrium", NULL};
-static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", NULL};
+static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", "lqg", NULL};
 static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL};
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
@@ -141,6 +141,15 @@ const model_field model_fields[] = {
     ENUM("control.delay_compensation", control.delay_compensation, delay_names,
          "assumed: none, as the paper (extrapolate: a causal lead against the sample-and-hold lag)"),
     NUM("control.delay_s", control.delay_s, NONNEG | RG_HI, 0, 10, "s", "assumed: 0 paper; 0.01 physical (one control cycle)"),
+    NUM("control.lqg.terminal_m", control.lqg.terminal_m, POS, 0, 0, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),
+    NUM("control.lqg.pointing_rad", control.lqg.pointing_rad, POS, 0, 0, "rad", "assumed: LQR pointing error scale, 1 arcmin"),
+    NUM("control.lqg.sas_m", control.lqg.sas_m, POS, 0, 0, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),
+    NUM("control.lqg.sas_rad", control.lqg.sas_rad, POS, 0, 0, "rad", "assumed: LQR SAS rotation scale"),
+    NUM("control.lqg.command_mps2", control.lqg.command_mps2, POS, 0, 0, "m/s^2", "assumed: LQR command scale"),
+    NUM("control.lqg.command_radps2", control.lqg.command_radps2, POS, 0, 0, "rad/s^2", "assumed: LQR angular command scale"),
+    NUM("control.lqg.wind_force_walk_n_per_rts", control.lqg.wind_force_walk_n_per_rts, POS, 0, 0, "N/sqrt(s)",
+        "assumed: Kalman filter wind-force random walk"),
+    NUM("control.lqg.wind_force_tau_s", control.lqg.wind_force_tau_s, POS, 0, 0, "s", "assumed: wind-force correlation time"),
 
     NUM("sim.dt_s", sim.dt_s, POS | RG_HI, 0, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS | RG_HI, 0, 1e6, "s", "assumed: 600 s"),

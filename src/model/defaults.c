@@ -178,6 +178,15 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.control.gain = 2.6;     /* Sect. 8.2 */
     d.control.gain_rot = 2.6; /* Sect. 8.2: one lambda for both */
     d.control.kinematic_mode = FSS_KIN_CYCLE;
+    /* lqg (issue 10, docs/lqg.md): Bryson scales and the estimator's wind model, both presets */
+    d.control.lqg.terminal_m = 0.001;
+    d.control.lqg.pointing_rad = 2.9e-4; /* 1 arcmin */
+    d.control.lqg.sas_m = 0.25;          /* Sect. 8.2 workspace radius */
+    d.control.lqg.sas_rad = 0.05;
+    d.control.lqg.command_mps2 = 1.0;
+    d.control.lqg.command_radps2 = 0.2;
+    d.control.lqg.wind_force_walk_n_per_rts = 300.0;
+    d.control.lqg.wind_force_tau_s = 100.0;
     /* assumed: the rotation of the dynamic law at the nominal state; the measured rotation adds a
      * rectified second-order term that walks the SAS out of its workspace (docs/sim.md) */
     d.control.frame = FSS_FRAME_NOMINAL;

@@ -15,6 +15,7 @@
 #include "math/rotation.h"
 #include "sim/compensation.h"
 #include "sim/series.h"
+#include "control/lqg.h"
 #include "sim/sim_internal.h"
 
 #define CM66(a) ((const double(*)[6])(a))
@@ -57,6 +58,7 @@ struct fss_sim {
     int has_cs;              /* structural damping: the modal damping matrix C_s (about O_C, global) */
     double Cs[6][6];
     int cmd_hist_n;          /* commands of the last control.delay_s (ring; 1: no delay) */
+    fss_lqg *lqg;            /* control.kind = lqg: the designed controller and its state (src/control/lqg.c) */
     fss_sas_command *cmd_hist;
     /* state */
     long n, total;
@@ -413,6 +415,13 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
              s->platform.inertia_kgm2);
     if (controller) {
         s->ctrl = *controller;
+    } else if (m->def.control.kind == FSS_CONTROL_LQG) {
+        int stq = fss_lqg_create(m, &s->lqg, err, errlen);
+        if (stq) {
+            free(s);
+            return stq;
+        }
+        s->ctrl = fss_lqg_controller(s->lqg);
     } else {
         s->ctrl = fss_builtin_controller(m, &s->bctx);
     }
@@ -480,6 +489,7 @@ void fss_sim_free(fss_sim *s)
 {
     if (!s) return;
     fss_wind_gen_free(s->wind);
+    fss_lqg_free(s->lqg);
     if (s->rng) gsl_rng_free(s->rng);
     free(s->hist);
     free(s->cmd_hist);
@@ -894,7 +904,12 @@ void fss_sim_set_detail(fss_sim *s, int detail) { s->detail = detail; }
 
 int fss_sim_copy(fss_sim *dst, const fss_sim *src)
 {
-    if (dst->m != src->m || dst->hist_n != src->hist_n || dst->cmd_hist_n != src->cmd_hist_n) return FSS_ERR_INVALID;
+    if (dst->m != src->m || dst->hist_n != src->hist_n || dst->cmd_hist_n != src->cmd_hist_n || !dst->lqg != !src->lqg)
+        return FSS_ERR_INVALID;
+    if (src->lqg) {
+        int stq = fss_lqg_copy(dst->lqg, src->lqg);
+        if (stq) return stq;
+    }
     /* owned memory first: input series, wind generator, RNG, pose history */
     fss_series ws = {0}, ab = {0};
     int st = src->wind_series.n ? fss_series_set(&ws, src->wind_series.n, 1, src->wind_series.t, src->wind_series.v,
@@ -916,12 +931,15 @@ int fss_sim_copy(fss_sim *dst, const fss_sim *src)
     gsl_rng *rng = dst->rng;
     double(*hist)[6] = dst->hist;
     fss_sas_command *cmd_hist = dst->cmd_hist;
+    fss_lqg *lqg = dst->lqg;
     int own_ctx = src->ctrl.ctx == &src->bctx;
     *dst = *src;
     dst->wind = wind;
     dst->rng = rng;
     dst->hist = hist;
     dst->cmd_hist = cmd_hist;
+    dst->lqg = lqg;
+    if (lqg) dst->ctrl.ctx = lqg;
     dst->wind_series = ws;
     dst->ab = ab;
     if (own_ctx) dst->ctrl.ctx = &dst->bctx;
@@ -977,7 +995,15 @@ void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wren
  * anti-alias filters (issue 10) */
 enum { LOOP_SENSE = 6 + 9 };
 
-int fss_sim_loop_size_(const fss_sim *s) { return FSS_SIM_NPLANT + 6 + 6 + 6 + 6 * s->hist_n + LOOP_SENSE + 6 * s->cmd_hist_n; }
+int fss_sim_loop_size_(const fss_sim *s)
+{
+    return FSS_SIM_NPLANT + 6 + 6 + 6 + 6 * s->hist_n + LOOP_SENSE + 6 * s->cmd_hist_n + (s->lqg ? fss_lqg_state_size(s->lqg) : 0);
+}
+
+/* Ring buffers (pose history, delayed commands) enter the loop state newest first: slot of the
+ * entry written k steps before the last one, at step boundary n (so that the state's layout is the
+ * same at every period, whatever the ring's length). */
+static int ring_slot(long n, int k, int len) { return (int)(((n - 1 - k) % len + len) % len); }
 
 /* Copy the issue-10 part of the loop state between x and s (set = 1: into s). */
 static void loop_sense_io(fss_sim *s, double *x, int set)
@@ -986,7 +1012,8 @@ static void loop_sense_io(fss_sim *s, double *x, int set)
     double *part[3] = {s->exec.a_mps2, s->exec.e_radps2, s->sens_filt};
     const int len[3] = {3, 3, 9};
     for (int k = 0; k < 3 + 2 * s->cmd_hist_n; k++) {
-        double *v = k < 3 ? part[k] : ((k - 3) % 2 ? s->cmd_hist[(k - 3) / 2].e_radps2 : s->cmd_hist[(k - 3) / 2].a_mps2);
+        fss_sas_command *ch = k < 3 ? NULL : &s->cmd_hist[ring_slot(s->n, (k - 3) / 2, s->cmd_hist_n)];
+        double *v = k < 3 ? part[k] : ((k - 3) % 2 ? ch->e_radps2 : ch->a_mps2);
         size_t n = (size_t)(k < 3 ? len[k] : 3) * sizeof(double);
         if (set)
             memcpy(v, e, n);
@@ -994,6 +1021,7 @@ static void loop_sense_io(fss_sim *s, double *x, int set)
             memcpy(e, v, n);
         e += n / sizeof(double);
     }
+    if (s->lqg) fss_lqg_state_io(s->lqg, e, set); /* the lqg controller's memory */
 }
 
 void fss_sim_loop_get_(const fss_sim *s, double *x)
@@ -1003,7 +1031,7 @@ void fss_sim_loop_get_(const fss_sim *s, double *x)
     memcpy(x + FSS_SIM_NPLANT + 3, s->cmd.e_radps2, 3 * sizeof(double));
     memcpy(x + FSS_SIM_NPLANT + 6, s->v_prev, 6 * sizeof(double));
     memcpy(x + FSS_SIM_NPLANT + 12, s->bctx.a_prev, 6 * sizeof(double)); /* the built-in controller's memory */
-    for (int k = 0; k < s->hist_n; k++) memcpy(x + FSS_SIM_NPLANT + 18 + 6 * k, s->hist[k], 6 * sizeof(double));
+    for (int k = 0; k < s->hist_n; k++) memcpy(x + FSS_SIM_NPLANT + 18 + 6 * k, s->hist[ring_slot(s->n, k, s->hist_n)], 6 * sizeof(double));
     loop_sense_io((fss_sim *)s, x, 0); /* reads s only */
 }
 
@@ -1014,6 +1042,6 @@ void fss_sim_loop_set_(fss_sim *s, const double *x)
     memcpy(s->cmd.e_radps2, x + FSS_SIM_NPLANT + 3, 3 * sizeof(double));
     memcpy(s->v_prev, x + FSS_SIM_NPLANT + 6, 6 * sizeof(double));
     memcpy(s->bctx.a_prev, x + FSS_SIM_NPLANT + 12, 6 * sizeof(double));
-    for (int k = 0; k < s->hist_n; k++) memcpy(s->hist[k], x + FSS_SIM_NPLANT + 18 + 6 * k, 6 * sizeof(double));
+    for (int k = 0; k < s->hist_n; k++) memcpy(s->hist[ring_slot(s->n, k, s->hist_n)], x + FSS_SIM_NPLANT + 18 + 6 * k, 6 * sizeof(double));
     loop_sense_io(s, (double *)x, 1);
 }

@@ -1,0 +1,555 @@
+/* The model-based controller control.kind = lqg: see lqg.h and docs/lqg.md. */
+#include "control/lqg.h"
+
+#include <gsl/gsl_linalg.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "control/riccati.h"
+#include "fss/linear.h"
+#include "fss/model.h"
+#include "fss/status.h"
+
+enum { NX = FSS_LIN_NX, NE = FSS_LQG_NE, NU = 6, NKNOWN = 18, MAX_DELAY_STEPS = 10 };
+/* estimator state layout */
+enum { E_POSE = 0, E_V = 6, E_W = 9, E_F = 12, E_BA = 15, E_BG = 18, E_VPREV = 21 };
+
+typedef struct {
+    double xh[NE], P[NE * NE]; /* posterior after this step's inertial samples (and earlier poses) */
+    double known[NKNOWN];      /* SAS state (12) and the acceleration it executed over this step (6) */
+    double ya[3], yg[3];
+    int accel_new;
+} kf_slot;
+
+struct fss_lqg {
+    const fss_model *m;
+    double T;          /* sim.dt_s: the design and filter period */
+    int nd;            /* computation delay in steps */
+    double alpha;      /* servo lag per step: e <- e + alpha (c - e) */
+    int L;             /* pose latency in steps */
+    int nz;            /* LQR state: plant 24, executed command 6, delayed commands 6 nd, wind force 3 */
+    double *K, *Phi, *Gam, *PhiCl; /* LQR gain (6 x nz), design model, closed loop */
+    /* estimator model */
+    double F[NE * NE], G[NE * NKNOWN], Q[NE * NE];
+    double Ha[3][NE], Hg[3][NE];
+    double ra, rg, rp[6];
+    double g_add[3]; /* added to the specific force: +g (0 without specific force) */
+    /* run state */
+    long n;
+    double xh[NE], P[NE * NE];
+    double e_prev[NU], cbuf[MAX_DELAY_STEPS][NU];
+    kf_slot *hist; /* L + 1 slots */
+    kf_slot *hist0; /* the preconditioned history (covariances) a run starts from */
+    double P0[NE * NE];
+    double tmp[NE * NE];
+};
+
+/* ---- small dense helpers (row-major) ---- */
+
+/* P <- F P F^T + Q (tmp: n x n scratch) */
+static void cov_predict(int n, const double *F, double *P, const double *Q, double *tmp)
+{
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) {
+            double a = 0;
+            for (int k = 0; k < n; k++) a += F[i * n + k] * P[k * n + j];
+            tmp[i * n + j] = a;
+        }
+    for (int i = 0; i < n; i++)
+        for (int j = i; j < n; j++) {
+            double a = Q[i * n + j];
+            for (int k = 0; k < n; k++) a += tmp[i * n + k] * F[j * n + k];
+            P[i * n + j] = P[j * n + i] = a;
+        }
+}
+
+/* scalar measurement y = h x + noise (variance r): Kalman update of x and P */
+static void scalar_update(int n, double *x, double *P, const double *h, double y, double r)
+{
+    double Ph[NE], S = r, innov = y;
+    for (int i = 0; i < n; i++) {
+        double a = 0;
+        for (int k = 0; k < n; k++) a += P[i * n + k] * h[k];
+        Ph[i] = a;
+        innov -= h[i] * x[i];
+    }
+    for (int i = 0; i < n; i++) S += h[i] * Ph[i];
+    for (int i = 0; i < n; i++) x[i] += Ph[i] / S * innov;
+    for (int i = 0; i < n; i++)
+        for (int j = i; j < n; j++) P[i * n + j] = P[j * n + i] = P[i * n + j] - Ph[i] * Ph[j] / S;
+}
+
+/* ---- design ---- */
+
+/* ZOH sampling of x' = A x + B u (n states, p inputs) over T: expm([[A, B], [0, 0]] T). */
+static int sample_zoh(int n, int p, const double *A, const double *B, double T, double *Ad, double *Bd)
+{
+    int N = n + p;
+    gsl_matrix *M = gsl_matrix_calloc((size_t)N, (size_t)N), *E = gsl_matrix_alloc((size_t)N, (size_t)N);
+    if (!M || !E) {
+        gsl_matrix_free(M);
+        gsl_matrix_free(E);
+        return FSS_ERR_NOMEM;
+    }
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++) gsl_matrix_set(M, (size_t)i, (size_t)j, A[i * n + j] * T);
+        for (int j = 0; j < p; j++) gsl_matrix_set(M, (size_t)i, (size_t)(n + j), B[i * p + j] * T);
+    }
+    int st = gsl_linalg_exponential_ss(M, E, GSL_PREC_DOUBLE) ? FSS_ERR_NOCONV : FSS_OK;
+    for (int i = 0; !st && i < n; i++) {
+        for (int j = 0; j < n; j++) Ad[i * n + j] = gsl_matrix_get(E, (size_t)i, (size_t)j);
+        for (int j = 0; j < p; j++) Bd[i * p + j] = gsl_matrix_get(E, (size_t)i, (size_t)(n + j));
+    }
+    gsl_matrix_free(M);
+    gsl_matrix_free(E);
+    return st;
+}
+
+static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, const double *Bd, char *err, size_t errlen)
+{
+    const fss_lqg_def *w = &c->m->def.control.lqg;
+    int nz = c->nz, nd = c->nd, ie = NX, ic = NX + NU, id = NX + NU + NU * nd;
+    double *Phi = c->Phi, *Gam = c->Gam;
+    double rho = exp(-c->T / w->wind_force_tau_s), a = c->alpha;
+    memset(Phi, 0, sizeof(double) * (size_t)nz * nz);
+    memset(Gam, 0, sizeof(double) * (size_t)nz * NU);
+    /* e_n = (1 - a) e_{n-1} + a c_{n-nd}; x' = Ad x + Bd_sas e_n + Bd_force d */
+    for (int i = 0; i < NX; i++) {
+        for (int j = 0; j < NX; j++) Phi[i * nz + j] = Ad[i * NX + j];
+        for (int k = 0; k < 3; k++) Phi[i * nz + id + k] = Bd[i * FSS_LIN_NU + k];
+        for (int k = 0; k < NU; k++) {
+            double b = Bd[i * FSS_LIN_NU + 6 + k];
+            Phi[i * nz + ie + k] += b * (1 - a);
+            if (nd > 0)
+                Phi[i * nz + ic + NU * (nd - 1) + k] += b * a;
+            else
+                Gam[i * NU + k] += b * a;
+        }
+    }
+    for (int k = 0; k < NU; k++) {
+        Phi[(ie + k) * nz + ie + k] = 1 - a;
+        if (nd > 0)
+            Phi[(ie + k) * nz + ic + NU * (nd - 1) + k] = a;
+        else
+            Gam[(ie + k) * NU + k] = a;
+        if (nd > 0) Gam[(ic + k) * NU + k] = 1; /* c_n into the first delay slot */
+        for (int s = 1; s < nd; s++) Phi[(ic + NU * s + k) * nz + ic + NU * (s - 1) + k] = 1;
+    }
+    for (int k = 0; k < 3; k++) Phi[(id + k) * nz + id + k] = rho;
+    /* weights: terminal error and pointing (outputs 0..5 of the linear model), SAS pose, command */
+    double *Qz = calloc((size_t)nz * nz, sizeof(double)), R[NU * NU] = {0};
+    if (!Qz) return FSS_ERR_NOMEM;
+    double wy[6];
+    for (int i = 0; i < 3; i++) {
+        wy[i] = 1.0 / (w->terminal_m * w->terminal_m);
+        wy[3 + i] = 1.0 / (w->pointing_rad * w->pointing_rad);
+    }
+    for (int i = 0; i < NX; i++)
+        for (int j = 0; j < NX; j++) {
+            double q = 0;
+            for (int k = 0; k < 6; k++) q += lin->C[k][i] * wy[k] * lin->C[k][j];
+            Qz[i * nz + j] = q;
+        }
+    for (int k = 0; k < 3; k++) {
+        Qz[(12 + k) * nz + 12 + k] += 1.0 / (w->sas_m * w->sas_m);
+        Qz[(15 + k) * nz + 15 + k] += 1.0 / (w->sas_rad * w->sas_rad);
+        R[k * NU + k] = 1.0 / (w->command_mps2 * w->command_mps2);
+        R[(3 + k) * NU + 3 + k] = 1.0 / (w->command_radps2 * w->command_radps2);
+    }
+    int info = 0;
+    int st = fss_dare(nz, NU, Phi, Gam, Qz, R, NULL, c->K, &info);
+    free(Qz);
+    if (st) {
+        if (err)
+            snprintf(err, errlen, "control.kind=lqg: the discrete Riccati equation (SLICOT SB02OD) has no stabilising "
+                                  "solution (info %d); check control.lqg.* weights", info);
+        return st;
+    }
+    for (int i = 0; i < nz; i++)
+        for (int j = 0; j < nz; j++) {
+            double v = Phi[i * nz + j];
+            for (int k = 0; k < NU; k++) v -= Gam[i * NU + k] * c->K[k * nz + j];
+            c->PhiCl[i * nz + j] = v;
+        }
+    return FSS_OK;
+}
+
+/* The estimator's sampled model: platform rows of the plant, wind force, biases, previous v. */
+static void estimator_model(fss_lqg *c, const double *Ad, const double *Bd)
+{
+    const fss_model *m = c->m;
+    const fss_sensor_def *sd = &m->def.sensors;
+    const fss_lqg_def *w = &m->def.control.lqg;
+    double T = c->T, rho = exp(-T / w->wind_force_tau_s);
+    memset(c->F, 0, sizeof c->F);
+    memset(c->G, 0, sizeof c->G);
+    memset(c->Q, 0, sizeof c->Q);
+    for (int i = 0; i < 12; i++) {
+        for (int j = 0; j < 12; j++) c->F[i * NE + j] = Ad[i * NX + j];
+        for (int k = 0; k < 3; k++) c->F[i * NE + E_F + k] = Bd[i * FSS_LIN_NU + k];
+        for (int j = 0; j < 12; j++) c->G[i * NKNOWN + j] = Ad[i * NX + 12 + j];
+        for (int k = 0; k < 6; k++) c->G[i * NKNOWN + 12 + k] = Bd[i * FSS_LIN_NU + 6 + k];
+    }
+    for (int k = 0; k < 3; k++) {
+        c->F[(E_F + k) * NE + E_F + k] = rho;
+        c->F[(E_BA + k) * NE + E_BA + k] = 1;
+        c->F[(E_BG + k) * NE + E_BG + k] = 1;
+        c->F[(E_VPREV + k) * NE + E_V + k] = 1;
+    }
+    /* process noise: the wind force's walk, the biases' walks (floors keep them observable-but-slow),
+     * and a small model error on the platform's accelerations (linearisation, cabin flexibility) */
+    double qf = w->wind_force_walk_n_per_rts, qa = fmax(sd->accel_bias_walk_mps2_per_rts, 1e-7),
+           qg = fmax(sd->gyro_bias_walk_radps_per_rts, 1e-9), qv = 1e-4, qw = 1e-5;
+    for (int k = 0; k < 3; k++) {
+        c->Q[(E_F + k) * NE + E_F + k] = qf * qf * T;
+        c->Q[(E_BA + k) * NE + E_BA + k] = qa * qa * T;
+        c->Q[(E_BG + k) * NE + E_BG + k] = qg * qg * T;
+        c->Q[(E_V + k) * NE + E_V + k] = qv * qv * T;
+        c->Q[(E_W + k) * NE + E_W + k] = qw * qw * T;
+    }
+    /* accelerometer (average sampling): (v_n - v_{n-1}) / T + [phi x g] + b_a; gyro: w + b_g */
+    memset(c->Ha, 0, sizeof c->Ha);
+    memset(c->Hg, 0, sizeof c->Hg);
+    double Ta = 1.0 / sd->accel_rate_hz;
+    for (int i = 0; i < 3; i++) {
+        c->Ha[i][E_V + i] = 1.0 / Ta;
+        c->Ha[i][E_VPREV + i] = -1.0 / Ta;
+        c->Ha[i][E_BA + i] = 1;
+        c->Hg[i][E_W + i] = 1;
+        c->Hg[i][E_BG + i] = 1;
+    }
+    const double *g = m->def.gravity_mps2;
+    memset(c->g_add, 0, sizeof c->g_add);
+    if (sd->accel_specific_force) {
+        /* f = R^T (a - g) ~ a - g + phi x g: y = f + g */
+        c->Ha[0][3 + 1] += g[2], c->Ha[0][3 + 2] -= g[1];
+        c->Ha[1][3 + 2] += g[0], c->Ha[1][3 + 0] -= g[2];
+        c->Ha[2][3 + 0] += g[1], c->Ha[2][3 + 1] -= g[0];
+        memcpy(c->g_add, g, sizeof c->g_add);
+    }
+    c->ra = fmax(sd->accel_noise_mps2, 1e-6);
+    c->ra *= c->ra;
+    c->rg = fmax(sd->gyro_noise_radps, 1e-7);
+    c->rg *= c->rg;
+    for (int k = 0; k < 3; k++) {
+        c->rp[k] = fmax(sd->pose_noise_m, 1e-5);
+        c->rp[k] *= c->rp[k];
+        c->rp[3 + k] = fmax(sd->pose_noise_rad, 1e-6);
+        c->rp[3 + k] *= c->rp[3 + k];
+    }
+}
+
+static void precondition(fss_lqg *c);
+
+static void reset_state(fss_lqg *c)
+{
+    const fss_sensor_def *sd = &c->m->def.sensors;
+    c->n = 0;
+    memset(c->xh, 0, sizeof c->xh);
+    memset(c->P, 0, sizeof c->P);
+    memset(c->e_prev, 0, sizeof c->e_prev);
+    memset(c->cbuf, 0, sizeof c->cbuf);
+    /* initial uncertainty: at rest at the nominal pose; the wind force and biases unknown */
+    for (int k = 0; k < 3; k++) {
+        c->P[(E_POSE + k) * NE + E_POSE + k] = 1e-6;
+        c->P[(E_POSE + 3 + k) * NE + E_POSE + 3 + k] = 1e-8;
+        c->P[(E_V + k) * NE + E_V + k] = 1e-8;
+        c->P[(E_W + k) * NE + E_W + k] = 1e-10;
+        c->P[(E_VPREV + k) * NE + E_VPREV + k] = 1e-8;
+        c->P[(E_F + k) * NE + E_F + k] = 1e8; /* (10 kN)^2 */
+        double ba = fmax(fmax(fabs(sd->accel_bias_mps2[k]), 1e-5), 1e-4);
+        double bg = fmax(fmax(fabs(sd->gyro_bias_radps[k]), 1e-7), 1e-6);
+        c->P[(E_BA + k) * NE + E_BA + k] = 4 * ba * ba;
+        c->P[(E_BG + k) * NE + E_BG + k] = 4 * bg * bg;
+    }
+    memset(c->hist, 0, sizeof(kf_slot) * (size_t)(c->L + 1));
+}
+
+int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    const fss_model_def *d = &m->def;
+    double T = d->sim.dt_s;
+    int nd = (int)floor(d->control.delay_s / T + 0.5);
+    if (nd > MAX_DELAY_STEPS) {
+        if (err)
+            snprintf(err, errlen, "control.delay_s=%g: control.kind=lqg models at most %d steps of delay (sim.dt_s=%g)",
+                     d->control.delay_s, MAX_DELAY_STEPS, T);
+        return FSS_ERR_INVALID;
+    }
+    if (fabs(d->sensors.accel_rate_hz * T - 1.0) > 1e-9 || d->sensors.accel_sampling != FSS_ACCEL_AVERAGE) {
+        if (err)
+            snprintf(err, errlen, "sensors.accel_rate_hz=%g: control.kind=lqg needs an averaging accelerometer sampled at "
+                                  "every step (1/sim.dt_s = %g Hz)", d->sensors.accel_rate_hz, 1.0 / T);
+        return FSS_ERR_INVALID;
+    }
+    fss_lqg *c = calloc(1, sizeof *c);
+    if (!c) return FSS_ERR_NOMEM;
+    c->m = m;
+    c->T = T;
+    c->nd = nd;
+    c->alpha = d->sas.servo_bandwidth_hz > 0 ? 1.0 - exp(-2.0 * M_PI * d->sas.servo_bandwidth_hz * T) : 1.0;
+    c->L = (int)floor(d->sensors.pose_latency_s / T + 0.5);
+    c->nz = NX + NU + NU * nd + 3;
+    size_t nz = (size_t)c->nz;
+    c->K = malloc(sizeof(double) * NU * nz);
+    c->Phi = malloc(sizeof(double) * nz * nz);
+    c->Gam = malloc(sizeof(double) * nz * NU);
+    c->PhiCl = malloc(sizeof(double) * nz * nz);
+    c->hist = calloc((size_t)c->L + 1, sizeof *c->hist);
+    c->hist0 = calloc((size_t)c->L + 1, sizeof *c->hist0);
+    fss_linear_model *lin = malloc(sizeof *lin);
+    double *Ad = malloc(sizeof(double) * NX * NX), *Bd = malloc(sizeof(double) * NX * FSS_LIN_NU);
+    int st = (c->K && c->Phi && c->Gam && c->PhiCl && c->hist && c->hist0 && lin && Ad && Bd) ? FSS_OK : FSS_ERR_NOMEM;
+    if (!st) st = fss_linearize(m, lin, err, errlen);
+    if (!st) {
+        st = sample_zoh(NX, FSS_LIN_NU, &lin->A[0][0], &lin->B[0][0], T, Ad, Bd);
+        if (st && err) snprintf(err, errlen, "control.kind=lqg: sampling the linearised plant failed");
+    }
+    if (!st) st = design(c, lin, Ad, Bd, err, errlen);
+    if (!st) estimator_model(c, Ad, Bd);
+    free(lin);
+    free(Ad);
+    free(Bd);
+    if (st) {
+        fss_lqg_free(c);
+        return st;
+    }
+    reset_state(c);
+    precondition(c);
+    *out = c;
+    return FSS_OK;
+}
+
+void fss_lqg_free(fss_lqg *c)
+{
+    if (!c) return;
+    free(c->K);
+    free(c->Phi);
+    free(c->Gam);
+    free(c->PhiCl);
+    free(c->hist);
+    free(c->hist0);
+    free(c);
+}
+
+int fss_lqg_copy(fss_lqg *dst, const fss_lqg *src)
+{
+    if (dst->m != src->m || dst->L != src->L || dst->nz != src->nz) return FSS_ERR_INVALID;
+    dst->n = src->n;
+    memcpy(dst->xh, src->xh, sizeof dst->xh);
+    memcpy(dst->P, src->P, sizeof dst->P);
+    memcpy(dst->e_prev, src->e_prev, sizeof dst->e_prev);
+    memcpy(dst->cbuf, src->cbuf, sizeof dst->cbuf);
+    memcpy(dst->hist, src->hist, sizeof(kf_slot) * (size_t)(src->L + 1));
+    return FSS_OK;
+}
+
+int fss_lqg_design(const fss_lqg *c, const double **K, const double **Phi, const double **Gamma)
+{
+    if (K) *K = c->K;
+    if (Phi) *Phi = c->PhiCl;
+    if (Gamma) *Gamma = c->Gam;
+    return c->nz;
+}
+
+const double *fss_lqg_estimate(const fss_lqg *c) { return c->xh; }
+
+int fss_lqg_state_size(const fss_lqg *c) { return NE + NU + NU * c->nd + (c->L + 1) * (NE + NKNOWN + 6); }
+
+void fss_lqg_state_io(fss_lqg *c, double *x, int set)
+{
+    struct {
+        double *p;
+        int n;
+    } part[2 + MAX_DELAY_STEPS];
+    int np = 0;
+    part[np].p = c->xh, part[np++].n = NE;
+    part[np].p = c->e_prev, part[np++].n = NU;
+    for (int k = 0; k < c->nd; k++) part[np].p = c->cbuf[k], part[np++].n = NU;
+    for (int k = 0; k < np; k++) {
+        if (set)
+            memcpy(part[k].p, x, sizeof(double) * (size_t)part[k].n);
+        else
+            memcpy(x, part[k].p, sizeof(double) * (size_t)part[k].n);
+        x += part[k].n;
+    }
+    int S = c->L + 1;
+    for (int k = 0; k < S; k++) { /* newest first: the layout is the same at every period */
+        kf_slot *h = &c->hist[(((c->n - 1 - k) % S) + S) % S];
+        double *v[4] = {h->xh, h->known, h->ya, h->yg};
+        const int len[4] = {NE, NKNOWN, 3, 3};
+        for (int q = 0; q < 4; q++) {
+            if (set)
+                memcpy(v[q], x, sizeof(double) * (size_t)len[q]);
+            else
+                memcpy(x, v[q], sizeof(double) * (size_t)len[q]);
+            x += len[q];
+        }
+    }
+}
+
+/* ---- run ---- */
+
+/* one filter step into slot: predict from prev (NULL: the first step) with its known inputs, then
+ * the slot's inertial samples */
+static void filter_step(fss_lqg *c, double *x, double *P, const kf_slot *prev, const kf_slot *slot)
+{
+    if (prev) {
+        double xn[NE];
+        for (int i = 0; i < NE; i++) {
+            double a = 0;
+            for (int k = 0; k < NE; k++) a += c->F[i * NE + k] * x[k];
+            for (int k = 0; k < NKNOWN; k++) a += c->G[i * NKNOWN + k] * prev->known[k];
+            xn[i] = a;
+        }
+        memcpy(x, xn, sizeof xn);
+        cov_predict(NE, c->F, P, c->Q, c->tmp);
+    }
+    if (slot->accel_new && prev) {
+        for (int i = 0; i < 3; i++) scalar_update(NE, x, P, c->Ha[i], slot->ya[i], c->ra);
+        for (int i = 0; i < 3; i++) scalar_update(NE, x, P, c->Hg[i], slot->yg[i], c->rg);
+    }
+}
+
+static void lqg_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd);
+
+/* Run the filter's covariance to its periodic steady state: the update on zero data with the
+ * sampling pattern of the run (pose every 1/pose_rate_hz, taken pose_latency_s earlier), for a whole
+ * number of pose periods and history lengths; the run then starts with these covariances (a
+ * time-invariant loop from t = 0, as fss stability analyses it). */
+static void precondition(fss_lqg *c)
+{
+    const fss_model *m = c->m;
+    int S = c->L + 1;
+    long pose_steps = (long)floor(1.0 / (m->def.sensors.pose_rate_hz * c->T) + 0.5);
+    if (pose_steps < 1) pose_steps = 1;
+    long a = S, b = pose_steps;
+    while (b) { /* lcm(S, pose_steps) */
+        long r = a % b;
+        a = b;
+        b = r;
+    }
+    long period = S / a * pose_steps, N = period * (long)ceil(30.0 / (c->T * (double)period));
+    fss_measurement meas;
+    memset(&meas, 0, sizeof meas);
+    memcpy(meas.sas_t_m, m->def.sas.nominal_position_m, sizeof meas.sas_t_m);
+    fss_sas_command cmd;
+    for (long n = 0; n < N; n++) {
+        meas.t_s = (double)n * c->T;
+        meas.accel_new = 1;
+        meas.pose_new = n % pose_steps == 0;
+        meas.pose_time_s = meas.t_s - c->L * c->T;
+        for (int i = 0; i < 3; i++) meas.accel_mps2[i] = -c->g_add[i]; /* at rest: f = -g */
+        lqg_update(c, m, &meas, &cmd);
+    }
+    /* keep the covariances (phase-aligned: N is a multiple of the history length), clear the rest */
+    c->n = 0;
+    memset(c->xh, 0, sizeof c->xh);
+    memset(c->e_prev, 0, sizeof c->e_prev);
+    memset(c->cbuf, 0, sizeof c->cbuf);
+    for (int k = 0; k < S; k++) {
+        memset(c->hist[k].xh, 0, sizeof c->hist[k].xh);
+        memset(c->hist[k].known, 0, sizeof c->hist[k].known);
+        c->hist[k].accel_new = 0;
+    }
+    memcpy(c->P0, c->P, sizeof c->P);
+    memcpy(c->hist0, c->hist, sizeof(kf_slot) * (size_t)S);
+}
+
+static void lqg_init(void *ctx, const fss_model *m)
+{
+    (void)m;
+    fss_lqg *c = ctx;
+    /* a fresh run: zero state, the preconditioned covariances */
+    c->n = 0;
+    memset(c->xh, 0, sizeof c->xh);
+    memset(c->e_prev, 0, sizeof c->e_prev);
+    memset(c->cbuf, 0, sizeof c->cbuf);
+    memcpy(c->P, c->P0, sizeof c->P);
+    memcpy(c->hist, c->hist0, sizeof(kf_slot) * (size_t)(c->L + 1));
+}
+
+static void lqg_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
+{
+    fss_lqg *c = ctx;
+    int S = c->L + 1;
+    long n = c->n;
+    kf_slot *slot = &c->hist[n % S], *prev = n > 0 ? &c->hist[(n - 1) % S] : NULL;
+    /* (prev is overwritten only when S = 1: keep its known inputs first) */
+    kf_slot prev_copy;
+    if (prev) {
+        prev_copy = *prev;
+        prev = &prev_copy;
+    }
+    slot->accel_new = meas->accel_new;
+    for (int i = 0; i < 3; i++) {
+        slot->ya[i] = meas->accel_mps2[i] + c->g_add[i];
+        slot->yg[i] = meas->gyro_radps[i];
+    }
+    filter_step(c, c->xh, c->P, prev, slot);
+    memcpy(slot->xh, c->xh, sizeof c->xh);
+    memcpy(slot->P, c->P, sizeof c->P);
+    /* a pose taken L steps ago: update there and run the filter forward again */
+    long s = (long)floor(meas->pose_time_s / c->T + 0.5);
+    if (meas->pose_new && s >= 0 && s <= n && n - s <= c->L) {
+        kf_slot *ms = &c->hist[s % S];
+        double x[NE], h[NE];
+        memcpy(x, ms->xh, sizeof x);
+        memcpy(c->P, ms->P, sizeof c->P);
+        for (int i = 0; i < 6; i++) {
+            memset(h, 0, sizeof h);
+            h[E_POSE + i] = 1;
+            double y = i < 3 ? meas->pose_t_m[i] : meas->pose_phi_rad[i - 3];
+            scalar_update(NE, x, c->P, h, y, c->rp[i]);
+        }
+        memcpy(ms->xh, x, sizeof x);
+        memcpy(ms->P, c->P, sizeof c->P);
+        for (long j = s + 1; j <= n; j++) {
+            kf_slot *sj = &c->hist[j % S];
+            filter_step(c, x, c->P, &c->hist[(j - 1) % S], sj);
+            memcpy(sj->xh, x, sizeof x);
+            memcpy(sj->P, c->P, sizeof c->P);
+        }
+        memcpy(c->xh, x, sizeof x);
+    }
+    /* LQR on z = [platform 12, SAS 12 (encoders), executed command, delayed commands, wind force] */
+    int nz = c->nz, nd = c->nd;
+    double z[FSS_LIN_NX + NU + NU * MAX_DELAY_STEPS + 3];
+    memcpy(z, c->xh, 12 * sizeof(double));
+    for (int i = 0; i < 3; i++) {
+        z[12 + i] = meas->sas_t_m[i] - m->def.sas.nominal_position_m[i];
+        z[15 + i] = meas->sas_rho_rad[i];
+        z[18 + i] = meas->sas_v_mps[i];
+        z[21 + i] = meas->sas_w_radps[i];
+    }
+    memcpy(z + NX, c->e_prev, sizeof c->e_prev);
+    for (int s2 = 0; s2 < nd; s2++) memcpy(z + NX + NU + NU * s2, c->cbuf[s2], sizeof c->cbuf[s2]);
+    memcpy(z + NX + NU + NU * nd, c->xh + E_F, 3 * sizeof(double));
+    double u[NU];
+    for (int k = 0; k < NU; k++) {
+        double a = 0;
+        for (int j = 0; j < nz; j++) a -= c->K[k * nz + j] * z[j];
+        u[k] = a;
+    }
+    /* what the SAS will execute over this step (the sim's delay and servo, see actuate()) */
+    double cd[NU], e[NU];
+    memcpy(cd, nd > 0 ? c->cbuf[nd - 1] : u, sizeof cd);
+    for (int k = 0; k < NU; k++) e[k] = c->e_prev[k] + c->alpha * (cd[k] - c->e_prev[k]);
+    for (int s2 = nd - 1; s2 > 0; s2--) memcpy(c->cbuf[s2], c->cbuf[s2 - 1], sizeof c->cbuf[s2]);
+    if (nd > 0) memcpy(c->cbuf[0], u, sizeof u);
+    memcpy(c->e_prev, e, sizeof e);
+    memcpy(slot->known, z + 12, 12 * sizeof(double));
+    memcpy(slot->known + 12, e, sizeof e);
+    memcpy(cmd->a_mps2, u, 3 * sizeof(double));
+    memcpy(cmd->e_radps2, u + 3, 3 * sizeof(double));
+    c->n++;
+}
+
+fss_controller fss_lqg_controller(fss_lqg *c)
+{
+    fss_controller k = {"lqg", lqg_init, lqg_update, c};
+    return k;
+}

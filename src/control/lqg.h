@@ -1,0 +1,46 @@
+/* The model-based controller control.kind = lqg (internal; docs/lqg.md).
+ *
+ * Design (once, at fss_sim_create): the coupled plant from fss_linearize (platform on its cables
+ * carrying the cabin, SAS commanded relative acceleration as input, its reaction on the cabin
+ * included), sampled with a zero-order hold at sim.dt_s, extended by the SAS servo's first-order
+ * lag, the computation delay and a slow wind-force state; an LQR on that sampled model from the
+ * discrete Riccati equation (SLICOT SB02OD) with the weights control.lqg.*.
+ * Estimator (every step): a Kalman filter on the sampled platform model with the wind force and
+ * the accelerometer and gyro biases as random-walk states, fusing the accelerometer (specific
+ * force with the tilt's gravity), the rate gyro and the pose measurement, which arrives
+ * sensors.pose_latency_s late: the filter keeps its estimates, covariances and inputs of the last
+ * latency and re-runs them from the measurement's time when a pose arrives (exact for the linear
+ * filter). The SAS's own state comes from its encoders. */
+#ifndef FSS_CONTROL_LQG_H
+#define FSS_CONTROL_LQG_H
+
+#include <stddef.h>
+
+#include "fss/control.h"
+
+typedef struct fss_lqg fss_lqg;
+
+enum { FSS_LQG_NE = 24 }; /* estimator state: platform 12, wind force 3, accel bias 3, gyro bias 3, previous v 3 */
+
+/* Design the controller for m (linearise, sample, solve the Riccati equation) and allocate its
+ * state. Returns FSS_OK or an error with a message naming the field. */
+int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen);
+void fss_lqg_free(fss_lqg *c);
+/* Copy the run state of src into dst (both designed for the same model). */
+int fss_lqg_copy(fss_lqg *dst, const fss_lqg *src);
+/* The controller (its ctx is c). */
+fss_controller fss_lqg_controller(fss_lqg *c);
+
+/* The design: LQR state dimension nz, the gain K (6 x nz, row-major), and the closed loop
+ * Phi - Gamma K of the sampled design model (nz x nz). Pointers into c. */
+int fss_lqg_design(const fss_lqg *c, const double **K, const double **Phi, const double **Gamma);
+/* The estimator's current state (FSS_LQG_NE values, see above). */
+const double *fss_lqg_estimate(const fss_lqg *c);
+
+/* The controller's memory for the sampled-loop analysis (fss stability): estimate, executed and
+ * delayed commands, the history's estimates, inputs and inertial samples (its covariances are not state: they follow
+ * from the sampling pattern alone). set = 1: x into c; 0: c into x. */
+int fss_lqg_state_size(const fss_lqg *c);
+void fss_lqg_state_io(fss_lqg *c, double *x, int set);
+
+#endif

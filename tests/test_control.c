@@ -1,0 +1,162 @@
+/* Controller design: the discrete Riccati solver (SLICOT SB02OD) against closed forms and an
+ * independent fixed-point iteration; the lqg controller: its sampled design loop and its sampled
+ * nonlinear loop are stable, its estimator's error stays bounded with noise, bias and latency. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "control/lqg.h"
+#include "control/riccati.h"
+#include "fss/fss.h"
+#include "fss/linear.h"
+#include "fss/sim.h"
+#include "test.h"
+
+static fss_model *make(int preset, double duration_s)
+{
+    fss_model_def d = fss_default_model_def((fss_preset)preset);
+    d.control.kind = FSS_CONTROL_LQG;
+    d.sim.duration_s = duration_s;
+    fss_model *m = malloc(sizeof *m);
+    char err[512];
+    int st = fss_model_init(m, &d, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    return m;
+}
+
+/* the design's closed loop Phi - Gamma K has every eigenvalue inside the unit circle */
+static void test_lqg_design_stable(void)
+{
+    for (int p = 0; p < 2; p++) {
+        fss_model *m = make(p, 10);
+        fss_lqg *c = NULL;
+        char err[512];
+        int st = fss_lqg_create(m, &c, err, sizeof err);
+        CHECK_MSG(st == FSS_OK, "%s", err);
+        if (st) continue;
+        const double *K, *Phi;
+        int nz = fss_lqg_design(c, &K, &Phi, NULL);
+        double *re = malloc(sizeof(double) * (size_t)nz), *im = malloc(sizeof(double) * (size_t)nz);
+        CHECK(fss_linear_eigenvalues(Phi, nz, re, im) == nz);
+        double rmax = 0;
+        for (int i = 0; i < nz; i++) rmax = fmax(rmax, hypot(re[i], im[i]));
+        printf("lqg design (preset %d): %d states, spectral radius %.9f\n", p, nz, rmax);
+        CHECK(rmax < 1.0);
+        double kn = 0;
+        for (int i = 0; i < 6 * nz; i++) kn += K[i] * K[i];
+        CHECK(kn > 0 && isfinite(kn));
+        free(re);
+        free(im);
+        fss_lqg_free(c);
+        free(m);
+    }
+}
+
+/* the sampled nonlinear loop (fss stability) is stable for both presets */
+static void test_lqg_loop_stable(void)
+{
+    for (int p = 0; p < 2; p++) {
+        fss_model *m = make(p, 10);
+        fss_stability st;
+        char err[512];
+        int rc = fss_closed_loop_stability(m, &st, err, sizeof err);
+        CHECK_MSG(rc == FSS_OK, "%s", err);
+        if (rc) continue;
+        printf("lqg loop (preset %d): max growth %.5f 1/s at %.3f Hz\n", p, st.max_growth_rate_per_s, st.critical_frequency_hz);
+        CHECK(st.stable);
+        fss_stability_free(&st);
+        free(m);
+    }
+}
+
+/* physical preset (pose 0.24 s late with 2 mm noise, specific-force accelerometer with bias and
+ * noise, gyro, servo lag, delay): the estimate follows the true platform state; the run stays small */
+static void test_lqg_estimator_bounded(void)
+{
+    fss_model *m = make(FSS_PRESET_PHYSICAL, 200);
+    fss_lqg *c = NULL;
+    char err[512];
+    CHECK(fss_lqg_create(m, &c, err, sizeof err) == FSS_OK);
+    fss_controller k = fss_lqg_controller(c);
+    fss_sim *s = NULL;
+    CHECK(fss_sim_create(m, &k, &s, err, sizeof err) == FSS_OK);
+    double e2 = 0, emax = 0, r2 = 0, rmax = 0;
+    long n = 0;
+    while (fss_sim_step(s)) {
+        fss_platform_state p;
+        fss_sim_platform(s, &p);
+        const double *x = fss_lqg_estimate(c); /* after the update at the step just taken: its start */
+        const fss_sim_record *r = fss_sim_last(s);
+        if (r->t_s < 20) continue;
+        double e = 0, rr = 0;
+        for (int i = 0; i < 3; i++) {
+            double d = x[i] - r->platform_offset_m[i], q = x[3 + i] - r->platform_phi_rad[i];
+            e += d * d;
+            rr += q * q;
+        }
+        e2 += e, r2 += rr, n++;
+        emax = fmax(emax, sqrt(e)), rmax = fmax(rmax, sqrt(rr));
+    }
+    fss_sim_summary sum;
+    fss_sim_get_summary(s, &sum);
+    double erms = sqrt(e2 / n), rrms = sqrt(r2 / n);
+    printf("lqg estimator (physical, 200 s): position error %.3f mm RMS (max %.3f), rotation %.2e rad RMS (max %.2e); "
+           "terminal %.3f mm RMS\n", erms * 1e3, emax * 1e3, rrms, rmax, sum.terminal_error_rms_m * 1e3);
+    CHECK(!sum.diverged);
+    CHECK(erms < 0.5 * m->def.sensors.pose_noise_m); /* better than one pose measurement */
+    CHECK(emax < 3 * m->def.sensors.pose_noise_m);
+    CHECK(rrms < 0.5 * m->def.sensors.pose_noise_rad);
+    CHECK(sum.terminal_error_rms_m < 0.002);
+    fss_sim_free(s);
+    fss_lqg_free(c);
+    free(m);
+}
+
+/* scalar x+ = x + T u, cost q x^2 + r u^2: T^2 X^2 - q T^2 X - q r = 0 */
+static void test_scalar_integrator(void)
+{
+    double T = 0.1, q = 2.0, r = 0.5, A = 1, B = T, X, K;
+    CHECK(fss_dare(1, 1, &A, &B, &q, &r, &X, &K, NULL) == 0);
+    double Xc = (q * T * T + sqrt(q * q * T * T * T * T + 4 * T * T * q * r)) / (2 * T * T);
+    NEAR_REL(X, Xc, 1e-10);
+    NEAR_REL(K, T * Xc / (r + T * T * Xc), 1e-10);
+}
+
+/* double integrator (position, velocity) sampled at T with ZOH: compare with iterating the
+ * Riccati difference equation to convergence, and check the closed loop is stable */
+static void test_double_integrator(void)
+{
+    double T = 0.05;
+    double A[4] = {1, T, 0, 1}, B[2] = {T * T / 2, T}, Q[4] = {1, 0, 0, 0.1}, R[1] = {0.01}, X[4], K[2];
+    CHECK(fss_dare(2, 1, A, B, Q, R, X, K, NULL) == 0);
+    double P[4] = {0, 0, 0, 0};
+    for (int it = 0; it < 200000; it++) {
+        /* P <- A'PA - A'PB (R + B'PB)^-1 B'PA + Q */
+        double PB[2] = {P[0] * B[0] + P[1] * B[1], P[2] * B[0] + P[3] * B[1]};
+        double g = R[0] + B[0] * PB[0] + B[1] * PB[1];
+        double BPA[2] = {PB[0] * A[0] + PB[1] * A[2], PB[0] * A[1] + PB[1] * A[3]};
+        double PA[4] = {P[0] * A[0] + P[1] * A[2], P[0] * A[1] + P[1] * A[3], P[2] * A[0] + P[3] * A[2],
+                        P[2] * A[1] + P[3] * A[3]};
+        double N[4];
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                N[2 * i + j] = A[i] * PA[j] + A[2 + i] * PA[2 + j] - BPA[i] * BPA[j] / g + Q[2 * i + j];
+        memcpy(P, N, sizeof P);
+    }
+    for (int i = 0; i < 4; i++) NEAR_REL(X[i], P[i], 1e-8);
+    /* closed loop A - B K: eigenvalues inside the unit circle (trace/determinant test) */
+    double c[4] = {A[0] - B[0] * K[0], A[1] - B[0] * K[1], A[2] - B[1] * K[0], A[3] - B[1] * K[1]};
+    double tr = c[0] + c[3], det = c[0] * c[3] - c[1] * c[2];
+    CHECK(fabs(det) < 1 && fabs(tr) < 1 + det);
+}
+
+int main(void)
+{
+    test_scalar_integrator();
+    test_double_integrator();
+    test_lqg_design_stable();
+    test_lqg_loop_stable();
+    test_lqg_estimator_bounded();
+    printf("%d passed, %d failed\n", test_passed_, test_failed_);
+    return test_failed_ ? 1 : 0;
+}
