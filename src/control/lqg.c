@@ -43,6 +43,10 @@ struct fss_lqg {
     kf_slot *hist; /* L + 1 slots */
     kf_slot *hist0; /* the preconditioned history (covariances) a run starts from */
     double P0[NE * NE];
+    /* the filter's periodic steady-state gains (6 scalar updates of NE each): forward steps by phase
+     * of the pose period, the pose update, the re-run steps after it */
+    int pose_steps, frozen, recording;
+    double *Kf, *Kp, *Kr;
     double tmp[NE * NE];
 };
 
@@ -65,9 +69,17 @@ static void cov_predict(int n, const double *F, double *P, const double *Q, doub
         }
 }
 
-/* scalar measurement y = h x + noise (variance r): Kalman update of x and P */
-static void scalar_update(int n, double *x, double *P, const double *h, double y, double r)
+/* scalar measurement y = h x + noise (variance r): Kalman update of x and P. kin: apply this gain
+ * (frozen filter: P untouched); else compute it, and store it in kout when not NULL. */
+static void scalar_update(int n, double *x, double *P, const double *h, double y, double r, const double *kin,
+                          double *kout)
 {
+    if (kin) {
+        double innov = y;
+        for (int i = 0; i < n; i++) innov -= h[i] * x[i];
+        for (int i = 0; i < n; i++) x[i] += kin[i] * innov;
+        return;
+    }
     double Ph[NE], S = r, innov = y;
     for (int i = 0; i < n; i++) {
         double a = 0;
@@ -77,6 +89,8 @@ static void scalar_update(int n, double *x, double *P, const double *h, double y
     }
     for (int i = 0; i < n; i++) S += h[i] * Ph[i];
     for (int i = 0; i < n; i++) x[i] += Ph[i] / S * innov;
+    if (kout)
+        for (int i = 0; i < n; i++) kout[i] = Ph[i] / S;
     for (int i = 0; i < n; i++)
         for (int j = i; j < n; j++) P[i * n + j] = P[j * n + i] = P[i * n + j] - Ph[i] * Ph[j] / S;
 }
@@ -300,9 +314,16 @@ int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
     c->PhiCl = malloc(sizeof(double) * nz * nz);
     c->hist = calloc((size_t)c->L + 1, sizeof *c->hist);
     c->hist0 = calloc((size_t)c->L + 1, sizeof *c->hist0);
+    c->pose_steps = (int)floor(1.0 / (d->sensors.pose_rate_hz * T) + 0.5);
+    if (c->pose_steps < 1) c->pose_steps = 1;
+    c->Kf = calloc((size_t)c->pose_steps * 6 * NE, sizeof(double));
+    c->Kp = calloc(6 * NE, sizeof(double));
+    c->Kr = calloc((size_t)(c->L + 1) * 6 * NE, sizeof(double));
     fss_linear_model *lin = malloc(sizeof *lin);
     double *Ad = malloc(sizeof(double) * NX * NX), *Bd = malloc(sizeof(double) * NX * FSS_LIN_NU);
-    int st = (c->K && c->Phi && c->Gam && c->PhiCl && c->hist && c->hist0 && lin && Ad && Bd) ? FSS_OK : FSS_ERR_NOMEM;
+    int st = (c->K && c->Phi && c->Gam && c->PhiCl && c->hist && c->hist0 && c->Kf && c->Kp && c->Kr && lin && Ad && Bd)
+                 ? FSS_OK
+                 : FSS_ERR_NOMEM;
     if (!st) st = fss_linearize(m, lin, err, errlen);
     if (!st) {
         st = sample_zoh(NX, FSS_LIN_NU, &lin->A[0][0], &lin->B[0][0], T, Ad, Bd);
@@ -332,6 +353,9 @@ void fss_lqg_free(fss_lqg *c)
     free(c->PhiCl);
     free(c->hist);
     free(c->hist0);
+    free(c->Kf);
+    free(c->Kp);
+    free(c->Kr);
     free(c);
 }
 
@@ -395,7 +419,8 @@ void fss_lqg_state_io(fss_lqg *c, double *x, int set)
 
 /* one filter step into slot: predict from prev (NULL: the first step) with its known inputs, then
  * the slot's inertial samples */
-static void filter_step(fss_lqg *c, double *x, double *P, const kf_slot *prev, const kf_slot *slot)
+static void filter_step(fss_lqg *c, double *x, double *P, const kf_slot *prev, const kf_slot *slot, const double *kin,
+                        double *kout)
 {
     if (prev) {
         double xn[NE];
@@ -406,11 +431,12 @@ static void filter_step(fss_lqg *c, double *x, double *P, const kf_slot *prev, c
             xn[i] = a;
         }
         memcpy(x, xn, sizeof xn);
-        cov_predict(NE, c->F, P, c->Q, c->tmp);
+        if (!kin) cov_predict(NE, c->F, P, c->Q, c->tmp);
     }
     if (slot->accel_new && prev) {
-        for (int i = 0; i < 3; i++) scalar_update(NE, x, P, c->Ha[i], slot->ya[i], c->ra);
-        for (int i = 0; i < 3; i++) scalar_update(NE, x, P, c->Hg[i], slot->yg[i], c->rg);
+        for (int i = 0; i < 6; i++)
+            scalar_update(NE, x, P, i < 3 ? c->Ha[i] : c->Hg[i - 3], i < 3 ? slot->ya[i] : slot->yg[i - 3],
+                          i < 3 ? c->ra : c->rg, kin ? kin + i * NE : NULL, kout ? kout + i * NE : NULL);
     }
 }
 
@@ -424,8 +450,7 @@ static void precondition(fss_lqg *c)
 {
     const fss_model *m = c->m;
     int S = c->L + 1;
-    long pose_steps = (long)floor(1.0 / (m->def.sensors.pose_rate_hz * c->T) + 0.5);
-    if (pose_steps < 1) pose_steps = 1;
+    long pose_steps = c->pose_steps;
     long a = S, b = pose_steps;
     while (b) { /* lcm(S, pose_steps) */
         long r = a % b;
@@ -443,8 +468,11 @@ static void precondition(fss_lqg *c)
         meas.pose_new = n % pose_steps == 0;
         meas.pose_time_s = meas.t_s - c->L * c->T;
         for (int i = 0; i < 3; i++) meas.accel_mps2[i] = -c->g_add[i]; /* at rest: f = -g */
+        c->recording = n >= N - pose_steps; /* the last pose period: one arrival at its start */
         lqg_update(c, m, &meas, &cmd);
     }
+    c->recording = 0;
+    c->frozen = 1;
     /* keep the covariances (phase-aligned: N is a multiple of the history length), clear the rest */
     c->n = 0;
     memset(c->xh, 0, sizeof c->xh);
@@ -489,29 +517,34 @@ static void lqg_update(void *ctx, const fss_model *m, const fss_measurement *mea
         slot->ya[i] = meas->accel_mps2[i] + c->g_add[i];
         slot->yg[i] = meas->gyro_radps[i];
     }
-    filter_step(c, c->xh, c->P, prev, slot);
+    /* the gains: frozen (the periodic steady state, by phase of the pose period) or computed, and
+     * then recorded during the preconditioning's last period */
+    int ph = (int)(n % c->pose_steps);
+    double *kf = c->Kf + (size_t)ph * 6 * NE;
+    filter_step(c, c->xh, c->P, prev, slot, c->frozen ? kf : NULL, c->recording ? kf : NULL);
     memcpy(slot->xh, c->xh, sizeof c->xh);
-    memcpy(slot->P, c->P, sizeof c->P);
+    if (!c->frozen) memcpy(slot->P, c->P, sizeof c->P);
     /* a pose taken L steps ago: update there and run the filter forward again */
     long s = (long)floor(meas->pose_time_s / c->T + 0.5);
     if (meas->pose_new && s >= 0 && s <= n && n - s <= c->L) {
         kf_slot *ms = &c->hist[s % S];
         double x[NE], h[NE];
         memcpy(x, ms->xh, sizeof x);
-        memcpy(c->P, ms->P, sizeof c->P);
+        if (!c->frozen) memcpy(c->P, ms->P, sizeof c->P);
         for (int i = 0; i < 6; i++) {
             memset(h, 0, sizeof h);
             h[E_POSE + i] = 1;
             double y = i < 3 ? meas->pose_t_m[i] : meas->pose_phi_rad[i - 3];
-            scalar_update(NE, x, c->P, h, y, c->rp[i]);
+            scalar_update(NE, x, c->P, h, y, c->rp[i], c->frozen ? c->Kp + i * NE : NULL, c->recording ? c->Kp + i * NE : NULL);
         }
         memcpy(ms->xh, x, sizeof x);
-        memcpy(ms->P, c->P, sizeof c->P);
+        if (!c->frozen) memcpy(ms->P, c->P, sizeof c->P);
         for (long j = s + 1; j <= n; j++) {
             kf_slot *sj = &c->hist[j % S];
-            filter_step(c, x, c->P, &c->hist[(j - 1) % S], sj);
+            double *kr = c->Kr + (size_t)(j - s - 1) * 6 * NE;
+            filter_step(c, x, c->P, &c->hist[(j - 1) % S], sj, c->frozen ? kr : NULL, c->recording ? kr : NULL);
             memcpy(sj->xh, x, sizeof x);
-            memcpy(sj->P, c->P, sizeof c->P);
+            if (!c->frozen) memcpy(sj->P, c->P, sizeof c->P);
         }
         memcpy(c->xh, x, sizeof x);
     }
