@@ -76,5 +76,7 @@ int cmd_sweep(int argc, char **argv);
 int cmd_linearize(int argc, char **argv);
 int cmd_stability(int argc, char **argv);
 int cmd_report(int argc, char **argv);
+int cmd_cables(int argc, char **argv);
+int cmd_map(int argc, char **argv);
 
 #endif

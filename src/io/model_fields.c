@@ -40,6 +40,7 @@ static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
 static const char *const delay_names[] = {"none", "extrapolate", NULL};
 static const char *const reaction_names[] = {"inertial", "minus-static", NULL};
+static const char *const cable_model_names[] = {"straight", "catenary", "lumped", NULL};
 
 const model_field model_fields[] = {
     ENUM("preset", preset, preset_names, "the preset this model started from"),
@@ -85,6 +86,12 @@ const model_field model_fields[] = {
          "assumed: inertial (gravity wholly implicit in the perturbation model, docs/sim.md)"),
     VEC("cable.nominal_position_m", cable.nominal_position_m, RG_ANY, 0, 0, "m", "Sect. 2: G t_C at the initial state"),
     VEC("cable.nominal_rotation_rad", cable.nominal_rotation_rad, RG_ANY, 0, 0, "rad", "Sect. 2: rotation vector of G R_C"),
+    ENUM("cable.model", cable.model, cable_model_names,
+         "Sect. 4: straight massless springs | catenary (Irvine, quasi-static; assumed) | lumped masses (assumed)"),
+    INT("cable.lumped_elements", cable.lumped_elements, 2, 200, "1", "assumed: elements per lumped cable (masses = elements - 1)"),
+    NUM("cable.drag_coefficient", cable.drag_coefficient, NONNEG, 0, 0, "1", "assumed: 1.2, circular cylinder (lumped cables; 0 = no drag)"),
+    NUM("cable.diameter_m", cable.diameter_m, POS, 0, 0, "m", "assumed: sqrt(4 A / pi) = 0.032 m (lumped cables' drag)"),
+    NUM("cable.density_kgpm3", cable.density_kgpm3, NONNEG, 0, 0, "kg/m^3", "assumed: steel; mass per unstretched metre = density x area"),
     NUM("cable.structural_damping_ratio", cable.structural_damping_ratio, BOUNDED, 0, 0.5, "1",
         "assumed: 0 paper; 0.004 physical (FAST's measured lowest modes, Li et al., Universe 2024)"),
 
