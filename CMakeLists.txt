@@ -26,6 +26,13 @@ if(FSS_MPI)
 endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+# libfss is a shared library: let the compiler inline its own exported functions within a file
+# (nothing interposes them); without it every call between them stays a call through the PLT
+include(CheckCCompilerFlag)
+check_c_compiler_flag(-fno-semantic-interposition FSS_HAVE_NO_SEMANTIC_INTERPOSITION)
+if(FSS_HAVE_NO_SEMANTIC_INTERPOSITION)
+  add_compile_options(-fno-semantic-interposition)
+endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
 if(FSS_WERROR)
   add_compile_options(-Werror)

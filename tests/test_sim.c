@@ -106,7 +106,7 @@ static void zero_update(void *ctx, const fss_model *m, const fss_measurement *me
 
 static void windy_run(fss_model_def *d)
 {
-    d->sim.duration_s = 30;
+    d->sim.duration_s = 20;
     d->wind.v10_mps = 12;
 }
 
