@@ -816,9 +816,10 @@ static void accumulate(fss_sim *s)
 
 static int all_finite(const double *y, int n)
 {
-    for (int i = 0; i < n; i++)
-        if (!isfinite(y[i])) return 0;
-    return 1;
+    /* without a branch per value: y * 0 is 0 for a finite y and NaN for an infinite or NaN one */
+    double z = 0.0;
+    for (int i = 0; i < n; i++) z += y[i] * 0.0;
+    return z == 0.0;
 }
 
 static void stop_diverged(fss_sim *s, double t, int reason)
