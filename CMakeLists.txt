@@ -15,6 +15,14 @@ option(BUILD_SHARED_LIBS "Build libfss as a shared library" ON)
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+# One CBLAS in every process. GSL's reference CBLAS (libgslcblas) and the BLAS under LAPACK/SLICOT
+# (libblas) both export cblas_*; which one a GSL call binds to would depend on what the process
+# loaded first (a Python process that imported numpy binds to libblas, the CLI to libgslcblas) and
+# their last bits differ. So GSL is linked without libgslcblas, against libblas.
+pkg_check_modules(BLAS REQUIRED IMPORTED_TARGET blas)
+get_target_property(FSS_GSL_LIBS PkgConfig::GSL INTERFACE_LINK_LIBRARIES)
+list(FILTER FSS_GSL_LIBS EXCLUDE REGEX "gslcblas")
+set_target_properties(PkgConfig::GSL PROPERTIES INTERFACE_LINK_LIBRARIES "${FSS_GSL_LIBS};PkgConfig::BLAS")
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)

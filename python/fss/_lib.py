@@ -66,6 +66,7 @@ typedef struct {
     double thA_rad, thB_rad;
     double sas_t_m[3], sas_v_mps[3];
     double sas_rho_rad[3], sas_w_radps[3];
+    double gyro_radps[3];
 } fss_measurement;
 
 typedef struct {
