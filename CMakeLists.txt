@@ -110,7 +110,7 @@ foreach(src ${FSS_SH_TESTS})
     "FSS_BIN=$<TARGET_FILE:fss_cli>;FSS_SOURCE_DIR=${CMAKE_SOURCE_DIR};FSS_BUILD_DIR=${CMAKE_BINARY_DIR};FSS_MPI=$<BOOL:${MPI_C_FOUND}>;FSS_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endforeach()
 # the Python package's test reports "skipped" where no Python with numpy and cffi exists
-set_tests_properties(test_python PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(test_python PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3600) # ASan: ~15 min on 2 busy cores
 
 # benchmarks are built but never run as tests
 file(GLOB FSS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)

@@ -23,10 +23,11 @@ if [ -n "$asan" ]; then
   # Python is not built with ASan: preload the runtime. The interpreter keeps allocations to its
   # exit that LeakSanitizer reports; the leak reports are logged and only those with a frame in
   # libfss (a function fss_*) fail the test (lsan_check below). Memory errors abort at once.
-  export LD_PRELOAD="$asan" PYTHONMALLOC=malloc FSS_ASAN=1
+  export PYTHONMALLOC=malloc FSS_ASAN=1 # LD_PRELOAD only for Python (pyrun): not for awk, cat, ...
   export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=1:abort_on_error=1:fast_unwind_on_malloc=0:log_path=$tmp/asan"
   export LSAN_OPTIONS="exitcode=0"
 fi
+pyrun() { if [ -n "$asan" ]; then LD_PRELOAD="$asan" "$py" "$@"; else "$py" "$@"; fi; }
 lsan_check() { # fail on a leak report that names a libfss function
   [ -n "$asan" ] || return 0
   local ours
@@ -39,18 +40,25 @@ echo "python: $py ($("$py" --version 2>&1)), FSS_LIB=$lib${asan:+, LD_PRELOAD=$a
 cd "$FSS_SOURCE_DIR"
 # 1. from the repository root, as the README says (the package finds build/libfss.so itself when
 #    the build folder is build/; FSS_LIB points at this test's build folder)
-PYTHONPATH=python "$py" -c "import fss; assert fss.library_path == '$lib', fss.library_path"
+PYTHONPATH=python pyrun -c "import fss; assert fss.library_path == '$lib', fss.library_path"
 if [ "$(cd "$FSS_BUILD_DIR" && pwd -P)" = "$(cd "$FSS_SOURCE_DIR" && pwd -P)/build" ]; then # found without FSS_LIB
-  (unset FSS_LIB; PYTHONPATH=python "$py" -c "import fss, os; assert os.path.samefile(fss.library_path, 'build/libfss.so'), fss.library_path")
+  (unset FSS_LIB; PYTHONPATH=python pyrun -c "import fss, os; assert os.path.samefile(fss.library_path, 'build/libfss.so'), fss.library_path")
 fi
 lsan_check
 # 2. the tests
-FSS_BIN="$FSS_BIN" PYTHONPATH=python "$py" python/tests/test_fss.py || { cat "$tmp"/asan.* 2>/dev/null; exit 1; }
+FSS_BIN="$FSS_BIN" PYTHONPATH=python pyrun python/tests/test_fss.py || { cat "$tmp"/asan.* 2>/dev/null; exit 1; }
 lsan_check
 if [ -n "$asan" ]; then
   echo "LeakSanitizer: no leak in libfss"
-  # the check can fail: 100 handles never freed are reported as a leak in fss_model_def_new
-  PYTHONPATH=python "$py" -c "import fss; [fss._c.fss_model_def_new(0) for i in range(100)]"
+  # the check can fail: 1,000 handles never freed are reported as a leak in fss_model_def_new
+  # (LeakSanitizer scans conservatively: a few stale copies of a pointer can hide a small leak)
+  PYTHONPATH=python pyrun -c "
+import fss
+def leak(n):
+    for i in range(n):
+        fss._c.fss_model_def_new(0)
+leak(1000)
+fss.Model().params()" || true
   seen=$(cat "$tmp"/asan.* 2>/dev/null | awk 'BEGIN {RS = ""} / in fss_model_def_new/')
   [[ "$seen" == *"leak of"* ]] || { echo "LeakSanitizer did not see a deliberate leak: the leak check is blind"; exit 1; }
   echo "LeakSanitizer sees a deliberate leak: ${seen%%$'\n'*}"
