@@ -196,8 +196,10 @@ for l in counters:
         k, d = m.group(1), int(m.group(2))
         assert d >= last_by_exp.get(k, 0), l
         last_by_exp[k] = d
-# generous against a loaded machine: the watchdog prints every 0.3 s
-assert max(gaps) < 3.0, f"{max(gaps):.1f} s without a progress line"
+# generous against a loaded machine: the watchdog prints every 0.3 s (a sanitized build on a busy
+# machine can stall for seconds: the bound there only catches a silent experiment)
+bound = 30.0 if os.environ.get("FSS_SANITIZED") else 3.0
+assert max(gaps) < bound, f"{max(gaps):.1f} s without a progress line"
 PY2
 
 # --- --only: the chosen sections run, the others are listed as skipped ---
