@@ -39,7 +39,7 @@ static const char *const filter_start_names[] = {"stationary", "zero", NULL};
 static const char *const convention_names[] = {"perturbation", "pretensioned", NULL};
 static const char *const equation_names[] = {"complete", "printed", NULL};
 static const char *const start_names[] = {"rest", "equilibrium", NULL};
-static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", NULL};
+static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", "lqg", NULL};
 static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL};
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
@@ -77,6 +77,8 @@ const model_field model_fields[] = {
     VEC("wind.direction", wind.direction, BOUNDED, -1e6, 1e6, "1", "Sect. 7: global X (normalised on use)"),
     VEC("wind.application_point_m", wind.application_point_m, BOUNDED, -1e3, 1e3, "m", "Sect. 7: cable-platform centre, in {C}"),
     NUM("wind.mean_ramp_s", wind.mean_ramp_s, BOUNDED, 0, 1e6, "s", "assumed: 0 = switched on at t = 0"),
+    INT("wind.relative_velocity", wind.relative_velocity, 0, 1, "1",
+        "Eq. (5) with the relative wind v - u (aerodynamic damping): 0 paper, 1 physical (docs/assumptions.md)"),
 
     PTS("cable.base_points_m", cable.base_points_m, -1e4, 1e4, "m", "App. B: c_j, global frame"),
     PTS("cable.platform_points_m", cable.platform_points_m, -100, 100, "m", "App. B: d_j, in {C}"),
@@ -96,6 +98,8 @@ const model_field model_fields[] = {
     NUM("cable.drag_coefficient", cable.drag_coefficient, BOUNDED, 0, 10, "1", "assumed: 1.2, circular cylinder (lumped cables; 0 = no drag)"),
     NUM("cable.diameter_m", cable.diameter_m, POS_TO, 0, 10, "m", "assumed: sqrt(4 A / pi) = 0.032 m (lumped cables' drag)"),
     NUM("cable.density_kgpm3", cable.density_kgpm3, BOUNDED, 0, 1e5, "kg/m^3", "assumed: steel; mass per unstretched metre = density x area"),
+    NUM("cable.structural_damping_ratio", cable.structural_damping_ratio, BOUNDED, 0, 0.5, "1",
+        "assumed: 0 paper; 0.004 physical (FAST's measured lowest modes, Li et al., Universe 2024)"),
 
     BODY("cabin.platform", cabin.platform, "App. B: m_C", "assumed: geometric centre, in {C}",
          "assumed: uniform disc of radius 6.5 m, about its com, in {C}"),
@@ -121,6 +125,7 @@ const model_field model_fields[] = {
     NUM("sas.leg_stroke_m", sas.leg_stroke_m, POS_TO, 0, 100, "m", "assumed: +/- about the nominal leg length"),
     NUM("sas.leg_force_max_N", sas.leg_force_max_n, POS_TO, 0, 1e9, "N",
         "assumed (was sas.leg_force_max_n, still accepted)"),
+    NUM("sas.servo_bandwidth_hz", sas.servo_bandwidth_hz, BOUNDED, 0, 1e4, "Hz", "assumed: 0 = ideal (paper); 5 Hz physical"),
 
     NUM("sensors.pose_rate_hz", sensors.pose_rate_hz, POS_TO, 0, 1e6, "Hz", "Sect. 8.1"),
     NUM("sensors.pose_latency_s", sensors.pose_latency_s, BOUNDED, 0, 10, "s", "assumed: 0, as the paper"),
@@ -131,6 +136,16 @@ const model_field model_fields[] = {
          "assumed: average (ideal integrating accelerometer; avoids a sampling drift, docs/sim.md)"),
     NUM("sensors.accel_noise_mps2", sensors.accel_noise_mps2, BOUNDED, 0, 1e3, "m/s^2", "assumed: 0, as the paper"),
     NUM("sensors.accel_noise_radps2", sensors.accel_noise_radps2, BOUNDED, 0, 1e3, "rad/s^2", "assumed: 0, as the paper"),
+    INT("sensors.accel_specific_force", sensors.accel_specific_force, 0, 1, "1",
+        "assumed: 0 paper (a, global, gravity excluded); 1 physical (a - g in {C}, as a real accelerometer)"),
+    VEC("sensors.accel_bias_mps2", sensors.accel_bias_mps2, BOUNDED, -10, 10, "m/s^2", "assumed: 0 paper; 1e-4 physical"),
+    NUM("sensors.accel_bias_walk_mps2_per_rts", sensors.accel_bias_walk_mps2_per_rts, BOUNDED, 0, 1, "m/s^2/sqrt(s)",
+        "assumed: 0 paper; 1e-5 physical"),
+    NUM("sensors.accel_bandwidth_hz", sensors.accel_bandwidth_hz, BOUNDED, 0, 1e4, "Hz", "assumed: 0 = none (paper); 30 physical"),
+    NUM("sensors.gyro_noise_radps", sensors.gyro_noise_radps, BOUNDED, 0, 10, "rad/s", "assumed: 0 paper; 1e-5 physical"),
+    VEC("sensors.gyro_bias_radps", sensors.gyro_bias_radps, BOUNDED, -1, 1, "rad/s", "assumed: 0 paper; 1e-6 physical"),
+    NUM("sensors.gyro_bias_walk_radps_per_rts", sensors.gyro_bias_walk_radps_per_rts, BOUNDED, 0, 1, "rad/s/sqrt(s)",
+        "assumed: 0 paper; 1e-7 physical"),
 
     ENUM("control.kind", control.kind, control_names, "Sect. 8"),
     NUM("control.gain", control.gain, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda"),
@@ -139,6 +154,16 @@ const model_field model_fields[] = {
     ENUM("control.frame", control.frame, frame_names, "Sect. 8.2: rotation of the dynamic law (measured as printed)"),
     ENUM("control.delay_compensation", control.delay_compensation, delay_names,
          "assumed: none, as the paper (extrapolate: a causal lead against the sample-and-hold lag)"),
+    NUM("control.delay_s", control.delay_s, BOUNDED, 0, 10, "s", "assumed: 0 paper; 0.01 physical (one control cycle)"),
+    NUM("control.lqg.terminal_m", control.lqg.terminal_m, POS_TO, 0, 100, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),
+    NUM("control.lqg.pointing_rad", control.lqg.pointing_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR pointing error scale, 1 arcmin"),
+    NUM("control.lqg.sas_m", control.lqg.sas_m, POS_TO, 0, 100, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),
+    NUM("control.lqg.sas_rad", control.lqg.sas_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR SAS rotation scale"),
+    NUM("control.lqg.command_mps2", control.lqg.command_mps2, POS_TO, 0, 1e4, "m/s^2", "assumed: LQR command scale"),
+    NUM("control.lqg.command_radps2", control.lqg.command_radps2, POS_TO, 0, 1e4, "rad/s^2", "assumed: LQR angular command scale"),
+    NUM("control.lqg.wind_force_walk_n_per_rts", control.lqg.wind_force_walk_n_per_rts, POS_TO, 0, 1e9, "N/sqrt(s)",
+        "assumed: Kalman filter wind-force random walk"),
+    NUM("control.lqg.wind_force_tau_s", control.lqg.wind_force_tau_s, POS_TO, 0, 1e6, "s", "assumed: wind-force correlation time"),
 
     NUM("sim.dt_s", sim.dt_s, BOUNDED, 1e-6, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS_TO, 0, 1e6, "s", "assumed: 600 s (at most 1e8 steps of sim.dt_s)"),
