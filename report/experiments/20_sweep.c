@@ -13,6 +13,23 @@ static const double paper_best_gain = 2.6, paper_best_rms_mm = 4.3;
 
 
 
+/* The gains whose mean (NaN: not eligible) is at most factor times the least (index best), as
+ * ranges: "2.2, 2.7-3". */
+static void near_set(char *buf, size_t n, const double *gains, const double *mean, int ng, int best, double factor)
+{
+    size_t k = 0;
+    buf[0] = 0;
+    for (int i = 0; i < ng && best >= 0 && k + 40 < n; i++) {
+        if (!(isfinite(mean[i]) && mean[i] <= factor * mean[best])) continue;
+        int j = i;
+        while (j + 1 < ng && isfinite(mean[j + 1]) && mean[j + 1] <= factor * mean[best]) j++;
+        k += (size_t)snprintf(buf + k, n - k, "%s%g", k ? ", " : "", gains[i]);
+        if (j > i) k += (size_t)snprintf(buf + k, n - k, "-%g", gains[j]);
+        i = j;
+    }
+    if (!k) snprintf(buf, n, "none");
+}
+
 int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
 {
     report_headline *H = rs_head(ctx, m);
@@ -85,26 +102,28 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
                       "least mean terminal RMS over %d seed(s) on the grid %g..%g step %g (%g s runs); a gain with a "
                       "diverged run is not eligible (%d diverged runs in all); per-seed best gains %s",
                       S, g0, g1, step, d.sim.duration_s, ndiv_total, rs_fmt(a, sizeof a, per_seed, 2));
-    /* the gains whose mean is within 10 % of the least: how flat the bottom of the curve is */
-    char near[400] = "";
-    size_t nl = 0;
-    for (int i = 0; i < ng && best >= 0 && nl < sizeof near - 40; i++) {
-        int in = isfinite(H->sweep_mean_mm[i]) && H->sweep_mean_mm[i] <= 1.1 * H->sweep_mean_mm[best];
-        if (!in) continue;
-        int j = i;
-        while (j + 1 < ng && isfinite(H->sweep_mean_mm[j + 1]) && H->sweep_mean_mm[j + 1] <= 1.1 * H->sweep_mean_mm[best])
-            j++;
-        nl += (size_t)snprintf(near + nl, sizeof near - nl, "%s%g", nl ? ", " : "", gains[i]);
-        if (j > i) nl += (size_t)snprintf(near + nl, sizeof near - nl, "-%g", gains[j]);
-        i = j;
+    /* the gains whose mean is within 10 % and 20 % of the least, and the local minima among them:
+     * the shape of the bottom of the curve, stated from the numbers */
+    char near10[400], near20[400];
+    near_set(near10, sizeof near10, gains, H->sweep_mean_mm, ng, best, 1.1);
+    near_set(near20, sizeof near20, gains, H->sweep_mean_mm, ng, best, 1.2);
+    int nmin = 0, nmin20 = 0;
+    for (int i = 0; i < ng; i++) {
+        double here = H->sweep_mean_mm[i], l = i > 0 ? H->sweep_mean_mm[i - 1] : INFINITY,
+               r = i + 1 < ng ? H->sweep_mean_mm[i + 1] : INFINITY;
+        int is_min = isfinite(here) && here < l && here < r;
+        nmin += is_min;
+        nmin20 += is_min && best >= 0 && here <= 1.2 * H->sweep_mean_mm[best];
     }
+    double least = best >= 0 ? H->sweep_mean_mm[best] : NAN;
     report_row_why(ctx, "best_gain",
-                   "The bottom of the curve is shallow and bumpy: the mean RMS is within 10 %% of its least value "
-                   "(%.2f mm at lambda = %g) for lambda = %s, and the seeds alone put the best gain at %s; the sway "
-                   "ratio of the uncontrolled runs predicts %s (best_gain_predicted). The paper's single wind sample "
-                   "cannot resolve a minimum this flat.",
-                   best >= 0 ? H->sweep_mean_mm[best] : NAN, H->best_gain, near, rs_fmt(a, sizeof a, per_seed, 2),
-                   rs_fmt(b, sizeof b, H->ratio, 2));
+                   "The sweep's least mean RMS is %.2f mm at lambda = %g; within 10 %% of it lie lambda = %s, within 20 "
+                   "%% lambda = %s (%d local minimum/minima of the curve there). The seeds alone put the best gain at "
+                   "%s, and the sway ratio of the uncontrolled runs predicts %s (best_gain_predicted). %s",
+                   least, H->best_gain, near10, near20, nmin20, rs_fmt(a, sizeof a, per_seed, 2),
+                   rs_fmt(b, sizeof b, H->ratio, 2),
+                   nmin20 > 1 ? "The paper's single wind sample cannot decide between minima this close."
+                              : "The paper's single wind sample gives one gain from such a spread.");
     report_seed_values(ctx, "best gain of each seed alone (sweep)", "1", bs, S < 1000 ? S : 1000);
     report_row_add(ctx, "best_gain_predicted", "predicted best gain: -(terminal X)/(platform X) without control", "1",
                    paper_best_gain, CMP_REL, 0.10);
@@ -138,13 +157,6 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
                 "%s by regression, beside the swept best lambda %.2f (per seed %s) and the paper's 2.6.",
                 H->stack_m, H->ratio_static, H->ratio_mode, rs_fmt(a, sizeof a, H->ratio, 2), H->best_gain,
                 rs_fmt(c, sizeof c, per_seed, 2));
-    /* local minima of the mean curve: is it bumpy on this grid? */
-    int nmin = 0;
-    for (int i = 0; i < ng; i++) {
-        double here = H->sweep_mean_mm[i], l = i > 0 ? H->sweep_mean_mm[i - 1] : INFINITY,
-               r = i + 1 < ng ? H->sweep_mean_mm[i + 1] : INFINITY;
-        nmin += isfinite(here) && here < l && here < r;
-    }
     if (nmin < 2)
         report_text(ctx, "On this grid the mean curve has a single minimum.");
     else
@@ -159,10 +171,10 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
                 "on the best gain by a few tenths (per seed %s).",
                 nmin, rs_fmt(a, sizeof a, per_seed, 2));
     report_text(ctx,
-                "Near its minimum the curve is flat: the mean terminal RMS is within 10 %% of its least value, %.2f mm "
-                "at lambda = %g, for lambda = %s. The least mean of the sweep is biased low (the gain is chosen on "
-                "the same seeds); the headline best_rms is the mean over all %d seeds at that gain (Figs. 21-24).",
-                best >= 0 ? H->sweep_mean_mm[best] : NAN, H->best_gain, near, ctx->seeds);
+                "The mean terminal RMS is least, %.2f mm, at lambda = %g; it is within 10 %% of that at lambda = %s and "
+                "within 20 %% at lambda = %s. The least mean of the sweep is biased low (the gain is chosen on the "
+                "same seeds); the headline best_rms is the mean over all %d seeds at that gain (Figs. 21-24).",
+                least, H->best_gain, near10, near20, ctx->seeds);
     report_setting_add(ctx, "grid", "lambda %g..%g step %g (%d gains), gain_rot = lambda, %d seed(s), %g s runs", g0, g1,
                        step, ng, S, d.sim.duration_s);
 
