@@ -114,6 +114,7 @@ for r in s["rows"]:
     assert r["status"] == status(r), (r["id"], r["status"], status(r))
     # a row that differs says why; one that does not carries no explanation
     assert bool(r["why"]) == (r["status"] == "differs"), (r["id"], r["status"], r["why"])
+    assert not r["why"] or r["why"].rstrip().endswith((".", ")")), ("a reason cut short", r["id"], r["why"])
     v = r["fss"]
     if v is None:
         assert not all_finite or r["id"] not in required, f"{r['id']}: fss null"

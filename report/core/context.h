@@ -64,7 +64,7 @@ typedef struct {
     double fss;
     double spread;          /* standard deviation over seeds; NaN: single value (JSON null) */
     char note[600];         /* how fss's number was obtained */
-    char why[700];          /* why fss's number differs from the paper's, when it does (report_row_why) */
+    char why[1400];         /* why fss's number differs from the paper's, when it does (report_row_why) */
 } report_row;
 
 typedef struct {

@@ -132,7 +132,7 @@ static void differences(FILE *fp, const report_ctx *ctx)
                 "docs/validation.md establish it.</p>\n<table class=rows><tr><th>id</th><th>quantity</th><th>paper"
                 "</th><th>fss</th><th>why</th></tr>\n",
             n, n == 1 ? "" : "s");
-    char why[1400];
+    char why[2400];
     for (int i = 0; i < ctx->nrows; i++) {
         const report_row *r = &ctx->rows[i];
         if (report_row_status(r) != RS_DIFFERS) continue;

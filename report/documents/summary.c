@@ -16,7 +16,7 @@ static json_t *number_or_null(double v) { return isfinite(v) ? json_real(v) : js
  * and the status that rule gives; "why" explains a row that differs. */
 static json_t *row_json(const report_ctx *ctx, const report_row *r)
 {
-    char buf[160], why[1400];
+    char buf[160], why[2400];
     json_t *o = json_object();
     json_object_set_new(o, "id", json_string(r->id));
     json_object_set_new(o, "section", json_string(r->section));
