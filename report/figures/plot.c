@@ -290,11 +290,11 @@ static void panel_viewport(const rp_figure *f, int i, double foot)
     double cx = col * cw, cy = 1.0 - (row + 1) * ch;
     const rp_panel *p = &f->panel[i];
     double left = 6.8, top = p->subtitle ? 4.2 : 2.6;
-    if (p->ncat > 0) { /* room for the longest category label (about 0.66 character heights a character) */
+    if (p->ncat > 0) { /* room for the longest category label (about 0.74 character heights a character) */
         size_t len = 0;
         for (int k = 0; k < p->ncat; k++)
             if (p->cat[k] && strlen(p->cat[k]) > len) len = strlen(p->cat[k]);
-        left = 0.66 * CAT_SCALE * (double)len + 1.5;
+        left = 0.74 * CAT_SCALE * (double)len + 1.5;
         if (left * ht > 0.65 * cw * w) left = 0.65 * cw * w / ht;
     }
     plvpor(cx + left * ht / w, cx + cw - 2.0 * ht / w, cy + 4.2 * ht / h, cy + ch - top * ht / h);
