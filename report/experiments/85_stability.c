@@ -1,0 +1,210 @@
+/* Beyond the paper: the linear stability of the sampled closed loops (fss stability,
+ * docs/stability.md): the stability map against lambda and the accelerometer rate for both
+ * presets, and whether the loop of each controlled experiment of this report is stable. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "experiments/series.h"
+#include "experiments/sim.h"
+#include "figures/figure.h"
+
+/* The loop of def's model; st->stable = -1 when it could not be analysed. */
+static int loop_of(report_ctx *ctx, const fss_model_def *def, fss_stability *st)
+{
+    fss_model *m = malloc(sizeof *m);
+    char err[512];
+    int rc = m ? fss_model_init(m, def, err, sizeof err) : FSS_ERR_NOMEM;
+    if (!rc) rc = fss_closed_loop_stability(m, st, err, sizeof err);
+    if (rc) snprintf(ctx->err, sizeof ctx->err, "stability: %s", m ? err : "out of memory");
+    free(m);
+    return rc;
+}
+
+/* growth rate of def's loop (NaN when it cannot be analysed); *stable gets 0/1 */
+static double growth_of(report_ctx *ctx, const fss_model_def *def, int *stable)
+{
+    fss_stability st;
+    if (loop_of(ctx, def, &st)) return NAN;
+    double g = st.max_growth_rate_per_s;
+    if (stable) *stable = st.stable;
+    fss_stability_free(&st);
+    return g;
+}
+
+static double best_gain_of(const report_headline *H, const fss_model *m)
+{
+    return H->filled && isfinite(H->best_gain) && H->sweep_ngains > 0 ? H->best_gain : m->def.control.gain;
+}
+
+/* One row of the table of the report's controlled experiments. */
+static int loop_row(report_ctx *ctx, report_block *t, const char *preset, const char *what, const fss_model_def *d)
+{
+    fss_stability st;
+    if (loop_of(ctx, d, &st)) return 2;
+    report_table_row(t, "%s\t%s\t%s\t%+.3e\t%.3f\t%.0f%s", preset, what, st.stable ? "yes" : "no",
+                     st.max_growth_rate_per_s, st.critical_frequency_hz, st.efold_s,
+                     st.excited_integrators ? " (drifting integrator)" : "");
+    fss_stability_free(&st);
+    return 0;
+}
+
+enum { NG_MAX = 41, NR = 6 };
+
+static int run(report_ctx *ctx)
+{
+    const fss_model *pm[2] = {ctx->paper, ctx->physical};
+    double step = ctx->quick ? 1.0 : 0.1;
+    int ng = (int)lround(4.0 / step) + 1;
+    static const double rates[NR] = {20, 50, 100, 200, 500, 1000};
+    static double gains[NG_MAX], gr[2][2][NG_MAX], ar[2][2][NR], rate_x[NR];
+    int st = 0;
+    for (int i = 0; i < ng; i++) gains[i] = i * step;
+    for (int k = 0; k < 2 && !st; k++) {
+        for (int c = 0; c < 2 && !st; c++) /* c: 0 the paper's law, 1 with delay compensation */
+            for (int i = 0; i < ng && !st; i++) {
+                fss_model_def d = pm[k]->def;
+                d.control.kind = FSS_CONTROL_DYNAMIC;
+                d.control.gain = d.control.gain_rot = gains[i];
+                d.control.delay_compensation = c ? FSS_DELAY_EXTRAPOLATE : FSS_DELAY_NONE;
+                gr[k][c][i] = growth_of(ctx, &d, NULL);
+                if (!isfinite(gr[k][c][i])) st = 2;
+            }
+        for (int c = 0; c < 2 && !st; c++) /* c: 0 averaged samples, 1 instant */
+            for (int r = 0; r < NR && !st; r++) {
+                fss_model_def d = pm[k]->def;
+                d.control.kind = FSS_CONTROL_DYNAMIC;
+                d.control.gain = d.control.gain_rot = 2.6;
+                d.sensors.accel_rate_hz = rates[r];
+                d.sensors.accel_sampling = c ? FSS_ACCEL_INSTANT : FSS_ACCEL_AVERAGE;
+                d.sim.dt_s = fmin(d.sim.dt_s, 1.0 / rates[r]);
+                ar[k][c][r] = growth_of(ctx, &d, NULL);
+                rate_x[r] = rates[r];
+                if (!isfinite(ar[k][c][r])) st = 2;
+            }
+    }
+    if (st) return st;
+
+    /* the map as a figure: growth rate in units of 1e-3 1/s (the extrapolating law's fast
+     * sampling-rate instability beyond lambda = 2.63 is cut off by the axis) */
+    rp_figure f;
+    rp_figure_init(&f, 2, 1);
+    rf_mem mem = {0};
+    rp_panel *p = rp_add_panel(&f, "Least stable mode against #gl (100 Hz accelerometer)", "gain #gl (1)",
+                               "growth rate (10#u-3#d 1/s)");
+    rp_panel *q = rp_add_panel(&f, "Against the accelerometer rate, #gl = 2.6", "accelerometer rate (Hz)",
+                               "growth rate (10#u-3#d 1/s)");
+    static double gy[2][2][NG_MAX], ay[2][2][NR];
+    static const char *const law[2] = {"paper's law", "delay compensation"};
+    static const char *const smp[2] = {"averaged", "instant"};
+    for (int k = 0; k < 2; k++)
+        for (int c = 0; c < 2; c++) {
+            for (int i = 0; i < ng; i++) gy[k][c][i] = fabs(gr[k][c][i]) < 1 ? 1e3 * gr[k][c][i] : NAN;
+            for (int r = 0; r < NR; r++) ay[k][c][r] = 1e3 * ar[k][c][r];
+            rp_series *s = rp_add_series(p, gains, gy[k][c], ng, rf_printf(&mem, "%s, %s", fss_preset_name(k), law[c]));
+            if (s) {
+                s->draw = RP_LINE_POINTS;
+                s->dashed = c;
+            }
+            s = rp_add_series(q, rate_x, ay[k][c], NR, rf_printf(&mem, "%s, %s samples", fss_preset_name(k), smp[c]));
+            if (s) {
+                s->draw = RP_LINE_POINTS;
+                s->dashed = c;
+            }
+        }
+    rp_add_marker(p, RP_MARK_HLINE, 0, 0, "stability boundary");
+    rp_add_marker(q, RP_MARK_HLINE, 0, 0, "stability boundary");
+    p->xmin = 0;
+    p->xmax = 4;
+    p->legend = RP_LEGEND_TOP_LEFT;
+    q->logx = 1;
+    q->xmin = 15;
+    q->xmax = 1200;
+    st = report_figure(ctx, "stability_map",
+                       "Growth rate of the least stable mode of the sampled closed loop (fss stability): above zero "
+                       "the loop is unstable. Left: against lambda, both presets, the paper's law and the law with "
+                       "delay compensation (control.delay_compensation=extrapolate; it turns unstable at lambda = 2.63 "
+                       "through a fast sampling-rate mode, off the axis). Right: against the accelerometer rate at "
+                       "lambda = 2.6, averaged and instant samples.",
+                       &f);
+    rf_mem_free(&mem);
+    if (st) return st;
+
+    report_block *t = report_table_begin(ctx, "stability_map",
+                                         "Growth rate (1/s) of the least stable mode against lambda (dynamic control, "
+                                         "100 Hz averaged accelerometer)",
+                                         "lambda\tpaper\tphysical\tpaper, delay compensation\tphysical, delay compensation");
+    for (int i = 0; i < ng; i += ctx->quick ? 1 : 5)
+        report_table_row(t, "%.1f\t%+.3e\t%+.3e\t%+.3e\t%+.3e", gains[i], gr[0][0][i], gr[1][0][i], gr[0][1][i],
+                         gr[1][1][i]);
+    t = report_table_begin(ctx, "stability_accel_rate",
+                           "Growth rate (1/s) against the accelerometer rate, lambda = 2.6 (sim.dt_s = min(0.01 s, 1/rate))",
+                           "accelerometer (Hz)\tpaper, averaged\tpaper, instant\tphysical, averaged\tphysical, instant");
+    for (int r = 0; r < NR; r++)
+        report_table_row(t, "%g\t%+.3e\t%+.3e\t%+.3e\t%+.3e", rates[r], ar[0][0][r], ar[0][1][r], ar[1][0][r], ar[1][1][r]);
+
+    /* the loop of each controlled experiment of this report */
+    t = report_table_begin(ctx, "loop_stability",
+                           "Is the loop of each controlled experiment of this report stable? (fss stability with the "
+                           "experiment's parameters; growth of the least stable mode)",
+                           "preset\texperiment\tstable\tgrowth rate (1/s)\tfrequency (Hz)\te-folding (s)");
+    for (int k = 0; k < 2 && !st && t; k++) {
+        const fss_model *m = pm[k];
+        const char *pn = fss_preset_name(k);
+        double lb = best_gain_of(&ctx->head[k], m);
+        fss_model_def d = m->def;
+        d.control.kind = FSS_CONTROL_KINEMATIC;
+        d.control.kinematic_mode = FSS_KIN_CYCLE;
+        st = loop_row(ctx, t, pn, "kinematic compensation (Figs. 16-18), 10 Hz pose", &d);
+        d.control.kinematic_mode = FSS_KIN_REST;
+        if (!st) st = loop_row(ctx, t, pn, "kinematic compensation, arrive-at-rest reading", &d);
+        d = m->def;
+        d.control.kind = FSS_CONTROL_DYNAMIC;
+        d.control.gain = d.control.gain_rot = lb;
+        char what[160];
+        snprintf(what, sizeof what, "dynamic suppression at the best gain lambda = %.2f (Figs. 21-24)", lb);
+        if (!st) st = loop_row(ctx, t, pn, what, &d);
+        d.control.gain_rot = -1;
+        snprintf(what, sizeof what, "the same with gain_rot = -1 (requirements check)");
+        if (!st) st = loop_row(ctx, t, pn, what, &d);
+        d.control.gain = d.control.gain_rot = 2.6;
+        if (!st) st = loop_row(ctx, t, pn, "dynamic, lambda = 2.6 (the paper's gain; sensitivity baseline)", &d);
+        d.control.frame = FSS_FRAME_MEASURED;
+        if (!st) st = loop_row(ctx, t, pn, "  with control.frame=measured (linearly the same loop; its drift is nonlinear)", &d);
+        d.control.frame = m->def.control.frame;
+        d.sensors.accel_sampling = FSS_ACCEL_INSTANT;
+        if (!st) st = loop_row(ctx, t, pn, "  with sensors.accel_sampling=instant", &d);
+        d.sensors.accel_sampling = m->def.sensors.accel_sampling;
+        d.control.delay_compensation = FSS_DELAY_EXTRAPOLATE;
+        if (!st) st = loop_row(ctx, t, pn, "  with control.delay_compensation=extrapolate (not in the paper)", &d);
+        d.control.delay_compensation = FSS_DELAY_NONE;
+        d.cable.damping_nspm = 10 * m->def.cable.damping_nspm;
+        if (!st) st = loop_row(ctx, t, pn, "  with ten times the cable damping (not in the paper)", &d);
+    }
+    if (st) return st;
+
+    int s26 = 0;
+    fss_model_def d = ctx->paper->def;
+    d.control.kind = FSS_CONTROL_DYNAMIC;
+    d.control.gain = d.control.gain_rot = 2.6;
+    double g26 = growth_of(ctx, &d, &s26);
+    report_row_add(ctx, "dynamic_loop_growth", "growth rate of the dynamic law's sampled loop at lambda = 2.6 (paper preset)",
+                   "1/s", NAN, CMP_NONE, 0);
+    report_set_number(ctx, "dynamic_loop_growth", g26, NAN,
+                      "fss stability --control dynamic --gain 2.6: %s; e-folding %.0f s", s26 ? "stable" : "unstable",
+                      1.0 / fabs(g26));
+    report_text(ctx,
+                "Every controlled experiment above runs a sampled loop; this section says whether it is stable. The "
+                "paper's dynamic law with its 100 Hz accelerometer is linearly unstable for lambda above about 0.7 "
+                "(paper preset; growth %+.2e 1/s at lambda = 2.6, e-folding %.0f s): the averaged 10 ms sample and its "
+                "hold lag the acceleration by about 10 ms, which turns part of the SAS reaction into negative damping "
+                "of the lowest rocking mode. Its results (Figs. 20-24) therefore come from a growing loop. A faster "
+                "accelerometer (500 Hz - 1 kHz) or a causal lead (control.delay_compensation=extrapolate) makes it "
+                "stable; kinematic compensation is unstable at every pose rate up to 100 Hz. docs/stability.md "
+                "gives the method, the checks against nonlinear pulse responses and what the paper's 4.3 mm needs.",
+                g26, 1.0 / fabs(g26));
+    return 0;
+}
+
+REPORT_EXPERIMENT("stability", "Beyond the paper: stability of the sampled closed loops", "Sect. 8, fss stability",
+                  run);
