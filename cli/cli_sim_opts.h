@@ -4,6 +4,7 @@
 #define FSS_CLI_SIM_OPTS_H
 
 #include "cli.h"
+#include "fss/linear.h"
 #include "fss/sim.h"
 
 /* the run's start and statistics window (simulate, sweep) */
@@ -27,7 +28,6 @@ int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gai
 int cli_check_gain_use(const char *cmd, const cli_model_opts *mo, const fss_model *m);
 
 /* The closed-loop stability as JSON (fss stability; with_modes: the eigenvalue list too). */
-#include "fss/linear.h"
 json_t *cli_stability_json(const fss_stability *s, int with_modes);
 
 /* The simulation summary as JSON (the keys of docs/cli.md). */

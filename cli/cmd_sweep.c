@@ -182,6 +182,7 @@ static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
     }
 
     json_t *jg = json_array(), *jmean = json_array(), *jstd = json_array(), *jdiv = json_array(), *jsas = json_array();
+    json_t *jstab = json_array(), *jgrow = json_array();
     double best_rms = INFINITY, best_gain = NAN;
     int total_div = 0, failed = 0;
     for (int i = 0; i < ng; i++) {
@@ -205,6 +206,22 @@ static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
         json_array_append_new(jstd, ok ? json_real(sd) : json_null());
         json_array_append_new(jdiv, json_integer(nd));
         json_array_append_new(jsas, ok ? json_real(sas) : json_null());
+        {   /* the sampled loop's linear stability at this gain (docs/stability.md) */
+            fss_model_def dg = def;
+            dg.control.kind = FSS_CONTROL_DYNAMIC;
+            dg.control.gain = gains[i];
+            dg.control.gain_rot = isfinite(fixed_rot) ? fixed_rot : gains[i];
+            fss_model *mg = malloc(sizeof *mg);
+            fss_stability stab;
+            char serr[256];
+            int have = mg && !fss_model_init(mg, &dg, serr, sizeof serr) &&
+                       !fss_closed_loop_stability(mg, &stab, serr, sizeof serr);
+            json_array_append_new(jstab, have ? json_boolean(stab.stable) : json_null());
+            json_array_append_new(jgrow, have && isfinite(stab.max_growth_rate_per_s) ? json_real(stab.max_growth_rate_per_s)
+                                                                                      : json_null());
+            if (have) fss_stability_free(&stab);
+            free(mg);
+        }
         total_div += nd;
         if (nd == 0 && mean < best_rms) {
             best_rms = mean;
@@ -238,6 +255,8 @@ static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
     json_object_set_new(o, "terminal_error_rms_m_std", jstd);
     json_object_set_new(o, "diverged_count", jdiv);
     json_object_set_new(o, "sas_displacement_max_m", jsas);
+    json_object_set_new(o, "closed_loop_stable", jstab);
+    json_object_set_new(o, "closed_loop_growth_rate_per_s", jgrow);
     json_object_set_new(o, "diverged_total", json_integer(total_div));
     json_object_set_new(o, "best_gain", isfinite(best_gain) ? json_real(best_gain) : json_null());
     json_object_set_new(o, "best_rms_m", isfinite(best_gain) ? json_real(best_rms) : json_null());
@@ -250,9 +269,12 @@ static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
     } else {
         for (int i = 0; i < ng; i++) {
             json_t *mv = json_array_get(json_object_get(o, "terminal_error_rms_m_mean"), (size_t)i);
-            printf("gain %6.3f  terminal error %8.3f mm RMS  diverged %lld/%d\n", gains[i],
+            json_t *gv = json_array_get(json_object_get(o, "closed_loop_growth_rate_per_s"), (size_t)i);
+            printf("gain %6.3f  terminal error %8.3f mm RMS  diverged %lld/%d  loop %s (growth %+.3g 1/s)\n", gains[i],
                    json_is_real(mv) ? json_real_value(mv) * 1e3 : NAN,
-                   json_integer_value(json_array_get(json_object_get(o, "diverged_count"), (size_t)i)), seeds);
+                   json_integer_value(json_array_get(json_object_get(o, "diverged_count"), (size_t)i)), seeds,
+                   json_is_true(json_array_get(json_object_get(o, "closed_loop_stable"), (size_t)i)) ? "stable" : "NOT STABLE",
+                   json_is_real(gv) ? json_real_value(gv) : NAN);
         }
         if (isfinite(best_gain)) printf("best gain %.3f: %.3f mm RMS\n", best_gain, best_rms * 1e3);
     }

@@ -338,7 +338,7 @@ int report_run(const report_options *o)
                          ctx->exp_message[e]);
             else if (!strcmp(experiments[e]->key, row->section) && ctx->exp_status[e] == REPORT_SKIPPED)
                 snprintf(row->note, sizeof row->note, "not computed: section %s skipped (--only %.400s)",
-                         row->section, ctx->only);
+                         experiments[e]->key, ctx->only); /* the key, not row->section: gcc -Wrestrict */
     }
     report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads)",
                        now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs);
