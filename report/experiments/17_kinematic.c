@@ -86,10 +86,11 @@ int rs_do_kinematic(report_ctx *ctx, const fss_model *m, int main)
     char note[600], a[64], b[64];
     report_stat corr = rs_stat(runs, N, rs_corr, v);
     report_set_bool(ctx, "kinematic_diverges", 2 * H->kin_diverged > N,
-                    "the terminal error passed the %g m bound in %d of %d seed(s) (%g s runs); pose measured at %g Hz, "
+                    "the run diverged (the SAS left its workspace, or the terminal error passed the %g m bound) in %d "
+                    "of %d seed(s) (%g s runs); the sampled loop is linearly unstable (section stability); pose measured at %g Hz, "
                     "the motion to the compensating pose executed over the next cycle with constant acceleration",
                     d.sim.divergence_bound_m, H->kin_diverged, N, d.sim.duration_s, d.sensors.pose_rate_hz);
-    report_row_add(ctx, "kinematic_diverge_time", "time at which kinematic compensation diverges (1 m bound)", "s",
+    report_row_add(ctx, "kinematic_diverge_time", "time at which kinematic compensation diverges (SAS leaves its workspace, or 1 m terminal error)", "s",
                    NAN, CMP_NONE, 0);
     snprintf(note, sizeof note, "mean over the %d diverged seed(s) of %d; the paper shows the growth, not a time",
              H->kin_diverge_s.n, N);

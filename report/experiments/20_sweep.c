@@ -127,9 +127,11 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
                 rs_fmt(c, sizeof c, per_seed, 2));
     report_text(ctx,
                 "The curve is bumpy although every gain sees the same wind seeds: once the quasi-static sway is "
-                "cancelled, what remains is the lowest rocking mode (about 0.22 Hz with the controller) ringing up. "
-                "The cables' damping is so light (damping ratio 0.0003, a decay time of about 40 minutes) that the "
-                "resonant response grows through the whole run, and its size depends on the wind's content in a "
+                "cancelled, what remains is the lowest rocking mode (about 0.22 Hz with the controller). With the "
+                "100 Hz averaged accelerometer the sampled loop is linearly unstable for lambda above about 0.7 "
+                "(section stability: growth 1.7e-3 1/s at lambda = 2.6), so that mode grows through the run; even "
+                "a stable loop leaves it almost undamped (damping ratio 0.0003, a decay time of about 40 minutes), "
+                "and its size depends on the wind's content in a "
                 "band about 1e-4 Hz wide around the mode's frequency, which moves with lambda: neighbouring gains pick "
                 "up different gust amplitudes. Only more seeds (or longer runs) smooth the curve; the seeds disagree "
                 "on the best gain by a few tenths (per seed %s).",
