@@ -42,6 +42,11 @@ static void wrench_of(const fss_model *m, const double R[3][3], const double u[6
 int fss_linearize(const fss_model *m0, fss_linear_model *out, char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
+    if (m0->def.cable.model == FSS_CABLE_LUMPED) {
+        if (err) snprintf(err, errlen, "cable.model=lumped: the chains' node states are not states of the linearised "
+                                       "model (straight | catenary are)");
+        return FSS_ERR_INVALID;
+    }
     fss_model *mp = malloc(sizeof *mp);
     if (!mp) return FSS_ERR_NOMEM;
     fss_model_def d = m0->def;
@@ -56,7 +61,6 @@ int fss_linearize(const fss_model *m0, fss_linear_model *out, char *err, size_t 
         free(mp);
         return st;
     }
-    fss_sim_unlock_(s);
     double x0[FSS_LIN_NX], tP[3], rho[3], vP[3], wP[3];
     fss_platform_state p;
     fss_sim_platform(s, &p);
