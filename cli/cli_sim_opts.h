@@ -4,7 +4,6 @@
 #define FSS_CLI_SIM_OPTS_H
 
 #include "cli.h"
-#include "fss/linear.h"
 #include "fss/sim.h"
 
 /* the run's start and statistics window (simulate, sweep) */
@@ -27,11 +26,7 @@ int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gai
  * not use them: message naming the source, returns 2; 0 otherwise. */
 int cli_check_gain_use(const char *cmd, const cli_model_opts *mo, const fss_model *m);
 
-/* The closed-loop stability as JSON (fss stability; with_modes: the eigenvalue list too). */
-json_t *cli_stability_json(const fss_stability *s, int with_modes);
-
-/* The simulation summary as JSON (the keys of docs/cli.md). */
-json_t *cli_sim_summary_json(const fss_sim_summary *s);
+#include "fss/linear.h"
 
 /* Read a wind CSV for --wind; returns non-zero (message printed) on bad input. */
 int cli_read_wind_csv(const char *path, double **t, double **v, int *n, int *is_speed);

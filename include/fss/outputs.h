@@ -1,0 +1,70 @@
+/* fss — the documents the command line prints, built by the library so that every interface
+ * (the fss tool, the Python package, a C program) prints the same bytes: the JSON of
+ * `fss params --json`, `fss simulate --json`, `fss modes --json`, `fss sweep --json`, and the
+ * columns of `fss simulate --csv`. Strings are allocated with malloc (free with free() or
+ * fss_free()); NULL means out of memory unless an err buffer says otherwise. */
+#ifndef FSS_OUTPUTS_H
+#define FSS_OUTPUTS_H
+
+#include <stddef.h>
+
+#include "fss/cable_analysis.h"
+#include "fss/linear.h"
+#include "fss/lumped.h"
+#include "fss/model.h"
+#include "fss/sim.h"
+#include "fss/sweep.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* `fss params --json`: the resolved model (itself a valid model file) with the output-only
+ * "derived" block (composite cabin, nominal cables and legs) and "provenance". */
+char *fss_params_json(const fss_model *m);
+
+/* `fss simulate --json`: the summary's statistics, then "control", "gain", "gain_rot" (of m), the
+ * closed loop's stability from stab (fss_closed_loop_stability of m; NULL: null fields, as when it
+ * could not be computed) and "provenance". Numbers are printed with 12 significant digits. */
+char *fss_sim_summary_json(const fss_model *m, const fss_sim_summary *s, const fss_stability *stab);
+
+/* `fss stability --json`: computes fss_closed_loop_stability(m); NULL with a message in err. */
+char *fss_stability_json(const fss_model *m, char *err, size_t errlen);
+
+/* `fss modes --json`: modes about the unloaded equilibrium, the K, M, C matrices, the axis
+ * stiffness; with cable.model = lumped also the ncoupled lowest coupled modes of platform and
+ * cables (1..1000; `--coupled-modes`, 24 by default). NULL with a message in err on failure. */
+char *fss_modes_json(const fss_model *m, int ncoupled, char *err, size_t errlen);
+/* Stiffness along each axis as a step response sees it: 1 / (K^-1)_ii (0 if K is singular). */
+void fss_modes_axis_stiffness(const fss_modes *md, double k[6]);
+
+/* `fss sweep --json` of finished runs (fss_sweep_gains with the same gains, nseeds and
+ * fixed_gain_rot; m the base model with control.kind dynamic): per gain the mean and standard
+ * deviation of the terminal RMS error over the seeds that did not diverge, diverged counts, the
+ * best gain among those without any diverged run; then how it ran: jobs, ranks, wall_s. */
+char *fss_sweep_json(const fss_model *m, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
+                     const fss_sweep_run *runs, int jobs, int ranks, double wall_s);
+/* Run the sweep on jobs threads of this process (control.kind forced to dynamic, as `fss sweep`
+ * does) and return its JSON; NULL with a message in err when base is invalid or memory runs out. */
+char *fss_sweep_gains_json(const fss_model_def *base, const double *gains, int ngains, int nseeds,
+                           double fixed_gain_rot, int jobs, char *err, size_t errlen);
+
+/* The columns of a simulation record as `fss simulate --csv` writes them (names with units,
+ * docs/sim.md): pointing in arcmin, counts and flags as integers. */
+int fss_sim_column_count(void);
+const char *fss_sim_column_name(int i); /* NULL outside [0, count) */
+/* The printf conversion of column i in the CSV: "%.4f" (t_s), "%d" (counts, flags: print the value
+ * as an int) or "%.9g"; NULL outside [0, count). */
+const char *fss_sim_column_format(int i);
+/* The values of r in column order (values[fss_sim_column_count()]). */
+void fss_sim_record_values(const fss_sim_record *r, double *values);
+/* One CSV row of r (no newline) into buf, each column in its fss_sim_column_format. Returns the
+ * length (as snprintf; >= n means truncated). */
+int fss_sim_record_csv(const fss_sim_record *r, char *buf, size_t n);
+
+void fss_free(void *p);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
