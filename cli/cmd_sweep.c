@@ -202,25 +202,6 @@ static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
         }
     }
     json_t *o = fss_sweep_object(m, gains, ng, seeds, fixed_rot, runs, jobs, mp->size, wall_now() - t_start);
-    /* the sampled loop's linear stability at each gain (docs/stability.md) */
-    json_t *jstab = json_array(), *jgrow = json_array();
-    for (int i = 0; i < ng; i++) {
-        fss_model_def dg = def;
-        dg.control.kind = FSS_CONTROL_DYNAMIC;
-        dg.control.gain = gains[i];
-        dg.control.gain_rot = isfinite(fixed_rot) ? fixed_rot : gains[i];
-        fss_model *mg = malloc(sizeof *mg);
-        fss_stability stab;
-        char serr[256];
-        int have = mg && !fss_model_init(mg, &dg, serr, sizeof serr) && !fss_closed_loop_stability(mg, &stab, serr, sizeof serr);
-        json_array_append_new(jstab, have ? json_boolean(stab.stable) : json_null());
-        json_array_append_new(jgrow, have && isfinite(stab.max_growth_rate_per_s) ? json_real(stab.max_growth_rate_per_s)
-                                                                                  : json_null());
-        if (have) fss_stability_free(&stab);
-        free(mg);
-    }
-    json_object_set_new(o, "closed_loop_stable", jstab);
-    json_object_set_new(o, "closed_loop_growth_rate_per_s", jgrow);
     json_t *jb = json_object_get(o, "best_gain"); /* null when every gain had a diverged run */
     double best_gain = json_is_number(jb) ? json_number_value(jb) : NAN;
     double best_rms = json_is_number(jb) ? json_number_value(json_object_get(o, "best_rms_m")) : NAN;

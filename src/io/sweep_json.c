@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include "fss/handles.h"
+#include "fss/linear.h"
 #include "io/outputs_json.h"
 
 json_t *fss_sweep_object(const fss_model *m, const double *gains, int ngains, int nseeds, double fixed_gain_rot,
@@ -49,6 +50,25 @@ json_t *fss_sweep_object(const fss_model *m, const double *gains, int ngains, in
     json_object_set_new(o, "terminal_error_rms_m_std", jstd);
     json_object_set_new(o, "diverged_count", jdiv);
     json_object_set_new(o, "sas_displacement_max_m", jsas);
+    /* the sampled loop's linear stability at each gain (docs/stability.md; about 0.05 s a gain) */
+    json_t *jstab = json_array(), *jgrow = json_array();
+    for (int i = 0; i < ngains; i++) {
+        fss_model_def dg = m->def;
+        dg.control.kind = FSS_CONTROL_DYNAMIC;
+        dg.control.gain = gains[i];
+        dg.control.gain_rot = isfinite(fixed_gain_rot) ? fixed_gain_rot : gains[i];
+        fss_model *mg = malloc(sizeof *mg);
+        fss_stability stab;
+        char serr[256];
+        int have = mg && !fss_model_init(mg, &dg, serr, sizeof serr) && !fss_closed_loop_stability(mg, &stab, serr, sizeof serr);
+        json_array_append_new(jstab, have ? json_boolean(stab.stable) : json_null());
+        json_array_append_new(jgrow, have && isfinite(stab.max_growth_rate_per_s) ? json_real(stab.max_growth_rate_per_s)
+                                                                                  : json_null());
+        if (have) fss_stability_free(&stab);
+        free(mg);
+    }
+    json_object_set_new(o, "closed_loop_stable", jstab);
+    json_object_set_new(o, "closed_loop_growth_rate_per_s", jgrow);
     json_object_set_new(o, "diverged_total", json_integer(total_div));
     json_object_set_new(o, "best_gain", isfinite(best_gain) ? json_real(best_gain) : json_null());
     json_object_set_new(o, "best_rms_m", isfinite(best_gain) ? json_real(best_rms) : json_null());
