@@ -210,9 +210,12 @@ static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
     } else {
         for (int i = 0; i < ng; i++) {
             json_t *mv = json_array_get(json_object_get(o, "terminal_error_rms_m_mean"), (size_t)i);
-            printf("gain %6.3f  terminal error %8.3f mm RMS  diverged %lld/%d\n", gains[i],
+            json_t *gv = json_array_get(json_object_get(o, "closed_loop_growth_rate_per_s"), (size_t)i);
+            printf("gain %6.3f  terminal error %8.3f mm RMS  diverged %lld/%d  loop %s (growth %+.3g 1/s)\n", gains[i],
                    json_is_real(mv) ? json_real_value(mv) * 1e3 : NAN,
-                   json_integer_value(json_array_get(json_object_get(o, "diverged_count"), (size_t)i)), seeds);
+                   json_integer_value(json_array_get(json_object_get(o, "diverged_count"), (size_t)i)), seeds,
+                   json_is_true(json_array_get(json_object_get(o, "closed_loop_stable"), (size_t)i)) ? "stable" : "NOT STABLE",
+                   json_is_real(gv) ? json_real_value(gv) : NAN);
         }
         if (isfinite(best_gain)) printf("best gain %.3f: %.3f mm RMS\n", best_gain, best_rms * 1e3);
     }
