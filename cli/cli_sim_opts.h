@@ -26,12 +26,7 @@ int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gai
  * not use them: message naming the source, returns 2; 0 otherwise. */
 int cli_check_gain_use(const char *cmd, const cli_model_opts *mo, const fss_model *m);
 
-/* The closed-loop stability as JSON (fss stability; with_modes: the eigenvalue list too). */
 #include "fss/linear.h"
-json_t *cli_stability_json(const fss_stability *s, int with_modes);
-
-/* The simulation summary as JSON (the keys of docs/cli.md). */
-json_t *cli_sim_summary_json(const fss_sim_summary *s);
 
 /* Read a wind CSV for --wind; returns non-zero (message printed) on bad input. */
 int cli_read_wind_csv(const char *path, double **t, double **v, int *n, int *is_speed);
