@@ -31,7 +31,6 @@ static void test_linearization_fd(int preset)
     CHECK_MSG(fss_linearize(m, L, err, sizeof err) == FSS_OK, "%s", err);
     fss_sim *s;
     CHECK(fss_sim_create(m, NULL, &s, err, sizeof err) == FSS_OK);
-    fss_sim_unlock_(s); /* the SAS command as an input, as fss_linearize does */
     /* a direction touching every state, and an input direction (SAS command; the wrench is exact) */
     double d[FSS_LIN_NX], xp[FSS_LIN_NX], xm[FSS_LIN_NX], fp[FSS_LIN_NX], fm[FSS_LIN_NX], zero6[6] = {0};
     for (int i = 0; i < FSS_LIN_NX; i++) d[i] = sin(1.7 * i + 0.3);

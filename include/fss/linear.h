@@ -48,7 +48,7 @@ extern const char *const fss_lin_input_names[FSS_LIN_NU];
 extern const char *const fss_lin_output_names[FSS_LIN_NY];
 
 /* Linearise m (its controller is ignored: the SAS command is an input). Returns FSS_OK or an
- * error (message in err). */
+ * error (message in err); FSS_ERR_INVALID for cable.model = lumped (its chains are not states here). */
 int fss_linearize(const fss_model *m, fss_linear_model *out, char *err, size_t errlen);
 
 /* Eigenvalues of the n x n row-major matrix a (real and imaginary parts, sorted by frequency,
@@ -82,7 +82,8 @@ typedef struct {
 
 /* The stability of m's sampled closed loop (control.kind none | kinematic | dynamic | lqg) about the
  * unloaded equilibrium. Allocates out->modes (free with fss_stability_free). Returns FSS_OK,
- * FSS_ERR_INVALID (e.g. sampling rates without a common period within 1e4 steps), or an error. */
+ * FSS_ERR_INVALID (sampling rates without a common period within 1e4 steps; cable.model = lumped,
+ * whose chains are not part of the loop state; control.kind = user), or an error. */
 int fss_closed_loop_stability(const fss_model *m, fss_stability *out, char *err, size_t errlen);
 void fss_stability_free(fss_stability *st);
 

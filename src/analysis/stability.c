@@ -93,6 +93,11 @@ int fss_closed_loop_stability(const fss_model *m0, fss_stability *out, char *err
         if (err) snprintf(err, errlen, "control.kind=user: the stability of a user controller is not analysed");
         return FSS_ERR_INVALID;
     }
+    if (m0->def.cable.model == FSS_CABLE_LUMPED) {
+        if (err) snprintf(err, errlen, "cable.model=lumped: the chains' node states are not part of the analysed loop "
+                                       "state (straight | catenary are)");
+        return FSS_ERR_INVALID;
+    }
     int P = base_steps(m0);
     if (P < 0) {
         if (err)
