@@ -15,9 +15,19 @@ option(BUILD_SHARED_LIBS "Build libfss as a shared library" ON)
 include(GNUInstallDirs)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
+# One CBLAS in every process. GSL's reference CBLAS (libgslcblas) and the BLAS under LAPACK/SLICOT
+# (libblas) both export cblas_*; which one a GSL call binds to would depend on what the process
+# loaded first (a Python process that imported numpy binds to libblas, the CLI to libgslcblas) and
+# their last bits differ. So GSL is linked without libgslcblas, against libblas.
+pkg_check_modules(BLAS REQUIRED IMPORTED_TARGET blas)
+get_target_property(FSS_GSL_LIBS PkgConfig::GSL INTERFACE_LINK_LIBRARIES)
+list(FILTER FSS_GSL_LIBS EXCLUDE REGEX "gslcblas")
+set_target_properties(PkgConfig::GSL PROPERTIES INTERFACE_LINK_LIBRARIES "${FSS_GSL_LIBS};PkgConfig::BLAS")
 pkg_check_modules(JANSSON REQUIRED IMPORTED_TARGET jansson)
 pkg_check_modules(LAPACKE REQUIRED IMPORTED_TARGET lapacke)
 pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
+# SLICOT (Debian libslicot-dev): Riccati equations of the lqg controller (src/control/riccati.c)
+find_library(SLICOT_LIBRARY slicot REQUIRED)
 find_package(Threads REQUIRED)
 # MPI (Debian's OpenMPI): fss sweep splits its runs over the ranks of mpirun when found
 option(FSS_MPI "Use MPI in fss sweep when it is found" ON)
@@ -58,7 +68,7 @@ set_target_properties(fss PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJ
 target_include_directories(fss
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(fss PRIVATE PkgConfig::GSL PkgConfig::JANSSON PkgConfig::LAPACKE Threads::Threads m)
+target_link_libraries(fss PRIVATE PkgConfig::GSL PkgConfig::JANSSON PkgConfig::LAPACKE ${SLICOT_LIBRARY} Threads::Threads m)
 
 # the report module (report/, docs/report.md): layers core -> experiments -> figures -> documents.
 # Every report/experiments/NN_name.c is one experiment, run in the order of NN: the build gives
@@ -116,6 +126,8 @@ foreach(src ${FSS_SH_TESTS})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT
     "FSS_BIN=$<TARGET_FILE:fss_cli>;FSS_SOURCE_DIR=${CMAKE_SOURCE_DIR};FSS_BUILD_DIR=${CMAKE_BINARY_DIR};FSS_MPI=$<BOOL:${MPI_C_FOUND}>;FSS_MPIEXEC=${MPIEXEC_EXECUTABLE}")
 endforeach()
+# the Python package's test reports "skipped" where no Python with numpy and cffi exists
+set_tests_properties(test_python PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3600) # ASan: ~15 min on 2 busy cores
 
 # benchmarks are built but never run as tests
 file(GLOB FSS_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/bench_*.c)

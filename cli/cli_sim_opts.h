@@ -13,7 +13,7 @@
 
 /* the controller choice (simulate) */
 #define CLI_SIM_OPTIONS                                                                                           \
-    {"--control", OPT_MODEL, NULL, "control.kind", "NAME", "vibration controller: none | kinematic | dynamic"},    \
+    {"--control", OPT_MODEL, NULL, "control.kind", "NAME", "vibration controller: none | kinematic | dynamic | lqg (model-based: Kalman filter + LQR, docs/lqg.md)"},    \
     {"--kinematic-mode", OPT_MODEL, NULL, "control.kinematic_mode", "NAME",                                        \
      "kinematic compensation: cycle (Sect. 8.1) | rest (arrive at rest) | continuous (ideal, exact)"},           \
     CLI_RUN_OPTIONS
@@ -26,12 +26,7 @@ int cli_add_gain_overrides(cli_model_opts *mo, const char *gain, const char *gai
  * not use them: message naming the source, returns 2; 0 otherwise. */
 int cli_check_gain_use(const char *cmd, const cli_model_opts *mo, const fss_model *m);
 
-/* The closed-loop stability as JSON (fss stability; with_modes: the eigenvalue list too). */
 #include "fss/linear.h"
-json_t *cli_stability_json(const fss_stability *s, int with_modes);
-
-/* The simulation summary as JSON (the keys of docs/cli.md). */
-json_t *cli_sim_summary_json(const fss_sim_summary *s);
 
 /* Read a wind CSV for --wind; returns non-zero (message printed) on bad input. */
 int cli_read_wind_csv(const char *path, double **t, double **v, int *n, int *is_speed);

@@ -34,7 +34,7 @@ typedef enum { FSS_CABLE_PERTURBATION = 0, FSS_CABLE_PRETENSIONED } fss_cable_co
 typedef enum { FSS_EQ_COMPLETE = 0, FSS_EQ_PRINTED } fss_platform_equation;
 typedef enum { FSS_CABLE_STRAIGHT = 0, FSS_CABLE_CATENARY, FSS_CABLE_LUMPED } fss_cable_kind;
 typedef enum { FSS_START_REST = 0, FSS_START_EQUILIBRIUM } fss_start_kind;
-typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER } fss_control_kind;
+typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER, FSS_CONTROL_LQG } fss_control_kind;
 typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS, FSS_KIN_REST } fss_kinematic_mode;
 typedef enum { FSS_ACCEL_AVERAGE = 0, FSS_ACCEL_INSTANT } fss_accel_sampling;
 typedef enum { FSS_FRAME_MEASURED = 0, FSS_FRAME_NOMINAL } fss_control_frame;
@@ -76,6 +76,9 @@ typedef struct {
     double direction[3];        /* direction of the wind force, global frame, default X (Sect. 7) */
     double application_point_m[3]; /* point where the force acts, in {C} (Sect. 7: platform centre) */
     double mean_ramp_s;         /* 0: mean wind switched on at t = 0; > 0: linear ramp of the mean over this time */
+    int relative_velocity;      /* 1: Eq. (5) with the wind relative to the application point,
+                                   F = 1/2 rho A |v - u| (v - u), u = its velocity along the wind (aerodynamic
+                                   damping); 0: the paper's F = 1/2 rho A |v| v */
 } fss_wind_def;
 
 /* Cable-driven Stewart manipulator: Sect. 4, Eqs. (6)-(11), Appendix B. */
@@ -101,6 +104,8 @@ typedef struct {
     double drag_coefficient;        /* lumped: cross-flow drag coefficient of the cable, assumed 1.2 (circular
                                        cylinder, subcritical Reynolds number); 0 = no wind on the cables */
     double diameter_m;              /* lumped: aerodynamic diameter, assumed 0.032 m = sqrt(4 A / pi) (solid section) */
+    double structural_damping_ratio; /* modal damping ratio added to every cable-platform mode by a modal damping
+                                        matrix (wrench -C_s [v; w] on the platform); 0: none (the paper) */
 } fss_cable_def;
 
 /* Feed cabin: cable platform, A-B rotator, SAS base (Sect. 5.1, App. B). */
@@ -127,6 +132,8 @@ typedef struct {
     double workspace_radius_m;        /* SAS workspace sphere radius, 0.25 m (Sect. 8.2) */
     double leg_stroke_m;              /* allowed leg length change from nominal, +/-, assumed 0.35 m */
     double leg_force_max_n;           /* actuator force limit, assumed 5e4 N */
+    double servo_bandwidth_hz;        /* SAS servo: first-order lag (corner frequency) between the commanded and the
+                                         executed relative acceleration; 0: ideal (the paper) */
 } fss_sas_def;
 
 /* Sensors for the controllers (Sect. 8). */
@@ -140,7 +147,28 @@ typedef struct {
                                    velocity increment / T) | instant (the acceleration at the sample time) */
     double accel_noise_mps2;    /* linear acceleration noise std, 0 */
     double accel_noise_radps2;  /* angular acceleration noise std, 0 */
+    int accel_specific_force;   /* 1: the accelerometer measures the specific force a - g in the platform frame {C}
+                                   (gravity seen through the tilt); 0: a in the global frame, gravity excluded */
+    double accel_bias_mps2[3];  /* accelerometer bias at t = 0 (in its frame), 0 */
+    double accel_bias_walk_mps2_per_rts; /* bias random walk: std of the bias change over 1 s, 0 */
+    double accel_bandwidth_hz;  /* first-order anti-alias filter on the accelerometer and gyro samples; 0: none */
+    double gyro_noise_radps;    /* rate gyro (platform angular velocity in {C}, at accel_rate_hz): noise std, 0 */
+    double gyro_bias_radps[3];  /* rate gyro bias at t = 0, 0 */
+    double gyro_bias_walk_radps_per_rts; /* its random walk: std of the change over 1 s, 0 */
 } fss_sensor_def;
+
+/* The lqg controller's design weights (Bryson's rule: each a scale whose square's inverse is the
+ * weight) and its estimator's wind model (issue 10; docs/lqg.md). */
+typedef struct {
+    double terminal_m;               /* terminal error scale, 1 mm */
+    double pointing_rad;             /* pointing error scale, 1 arcmin */
+    double sas_m;                    /* SAS displacement scale (workspace-aware weight), 0.25 m */
+    double sas_rad;                  /* SAS rotation scale, 0.05 rad */
+    double command_mps2;             /* commanded SAS acceleration scale, 1 m/s^2 */
+    double command_radps2;           /* commanded SAS angular acceleration scale, 0.2 rad/s^2 */
+    double wind_force_walk_n_per_rts; /* estimator: wind force random walk, std of its change over 1 s, 300 N */
+    double wind_force_tau_s;         /* wind force correlation time (first-order Gauss-Markov), 100 s */
+} fss_lqg_def;
 
 /* Vibration controller (Sect. 8). */
 typedef struct {
@@ -157,6 +185,9 @@ typedef struct {
                                extrapolate (linear extrapolation of the last two accelerometer samples to the middle
                                of the coming hold: a_k + (a_k - a_k-1) d / T, d = T for average sampling, T/2 for
                                instant; cancels the sample-and-hold lag that destabilises the loop, docs/stability.md) */
+    double delay_s;      /* digital computation delay: a command acts this long after the measurements it was
+                            computed from (rounded to steps); 0 (the paper) */
+    fss_lqg_def lqg;     /* control.kind = lqg: weights and estimator model */
 } fss_control_def;
 
 /* Simulation settings. */

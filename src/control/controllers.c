@@ -45,6 +45,13 @@ static void dynamic_update(void *ctx, const fss_model *m, const fss_measurement 
     double s6[6];
     memcpy(s6, meas->accel_mps2, 3 * sizeof(double));
     memcpy(s6 + 3, meas->accel_radps2, 3 * sizeof(double));
+    if (m->def.sensors.accel_specific_force) {
+        /* a specific force f = R_GC^T (a - g) in {C}: a = R_GC f + g with the law's rotation, R_GC =
+         * R_GB C R_B^T (the tilt's gravity leaks in as g x tilt) */
+        m3 RCB = m3_mul(m3_rot_y(meas->thB_rad), m3_rot_x(meas->thA_rad));
+        v3 a = v3_add(m3_mulv(m3_mul(RGB, m3_transpose(RCB)), v3_load(s6)), v3_load(m->def.gravity_mps2));
+        v3_store(a, s6);
+    }
     if (m->def.control.delay_compensation == FSS_DELAY_EXTRAPOLATE) {
         /* the sample stands for the acceleration d before now (the averaging's centre, T/2, plus the
          * hold's mean lag, T/2; instant: the hold's only): extrapolate the last two samples by d */
@@ -103,8 +110,8 @@ static void kinematic_update(void *ctx, const fss_model *m, const fss_measuremen
 
 const char *fss_control_name(int kind)
 {
-    static const char *const names[] = {"none", "kinematic", "dynamic", "user"};
-    return kind >= 0 && kind < 4 ? names[kind] : "unknown";
+    static const char *const names[] = {"none", "kinematic", "dynamic", "user", "lqg"};
+    return kind >= 0 && kind < 5 ? names[kind] : "unknown";
 }
 
 fss_controller fss_builtin_controller(const fss_model *m, fss_builtin_ctx *ctx)

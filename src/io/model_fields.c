@@ -34,7 +34,7 @@ static const char *const filter_start_names[] = {"stationary", "zero", NULL};
 static const char *const convention_names[] = {"perturbation", "pretensioned", NULL};
 static const char *const equation_names[] = {"complete", "printed", NULL};
 static const char *const start_names[] = {"rest", "equilibrium", NULL};
-static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", NULL};
+static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", "lqg", NULL};
 static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL};
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
@@ -72,6 +72,8 @@ const model_field model_fields[] = {
     VEC("wind.direction", wind.direction, RG_ANY, 0, 0, "1", "Sect. 7: global X (normalised on use)"),
     VEC("wind.application_point_m", wind.application_point_m, RG_ANY, 0, 0, "m", "Sect. 7: cable-platform centre, in {C}"),
     NUM("wind.mean_ramp_s", wind.mean_ramp_s, NONNEG, 0, 0, "s", "assumed: 0 = switched on at t = 0"),
+    INT("wind.relative_velocity", wind.relative_velocity, 0, 1, "1",
+        "Eq. (5) with the relative wind v - u (aerodynamic damping): 0 paper, 1 physical (docs/assumptions.md)"),
 
     PTS("cable.base_points_m", cable.base_points_m, "m", "App. B: c_j, global frame"),
     PTS("cable.platform_points_m", cable.platform_points_m, "m", "App. B: d_j, in {C}"),
@@ -90,6 +92,8 @@ const model_field model_fields[] = {
     NUM("cable.drag_coefficient", cable.drag_coefficient, NONNEG, 0, 0, "1", "assumed: 1.2, circular cylinder (lumped cables; 0 = no drag)"),
     NUM("cable.diameter_m", cable.diameter_m, POS, 0, 0, "m", "assumed: sqrt(4 A / pi) = 0.032 m (lumped cables' drag)"),
     NUM("cable.density_kgpm3", cable.density_kgpm3, NONNEG, 0, 0, "kg/m^3", "assumed: steel; mass per unstretched metre = density x area"),
+    NUM("cable.structural_damping_ratio", cable.structural_damping_ratio, BOUNDED, 0, 0.5, "1",
+        "assumed: 0 paper; 0.004 physical (FAST's measured lowest modes, Li et al., Universe 2024)"),
 
     BODY("cabin.platform", cabin.platform, "App. B: m_C", "assumed: geometric centre, in {C}",
          "assumed: uniform disc of radius 6.5 m, about its com, in {C}"),
@@ -114,6 +118,7 @@ const model_field model_fields[] = {
     NUM("sas.workspace_radius_m", sas.workspace_radius_m, POS, 0, 0, "m", "Sect. 8.2"),
     NUM("sas.leg_stroke_m", sas.leg_stroke_m, POS, 0, 0, "m", "assumed: +/- about the nominal leg length"),
     NUM("sas.leg_force_max_n", sas.leg_force_max_n, POS, 0, 0, "N", "assumed"),
+    NUM("sas.servo_bandwidth_hz", sas.servo_bandwidth_hz, NONNEG, 0, 0, "Hz", "assumed: 0 = ideal (paper); 5 Hz physical"),
 
     NUM("sensors.pose_rate_hz", sensors.pose_rate_hz, POS, 0, 0, "Hz", "Sect. 8.1"),
     NUM("sensors.pose_latency_s", sensors.pose_latency_s, NONNEG, 0, 0, "s", "assumed: 0, as the paper"),
@@ -124,6 +129,16 @@ const model_field model_fields[] = {
          "assumed: average (ideal integrating accelerometer; avoids a sampling drift, docs/sim.md)"),
     NUM("sensors.accel_noise_mps2", sensors.accel_noise_mps2, NONNEG, 0, 0, "m/s^2", "assumed: 0, as the paper"),
     NUM("sensors.accel_noise_radps2", sensors.accel_noise_radps2, NONNEG, 0, 0, "rad/s^2", "assumed: 0, as the paper"),
+    INT("sensors.accel_specific_force", sensors.accel_specific_force, 0, 1, "1",
+        "assumed: 0 paper (a, global, gravity excluded); 1 physical (a - g in {C}, as a real accelerometer)"),
+    VEC("sensors.accel_bias_mps2", sensors.accel_bias_mps2, RG_ANY, 0, 0, "m/s^2", "assumed: 0 paper; 1e-4 physical"),
+    NUM("sensors.accel_bias_walk_mps2_per_rts", sensors.accel_bias_walk_mps2_per_rts, NONNEG, 0, 0, "m/s^2/sqrt(s)",
+        "assumed: 0 paper; 1e-5 physical"),
+    NUM("sensors.accel_bandwidth_hz", sensors.accel_bandwidth_hz, NONNEG, 0, 0, "Hz", "assumed: 0 = none (paper); 30 physical"),
+    NUM("sensors.gyro_noise_radps", sensors.gyro_noise_radps, NONNEG, 0, 0, "rad/s", "assumed: 0 paper; 1e-5 physical"),
+    VEC("sensors.gyro_bias_radps", sensors.gyro_bias_radps, RG_ANY, 0, 0, "rad/s", "assumed: 0 paper; 1e-6 physical"),
+    NUM("sensors.gyro_bias_walk_radps_per_rts", sensors.gyro_bias_walk_radps_per_rts, NONNEG, 0, 0, "rad/s/sqrt(s)",
+        "assumed: 0 paper; 1e-7 physical"),
 
     ENUM("control.kind", control.kind, control_names, "Sect. 8"),
     NUM("control.gain", control.gain, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda"),
@@ -132,6 +147,16 @@ const model_field model_fields[] = {
     ENUM("control.frame", control.frame, frame_names, "Sect. 8.2: rotation of the dynamic law (measured as printed)"),
     ENUM("control.delay_compensation", control.delay_compensation, delay_names,
          "assumed: none, as the paper (extrapolate: a causal lead against the sample-and-hold lag)"),
+    NUM("control.delay_s", control.delay_s, NONNEG | RG_HI, 0, 10, "s", "assumed: 0 paper; 0.01 physical (one control cycle)"),
+    NUM("control.lqg.terminal_m", control.lqg.terminal_m, POS, 0, 0, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),
+    NUM("control.lqg.pointing_rad", control.lqg.pointing_rad, POS, 0, 0, "rad", "assumed: LQR pointing error scale, 1 arcmin"),
+    NUM("control.lqg.sas_m", control.lqg.sas_m, POS, 0, 0, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),
+    NUM("control.lqg.sas_rad", control.lqg.sas_rad, POS, 0, 0, "rad", "assumed: LQR SAS rotation scale"),
+    NUM("control.lqg.command_mps2", control.lqg.command_mps2, POS, 0, 0, "m/s^2", "assumed: LQR command scale"),
+    NUM("control.lqg.command_radps2", control.lqg.command_radps2, POS, 0, 0, "rad/s^2", "assumed: LQR angular command scale"),
+    NUM("control.lqg.wind_force_walk_n_per_rts", control.lqg.wind_force_walk_n_per_rts, POS, 0, 0, "N/sqrt(s)",
+        "assumed: Kalman filter wind-force random walk"),
+    NUM("control.lqg.wind_force_tau_s", control.lqg.wind_force_tau_s, POS, 0, 0, "s", "assumed: wind-force correlation time"),
 
     NUM("sim.dt_s", sim.dt_s, POS | RG_HI, 0, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS | RG_HI, 0, 1e6, "s", "assumed: 600 s"),
