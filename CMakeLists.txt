@@ -73,10 +73,9 @@ set_target_properties(fss PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJ
 target_include_directories(fss
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
-# gslcblas first (kept although libfss calls no cblas itself): slicot brings libblas, whose cblas_*
-# must not come before gslcblas in libfss's search order, or GSL's cblas calls bind to libblas in a
-# process that loads libfss with dlopen (python/) and results differ from the CLI's in the last digits
-target_link_libraries(fss PRIVATE -Wl,--no-as-needed gslcblas -Wl,--as-needed PkgConfig::GSL PkgConfig::JANSSON
+# GSL's cblas calls bind to libblas in every process (see PkgConfig::GSL above): libblas is a
+# direct dependency of libfss and of every executable, so it precedes libgsl's own libgslcblas
+target_link_libraries(fss PRIVATE PkgConfig::GSL PkgConfig::JANSSON
                       PkgConfig::LAPACKE Threads::Threads m slicot)
 
 # the report module (report/, docs/report.md): layers core -> experiments -> figures -> documents.

@@ -1272,6 +1272,8 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
 
 void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wrench, W, sizeof s->ext_wrench); }
 
+void fss_sim_unlock_(fss_sim *s) { s->locked = 0; }
+
 
 /* after the pose history: the executed command (servo lag), the delayed commands, the sensors'
  * anti-alias filters (issue 10) */
