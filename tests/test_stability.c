@@ -29,6 +29,12 @@ static void test_linearization_fd(int preset)
     fss_linear_model *L = malloc(sizeof *L);
     char err[512];
     CHECK_MSG(fss_linearize(m, L, err, sizeof err) == FSS_OK, "%s", err);
+    /* the SAS's own kinematics (B t_P' = v_P, v_P' = the commanded acceleration), also where the
+     * simulation treats the cabin as locked (control none): a regression of the locked fast path */
+    for (int i = 0; i < 3; i++) {
+        CHECK_MSG(fabs(L->A[12 + i][18 + i] - 1.0) < 1e-6, "A[%d][%d] = %g, expected 1", 12 + i, 18 + i, L->A[12 + i][18 + i]);
+        CHECK_MSG(fabs(L->B[18 + i][6 + i] - 1.0) < 1e-6, "B[%d][%d] = %g, expected 1", 18 + i, 6 + i, L->B[18 + i][6 + i]);
+    }
     fss_sim *s;
     CHECK(fss_sim_create(m, NULL, &s, err, sizeof err) == FSS_OK);
     /* a direction touching every state, and an input direction (SAS command; the wrench is exact) */

@@ -132,7 +132,7 @@ static int write_manifest(const report_ctx *ctx, const char *path)
     FILE *fp = fopen(tmp, "w");
     if (!fp) {
         fprintf(stderr, "fss: cannot write %s: %s\n", path, strerror(errno));
-        return 2;
+        return 4; /* an output could not be written (the CLI's exit code 4) */
     }
     fprintf(fp, "%s\n", manifest_magic);
     for (int i = 0; i < ctx->nfiles; i++) {
@@ -151,7 +151,7 @@ static int write_manifest(const report_ctx *ctx, const char *path)
     if (bad || rename(tmp, path)) {
         fprintf(stderr, "fss: cannot write %s: %s\n", path, strerror(errno));
         remove(tmp);
-        return 2;
+        return 4; /* an output could not be written (the CLI's exit code 4) */
     }
     return 0;
 }
@@ -209,18 +209,18 @@ static int commit(report_ctx *ctx)
         snprintf(final, sizeof final, "%s/%s", ctx->outdir, ctx->files[i]);
         if (rename(tmp, final)) {
             fprintf(stderr, "fss report: cannot rename %s to %s: %s\n", tmp, final, strerror(errno));
-            return 2;
+            return 4; /* an output could not be written (the CLI's exit code 4) */
         }
     }
     /* the manifest of this report, then the page itself */
     snprintf(final, sizeof final, "%s/.fss-report-files", ctx->outdir);
-    if (write_manifest(ctx, final)) return 2;
+    if (write_manifest(ctx, final)) return 4; /* an output could not be written (the CLI's exit code 4) */
     if (html >= 0) {
         tmp_name(ctx, "report.html", tmp, sizeof tmp);
         snprintf(final, sizeof final, "%s/report.html", ctx->outdir);
         if (rename(tmp, final)) {
             fprintf(stderr, "fss report: cannot rename %s to %s: %s\n", tmp, final, strerror(errno));
-            return 2;
+            return 4; /* an output could not be written (the CLI's exit code 4) */
         }
     }
     npending = 0;
@@ -291,7 +291,7 @@ int report_run(const report_options *o)
     report_ctx *ctx = calloc(1, sizeof *ctx);
     if (!ctx) {
         fprintf(stderr, "fss report: out of memory\n");
-        return 2;
+        return 1;
     }
     int rc = 2;
     ctx->model = o->model;
@@ -379,7 +379,10 @@ int report_run(const report_options *o)
         fprintf(stderr, "fss report: %s\n", ctx->err);
         goto done;
     }
-    if (commit(ctx)) goto done;
+    if (commit(ctx)) {
+        rc = 4; /* the outputs could not be committed: an I/O failure */
+        goto done;
+    }
     fprintf(stderr, "fss report: wrote %s/report.html, %s/summary.json and %d figure(s) in %.1f s%s\n", o->outdir, o->outdir,
             ctx->nfigs, now_s() - t_all, failed ? " (with failed experiments)" : "");
     rc = failed ? 1 : 0;

@@ -61,7 +61,6 @@ int fss_linearize(const fss_model *m0, fss_linear_model *out, char *err, size_t 
         free(mp);
         return st;
     }
-    fss_sim_unlock_(s);
     double x0[FSS_LIN_NX], tP[3], rho[3], vP[3], wP[3];
     fss_platform_state p;
     fss_sim_platform(s, &p);

@@ -1254,9 +1254,9 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
     memcpy(s->ext_wrench, W, sizeof keep);
     int st = evaluate(s, fss_sim_time(s), yy, &c, 0.0, &s->ev2);
     memcpy(s->ext_wrench, keep, sizeof keep);
+    if (!st) derivative(s, yy, &s->ev2, d); /* still unlocked: the SAS rows are integrated too */
     s->locked = locked;
     if (st) return st;
-    derivative(s, yy, &s->ev2, d);
     memcpy(dy, d, FSS_SIM_NPLANT * sizeof(double));
     if (out) {
         const fss_model *m = s->m;
@@ -1271,8 +1271,6 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
 }
 
 void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wrench, W, sizeof s->ext_wrench); }
-
-void fss_sim_unlock_(fss_sim *s) { s->locked = 0; }
 
 
 /* after the pose history: the executed command (servo lag), the delayed commands, the sensors'

@@ -20,10 +20,6 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
  * later step (0 by default): the input of the sampled loop's map. */
 void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]);
 
-/* Evaluate the full cabin (SAS state and command) from now on, also where the simulation would treat
- * the cabin as one locked rigid body (control none): the linearisation reads the SAS's states. */
-void fss_sim_unlock_(fss_sim *s);
-
 /* The state of the sampled loop at a step boundary, as the step sees it: plant state, held SAS
  * command, the accelerometer's averaging memory, the built-in controller's memory (its previous
  * accelerometer sample) and the pose-latency history. */
