@@ -8,6 +8,7 @@
 
 #include "cli.h"
 #include "report.h"
+#include "sweep_par.h"
 
 /* mkdir -p; a clear message when it fails or the directory is not writable. */
 static int make_outdir(const char *dir)
@@ -56,7 +57,22 @@ static int build_preset(const cli_model_opts *mo, const char *preset, fss_model 
     return cli_resolve_model(&o, m);
 }
 
+/* the report's exchanges over MPI (report.h: report_ranks) */
+static void ranks_bcast(void *user, int root, void *buf, size_t n) { sweep_mpi_bcast_from(user, root, buf, n); }
+static void ranks_abort(void *user, int code) { sweep_mpi_abort(user, code); }
+
+static int report_main(sweep_mpi *mp, int argc, char **argv);
+
 int cmd_report(int argc, char **argv)
+{
+    sweep_mpi mp;
+    sweep_mpi_start(&mp); /* MPI only under mpirun */
+    int rc = report_main(&mp, argc, argv);
+    sweep_mpi_stop(&mp);
+    return rc;
+}
+
+static int report_main(sweep_mpi *mp, int argc, char **argv)
 {
     const char *out = "fss-report", *only = NULL;
     int seeds = -1, jobs = 0, quick = 0, no_svg = 0;
@@ -72,9 +88,11 @@ int cmd_report(int argc, char **argv)
     cli_model_opts mo;
     int r = cli_parse("report",
                       "Reproduce the paper: run every experiment and write DIR/report.html, DIR/summary.json and the "
-                      "figures (docs/report.md).",
+                      "figures (docs/report.md).\n"
+                      "Threads (--jobs) and MPI ranks (mpirun -np N fss report ..., when built with MPI) split the\n"
+                      "runs; the report is the same for any split (rank 0 writes it).",
                       opts, argc, argv, &mo);
-    if (r) return r == 1 ? 0 : 2;
+    if (r) return r == 1 ? 0 : 2; /* the same on every rank */
     if (seeds == -1) seeds = quick ? 2 : 10;
     if (seeds < 1 || seeds > 1000) {
         fprintf(stderr, "fss report: --seeds %d: must be 1..1000\n", seeds);
@@ -93,11 +111,6 @@ int cmd_report(int argc, char **argv)
         fprintf(stderr, "fss report: %s\n", err);
         return 2;
     }
-    if (!report_device_available("pngcairo")) {
-        fprintf(stderr, "fss report: the PLplot PNG device (pngcairo) is not available: install libplplot-dev and "
-                        "plplot-driver-cairo, then rebuild\n");
-        return 2;
-    }
 
     fss_model *models = calloc(3, sizeof *models);
     if (!models) {
@@ -105,10 +118,18 @@ int cmd_report(int argc, char **argv)
         return 2;
     }
     int rc = 2;
-    if (cli_resolve_model(&mo, &models[0]) || build_preset(&mo, "paper", &models[1]) ||
-        build_preset(&mo, "physical", &models[2]))
-        goto done;
-    if (make_outdir(out)) goto done;
+    int bad = cli_resolve_model(&mo, &models[0]) || build_preset(&mo, "paper", &models[1]) ||
+              build_preset(&mo, "physical", &models[2]);
+    if (!bad && mp->rank == 0 && !report_device_available("pngcairo")) { /* rank 0 alone draws and writes */
+        fprintf(stderr, "fss report: the PLplot PNG device (pngcairo) is not available: install libplplot-dev and "
+                        "plplot-driver-cairo, then rebuild\n");
+        bad = 1;
+    }
+    if (!bad && mp->rank == 0) bad = make_outdir(out) != 0;
+    /* every rank goes on only if every rank can (a model file one host cannot read stops all) */
+    if (sweep_mpi_max_int(mp, bad)) goto done;
+    int svg = sweep_mpi_bcast_int(mp, !no_svg && report_device_available("svgcairo")); /* rank 0's device */
+    report_ranks ranks = {mp->rank, mp->size, ranks_bcast, ranks_abort, mp};
     report_options ro = {.model = &models[0],
                          .paper = &models[1],
                          .physical = &models[2],
@@ -116,10 +137,11 @@ int cmd_report(int argc, char **argv)
                          .seeds = seeds,
                          .jobs = jobs,
                          .quick = quick,
-                         .svg = !no_svg && report_device_available("svgcairo"),
+                         .svg = svg,
                          .model_file = mo.model,
                          .n_set = mo.n,
-                         .only = only};
+                         .only = only,
+                         .ranks = &ranks};
     rc = report_run(&ro);
 
 done:

@@ -56,6 +56,37 @@ void sweep_mpi_bcast_bytes(const sweep_mpi *p, void *buf, size_t n)
 #endif
 }
 
+void sweep_mpi_bcast_from(const sweep_mpi *p, int root, void *buf, size_t n)
+{
+#ifdef FSS_HAVE_MPI
+    if (p->active && n) MPI_Bcast(buf, (int)n, MPI_BYTE, root, MPI_COMM_WORLD);
+#else
+    (void)p, (void)root, (void)buf, (void)n;
+#endif
+}
+
+int sweep_mpi_max_int(const sweep_mpi *p, int v)
+{
+#ifdef FSS_HAVE_MPI
+    int m = v;
+    if (p->active) MPI_Allreduce(&v, &m, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    return m;
+#else
+    (void)p;
+    return v;
+#endif
+}
+
+void sweep_mpi_abort(const sweep_mpi *p, int code)
+{
+#ifdef FSS_HAVE_MPI
+    if (p->active) MPI_Abort(MPI_COMM_WORLD, code);
+#else
+    (void)p;
+#endif
+    exit(code);
+}
+
 void sweep_mpi_gather(const sweep_mpi *p, fss_sweep_run *runs, int n, const unsigned char *skip)
 {
 #ifdef FSS_HAVE_MPI

@@ -1,4 +1,4 @@
-/* fss sweep across processes and time: MPI ranks (when launched by mpirun and built with MPI),
+/* fss sweep (and fss report) across processes and time: MPI ranks (when launched by mpirun and built with MPI),
  * streamed results (one JSON line per finished run) and resuming from such a stream. */
 #ifndef FSS_CLI_SWEEP_PAR_H
 #define FSS_CLI_SWEEP_PAR_H
@@ -18,6 +18,12 @@ void sweep_mpi_stop(sweep_mpi *p);
 /* rank 0's value of v on every rank */
 int sweep_mpi_bcast_int(const sweep_mpi *p, int v);
 void sweep_mpi_bcast_bytes(const sweep_mpi *p, void *buf, size_t n);
+/* root's n bytes to every rank (fss report's exchanges) */
+void sweep_mpi_bcast_from(const sweep_mpi *p, int root, void *buf, size_t n);
+/* the largest v over the ranks, on every rank */
+int sweep_mpi_max_int(const sweep_mpi *p, int v);
+/* stop every rank with status code (MPI_Abort); exit(code) without MPI */
+void sweep_mpi_abort(const sweep_mpi *p, int code) __attribute__((noreturn));
 /* rank 0 receives every other rank's runs (index i belongs to rank i % size; skipped ones stay) */
 void sweep_mpi_gather(const sweep_mpi *p, fss_sweep_run *runs, int n, const unsigned char *skip);
 /* "mpi" or "none" */

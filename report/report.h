@@ -9,6 +9,18 @@
 
 #include "fss/fss.h"
 
+/* The processes of one report split over MPI ranks (the CLI supplies them: report/ itself has no
+ * MPI). Every rank runs the whole report; the work units of the parallel loops are split over the
+ * ranks and their results exchanged, so every rank holds the same data; rank 0 alone writes. */
+typedef struct {
+    int rank, size; /* this process, the number of processes (0, 1: one process) */
+    /* Collective: root's n bytes at buf into every rank's buf (n as on root, the same on every rank). */
+    void (*bcast)(void *user, int root, void *buf, size_t n);
+    /* Stop every rank with exit status code (an error this rank alone met); does not return. */
+    void (*abort)(void *user, int code);
+    void *user;
+} report_ranks;
+
 typedef struct {
     const fss_model *model;    /* the chosen preset with --model/--set applied */
     const fss_model *paper;    /* the paper preset, same changes */
@@ -18,6 +30,7 @@ typedef struct {
     const char *model_file;    /* --model FILE, NULL if none (shown in the run settings) */
     int n_set;                 /* number of model overrides (shown in the run settings) */
     const char *only;          /* comma-separated experiment keys to run (--only), NULL: all */
+    const report_ranks *ranks; /* MPI ranks, NULL: one process */
 } report_options;
 
 /* 0 when every comma-separated key of only names an experiment; else 2 with a message in err
@@ -29,7 +42,8 @@ int report_device_available(const char *device);
 
 /* Run every experiment and write the report; progress and errors go to stderr.
  * Returns the exit status: 0 every experiment ran, 1 one failed (the report is
- * still written and names it), 2 the report could not be written. */
+ * still written and names it), 2 the report could not be written. Under several
+ * ranks every rank calls it and gets rank 0's status; only rank 0 writes files. */
 int report_run(const report_options *o);
 
 #endif

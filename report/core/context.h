@@ -26,6 +26,7 @@
 #include <jansson.h>
 
 #include "fss/fss.h"
+#include "report.h"
 
 enum { REPORT_MAX_ROWS = 160, REPORT_MAX_FIGS = 64, REPORT_MAX_SETTINGS = 128, REPORT_MAX_FILES = 160 };
 enum { REPORT_MAX_BLOCKS = 64, REPORT_MAX_SEEDSETS = 48 };
@@ -170,6 +171,12 @@ struct report_ctx {
     char err[600];                    /* message of the last failure */
     report_progress_state *prog;      /* progress on stderr (core/progress.c); NULL: none */
     int tty;                          /* stderr is a terminal: runs counted on the progress line */
+    /* MPI ranks (core/ranks.c): every rank runs the same experiments; the parallel loops split
+     * their units over the ranks and exchange the results */
+    const report_ranks *ranks;        /* never NULL (one process: rank 0 of 1) */
+    int rank, nranks;
+    long unit_base;                   /* work units split so far (report_split): the next unit's owner */
+    unsigned long long xseq;          /* exchanges so far: every rank must reach the same ones */
 };
 
 /* --- rows (core/rows.c) --- */
@@ -210,9 +217,40 @@ int report_file_register(report_ctx *ctx, const char *file, char *buf, size_t n)
 void report_setting_add(report_ctx *ctx, const char *name, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 /* The footer (provenance) line of every figure. */
 const char *report_footer(const report_ctx *ctx);
-/* Run fn(i, user) for i = 0..n-1 on ctx->jobs threads; each i must write only
- * its own results. Returns the first non-zero return value (by i), else 0. */
-int report_parallel(const report_ctx *ctx, int n, int (*fn)(int i, void *user), void *user);
+/* Where unit i of a parallel loop writes its result: size bytes at base + i * stride, for the
+ * units i < count (count = 1: only unit 0 writes there, e.g. the one series a figure draws). */
+typedef struct {
+    void *base;
+    size_t stride, size;
+    int count;
+} report_slots;
+/* Run fn(i, user) for i = 0..n-1 on ctx->jobs threads and, under several MPI ranks, spread over
+ * the ranks (report_split): unit i runs on its owner only and writes only its slots out[0..nout-1]
+ * (plain bytes); afterwards every rank holds every unit's slots and return value. Returns the
+ * first non-zero return value (by i), else 0. Every rank must call it with the same n. */
+int report_parallel(report_ctx *ctx, int n, int (*fn)(int i, void *user), void *user, const report_slots *out,
+                    int nout);
+
+/* --- MPI ranks (core/ranks.c): the collective calls every rank makes in the same order --- */
+/* The next n work units of a parallel loop: returns the base of their split (report_owner). */
+long report_split(report_ctx *ctx, int n);
+/* The rank that runs unit i of the loop whose split began at base: (base + i) mod ranks. */
+int report_owner(const report_ctx *ctx, long base, int i);
+/* Every unit's slots onto every rank: unit i's bytes travel from its owner (split base) to the
+ * others. Collective; no-op for one rank. */
+void report_share_slots(report_ctx *ctx, long base, int n, const report_slots *out, int nout);
+/* Root's *len bytes at *buf to every rank: the others get a malloc'd copy in *buf (caller frees)
+ * and its length in *len. Collective. */
+void report_share_from(report_ctx *ctx, int root, void **buf, size_t *len);
+/* Check that every rank has the same value (a status, a count); they always should: if not, the
+ * ranks took different paths and every rank is stopped (report_rank_fail). Collective. */
+void report_agree(report_ctx *ctx, int value, const char *what);
+/* An error this rank alone met under several ranks (the others cannot follow it): print it,
+ * remove the temporary files and stop every rank with exit status code (the CLI's: 1 internal,
+ * 4 output). Does not return. */
+void report_rank_fail(report_ctx *ctx, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4), noreturn));
+/* Remove the report's temporary files (core/run.c). */
+void report_remove_pending(void);
 
 /* --- progress on stderr (core/progress.c): one counter of runs per experiment --- */
 /* Announce n more runs of the current experiment (report_parallel and rs_run_all do it);

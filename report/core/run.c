@@ -88,28 +88,51 @@ void report_setting_add(report_ctx *ctx, const char *name, const char *fmt, ...)
 
 double report_pick(const report_ctx *ctx, double full, double quick) { return ctx->quick ? quick : full; }
 
-/* report_parallel on the library's thread pool (fss_parallel_for). */
+/* report_parallel on the library's thread pool (fss_parallel_for): this rank's units. */
 typedef struct {
     int *status;
+    const int *todo;
     int (*fn)(int, void *);
     void *user;
 } par_job;
 
-static void par_one(int i, void *arg)
+static void par_one(int k, void *arg)
 {
     par_job *j = arg;
+    int i = j->todo[k];
     j->status[i] = j->fn(i, j->user);
 }
 
-int report_parallel(const report_ctx *ctx, int n, int (*fn)(int i, void *user), void *user)
+int report_parallel(report_ctx *ctx, int n, int (*fn)(int i, void *user), void *user, const report_slots *out,
+                    int nout)
 {
     if (n <= 0) return 0;
-    par_job j = {calloc((size_t)n, sizeof(int)), fn, user};
-    if (!j.status) return FSS_ERR_NOMEM;
-    report_runs_begin((report_ctx *)ctx, n);
-    int r = fss_parallel_for(n, ctx->jobs, par_one, &j, report_progress, (void *)ctx);
-    for (int i = 0; i < n && !r; i++) r = j.status[i];
-    free(j.status);
+    long base = report_split(ctx, n);
+    int *status = calloc((size_t)n, sizeof(int)), *todo = calloc((size_t)n, sizeof(int));
+    report_slots *all = calloc((size_t)nout + 1, sizeof *all);
+    if (!status || !todo || !all) {
+        free(status);
+        free(todo);
+        free(all);
+        if (ctx->nranks > 1) report_rank_fail(ctx, 1, "out of memory (a loop of %d units)", n);
+        return FSS_ERR_NOMEM;
+    }
+    int nt = 0;
+    for (int i = 0; i < n; i++)
+        if (report_owner(ctx, base, i) == ctx->rank) todo[nt++] = i;
+    par_job j = {status, todo, fn, user};
+    report_runs_begin(ctx, nt);
+    if (fss_parallel_for(nt, ctx->jobs, par_one, &j, report_progress, ctx))
+        for (int k = 0; k < nt; k++) status[todo[k]] = FSS_ERR_NOMEM;
+    /* the results and the return values of the other ranks' units */
+    if (nout > 0) memcpy(all, out, (size_t)nout * sizeof *all);
+    all[nout] = (report_slots){status, sizeof(int), sizeof(int), n};
+    report_share_slots(ctx, base, n, all, nout + 1);
+    int r = 0;
+    for (int i = 0; i < n && !r; i++) r = status[i];
+    free(status);
+    free(todo);
+    free(all);
     return r;
 }
 
@@ -233,6 +256,17 @@ static void abort_all(void)
     npending = 0;
 }
 
+void report_remove_pending(void) { abort_all(); }
+
+/* Without MPI: one process. */
+static void one_bcast(void *user, int root, void *buf, size_t n) { (void)user, (void)root, (void)buf, (void)n; }
+static void one_abort(void *user, int code)
+{
+    (void)user;
+    exit(code);
+}
+static const report_ranks one_process = {0, 1, one_bcast, one_abort, NULL};
+
 json_t *report_provenance(const fss_model *m)
 {
     char hash[32];
@@ -289,11 +323,16 @@ static double progress_interval_s(void)
 int report_run(const report_options *o)
 {
     report_ctx *ctx = calloc(1, sizeof *ctx);
+    const report_ranks *ranks = o->ranks && o->ranks->size > 1 ? o->ranks : &one_process;
     if (!ctx) {
         fprintf(stderr, "fss report: out of memory\n");
+        if (ranks->size > 1) ranks->abort(ranks->user, 3);
         return 1;
     }
     int rc = 2;
+    ctx->ranks = ranks;
+    ctx->rank = ranks->rank;
+    ctx->nranks = ranks->size;
     ctx->model = o->model;
     ctx->paper = o->paper;
     ctx->physical = o->physical;
@@ -304,7 +343,7 @@ int report_run(const report_options *o)
     ctx->svg = o->svg;
     ctx->only = o->only;
     ctx->tty = isatty(2);
-    ctx->prog = report_progress_start(ctx->tty, progress_interval_s());
+    ctx->prog = ctx->rank == 0 ? report_progress_start(ctx->tty, progress_interval_s()) : NULL; /* rank 0 speaks */
     snprintf(ctx->footer, sizeof ctx->footer, "fss %s (git %s), preset %s, model %016llx%s", FSS_VERSION,
              FSS_GIT_REV, fss_preset_name(ctx->model->def.preset), (unsigned long long)ctx->model->hash,
              o->quick ? ", quick" : "");
@@ -313,7 +352,9 @@ int report_run(const report_options *o)
     report_setting_add(ctx, "mode", "%s", o->quick ? "quick (--quick: shortened durations and grids)" : "full");
     report_setting_add(ctx, "wind seeds", "%d (base seed %llu; seed k uses base + k)", o->seeds,
                        (unsigned long long)ctx->model->def.sim.seed);
-    report_setting_add(ctx, "worker threads", "%d", o->jobs);
+    report_setting_add(ctx, "worker threads", "%d%s", o->jobs, ctx->nranks > 1 ? " per rank" : "");
+    report_setting_add(ctx, "MPI ranks", "%d%s", ctx->nranks,
+                       ctx->nranks > 1 ? " (mpirun: the runs split over the ranks, rank 0 writes the report)" : "");
     report_setting_add(ctx, "time step", "%g s (RK4)", ctx->model->def.sim.dt_s);
     if (o->only) report_setting_add(ctx, "sections", "only %s (--only); the others are skipped", o->only);
     report_setting_add(ctx, "model changes", "%s%s%d --set option(s)", o->model_file ? "model file " : "",
@@ -344,6 +385,7 @@ int report_run(const report_options *o)
         ctx->exp = NULL;
         ctx->exp_seconds[e] = now_s() - t0;
         ctx->exp_status[e] = st == REPORT_NOT_IMPLEMENTED ? st : (st ? 1 : 0);
+        report_agree(ctx, ctx->exp_status[e], x->key); /* the same outcome on every rank */
         char result[700];
         if (st == REPORT_NOT_IMPLEMENTED) {
             snprintf(result, sizeof result, "not yet implemented");
@@ -371,8 +413,13 @@ int report_run(const report_options *o)
         if (note[0])
             memcpy(row->note, note, sizeof note);
     }
-    report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads)",
-                       now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs);
+    report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads%s)",
+                       now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs,
+                       ctx->nranks > 1 ? " on rank 0" : "");
+    if (ctx->rank != 0) { /* rank 0 writes the report; the others take its exit status */
+        rc = failed ? 1 : 0;
+        goto done;
+    }
 
     char tmp[1200];
     if (report_file_register(ctx, "summary.json", tmp, sizeof tmp) || report_write_summary(ctx, tmp) ||
@@ -390,6 +437,15 @@ int report_run(const report_options *o)
     rc = failed ? 1 : 0;
 
 done:
+    if (ctx->nranks > 1) { /* rank 0's status on every rank */
+        int v = rc, *p = &v;
+        size_t n = sizeof v;
+        report_share_from(ctx, 0, (void **)&p, &n);
+        if (p != &v) {
+            rc = n == sizeof v ? *p : 3;
+            free(p);
+        }
+    }
     abort_all();
     report_progress_stop(ctx->prog);
     report_blocks_free(ctx);

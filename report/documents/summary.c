@@ -91,6 +91,7 @@ int report_write_summary(report_ctx *ctx, const char *tmp_path)
     json_object_set_new(root, "preset", json_string(fss_preset_name(ctx->model->def.preset)));
     json_object_set_new(root, "seeds", json_integer(ctx->seeds));
     json_object_set_new(root, "quick", json_boolean(ctx->quick));
+    json_object_set_new(root, "ranks", json_integer(ctx->nranks)); /* MPI processes that computed it */
     json_t *rows = json_array();
     for (int i = 0; i < ctx->nrows; i++) json_array_append_new(rows, row_json(ctx, &ctx->rows[i]));
     json_object_set_new(root, "rows", rows);

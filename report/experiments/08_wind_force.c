@@ -59,7 +59,10 @@ static int run(report_ctx *ctx)
         snprintf(ctx->err, sizeof ctx->err, "out of memory (%d samples)", j.n);
         goto done;
     }
-    st = report_parallel(ctx, ns, force_sample, &j);
+    const report_slots out[3] = {{j.mean, sizeof *j.mean, sizeof *j.mean, ns},
+                                 {j.std, sizeof *j.std, sizeof *j.std, ns},
+                                 {j.force, 0, (size_t)j.n * sizeof *j.force, 1}}; /* seed 0's series */
+    st = report_parallel(ctx, ns, force_sample, &j, out, 3);
     if (st) {
         snprintf(ctx->err, sizeof ctx->err, "wind generator: %s", fss_status_string(st));
         goto done;

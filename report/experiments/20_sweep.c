@@ -49,8 +49,27 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
         free(v);
         return 2;
     }
-    report_runs_begin(ctx, ng * S);
-    fss_sweep_gains(&d, gains, ng, S, NAN, ctx->jobs, runs, report_progress, ctx);
+    /* this rank's runs (all with one process); the others' travel as bytes (same build) */
+    int n = ng * S, nt = 0;
+    long base = report_split(ctx, n);
+    unsigned char *skip = malloc((size_t)n);
+    if (!skip) {
+        if (ctx->nranks > 1) report_rank_fail(ctx, 1, "out of memory");
+        free(runs);
+        free(v);
+        return 2;
+    }
+    for (int i = 0; i < n; i++) {
+        skip[i] = report_owner(ctx, base, i) != ctx->rank;
+        nt += !skip[i];
+    }
+    fss_sweep_opts so = {0, 1, skip, NULL, NULL};
+    report_runs_begin(ctx, nt);
+    if (fss_sweep_gains_ex(&d, gains, ng, S, NAN, ctx->jobs, &so, runs, report_progress, ctx))
+        for (int i = 0; i < n; i++)
+            if (!skip[i]) runs[i].status = FSS_ERR_NOMEM;
+    free(skip);
+    report_share_slots(ctx, base, n, &(report_slots){runs, sizeof *runs, sizeof *runs, n}, 1);
     int st = 0;
     for (int i = 0; i < ng * S && !st; i++)
         if (runs[i].status) {

@@ -9,27 +9,47 @@
 #include "experiments/sim.h"
 #include "figures/figure.h"
 
-/* The loop of def's model; st->stable = -1 when it could not be analysed. */
-static int loop_of(report_ctx *ctx, const fss_model_def *def, fss_stability *st)
+/* One analysed loop (fss stability), as plain bytes: a unit of the section's parallel batch. */
+typedef struct {
+    int rc, stable, excited;
+    double growth, freq_hz, efold_s;
+    char err[256];
+} loop_result;
+
+typedef struct {
+    const fss_model_def *def;
+    loop_result *res;
+} loop_batch;
+
+static int loop_unit(int i, void *user)
 {
+    const loop_batch *b = user;
+    loop_result *r = &b->res[i];
     fss_model *m = malloc(sizeof *m);
-    char err[512];
-    int rc = m ? fss_model_init(m, def, err, sizeof err) : FSS_ERR_NOMEM;
-    if (!rc) rc = fss_closed_loop_stability(m, st, err, sizeof err);
-    if (rc) snprintf(ctx->err, sizeof ctx->err, "stability: %s", m ? err : "out of memory");
+    memset(r, 0, sizeof *r);
+    r->growth = NAN;
+    r->rc = m ? fss_model_init(m, &b->def[i], r->err, sizeof r->err) : FSS_ERR_NOMEM;
+    fss_stability st;
+    if (!r->rc) r->rc = fss_closed_loop_stability(m, &st, r->err, sizeof r->err);
+    if (!r->rc) {
+        r->stable = st.stable;
+        r->excited = st.excited_integrators;
+        r->growth = st.max_growth_rate_per_s;
+        r->freq_hz = st.critical_frequency_hz;
+        r->efold_s = st.efold_s;
+        fss_stability_free(&st);
+    } else if (!m) {
+        snprintf(r->err, sizeof r->err, "out of memory");
+    }
     free(m);
-    return rc;
+    return 0; /* a loop that cannot be analysed is told by rc */
 }
 
-/* growth rate of def's loop (NaN when it cannot be analysed); *stable gets 0/1 */
-static double growth_of(report_ctx *ctx, const fss_model_def *def, int *stable)
+/* growth rate of unit i (NaN when it could not be analysed: ctx->err says why) */
+static double growth_of(report_ctx *ctx, const loop_result *r)
 {
-    fss_stability st;
-    if (loop_of(ctx, def, &st)) return NAN;
-    double g = st.max_growth_rate_per_s;
-    if (stable) *stable = st.stable;
-    fss_stability_free(&st);
-    return g;
+    if (r->rc) snprintf(ctx->err, sizeof ctx->err, "stability: %s", r->err);
+    return r->rc ? NAN : r->growth;
 }
 
 static double best_gain_of(const report_headline *H, const fss_model *m)
@@ -38,15 +58,44 @@ static double best_gain_of(const report_headline *H, const fss_model *m)
 }
 
 /* One row of the table of the report's controlled experiments. */
-static int loop_row(report_ctx *ctx, report_block *t, const char *preset, const char *what, const fss_model_def *d)
+static int loop_row(report_ctx *ctx, report_block *t, const char *preset, const char *what, const loop_result *r)
 {
-    fss_stability st;
-    if (loop_of(ctx, d, &st)) return 2;
-    report_table_row(t, "%s\t%s\t%s\t%+.3e\t%.3f\t%.0f%s", preset, what, st.stable ? "yes" : "no",
-                     st.max_growth_rate_per_s, st.critical_frequency_hz, st.efold_s,
-                     st.excited_integrators ? " (drifting integrator)" : "");
-    fss_stability_free(&st);
+    if (r->rc) {
+        snprintf(ctx->err, sizeof ctx->err, "stability: %s", r->err);
+        return 2;
+    }
+    report_table_row(t, "%s\t%s\t%s\t%+.3e\t%.3f\t%.0f%s", preset, what, r->stable ? "yes" : "no", r->growth, r->freq_hz,
+                     r->efold_s, r->excited ? " (drifting integrator)" : "");
     return 0;
+}
+
+/* The loops of the table of controlled experiments: NROW per preset, in the table's order. */
+enum { NROW = 9 };
+static void row_defs(const fss_model *m, double lb, fss_model_def *d, char what[NROW][160])
+{
+    for (int r = 0; r < NROW; r++) d[r] = m->def;
+    d[0].control.kind = d[1].control.kind = FSS_CONTROL_KINEMATIC;
+    d[0].control.kinematic_mode = FSS_KIN_CYCLE;
+    snprintf(what[0], 160, "kinematic compensation (Figs. 16-18), 10 Hz pose");
+    d[1].control.kinematic_mode = FSS_KIN_REST;
+    snprintf(what[1], 160, "kinematic compensation, arrive-at-rest reading");
+    for (int r = 2; r < NROW; r++) {
+        d[r].control.kind = FSS_CONTROL_DYNAMIC;
+        d[r].control.gain = d[r].control.gain_rot = r < 4 ? lb : 2.6;
+    }
+    snprintf(what[2], 160, "dynamic suppression at the best gain lambda = %.2f (Figs. 21-24)", lb);
+    d[3].control.gain_rot = -1;
+    snprintf(what[3], 160, "the same with gain_rot = -1 (requirements check)");
+    snprintf(what[4], 160, "dynamic, lambda = 2.6 (the paper's gain; sensitivity baseline)");
+    d[5].control.frame = FSS_FRAME_MEASURED;
+    snprintf(what[5], 160, "  with control.frame=measured (linearly the same loop; its drift is nonlinear)");
+    d[6].sensors.accel_sampling = FSS_ACCEL_INSTANT;
+    snprintf(what[6], 160, "  with sensors.accel_sampling=instant");
+    d[7].control.delay_compensation = FSS_DELAY_EXTRAPOLATE;
+    snprintf(what[7], 160, "  with control.delay_compensation=extrapolate (not in the paper)");
+    d[8].control.delay_compensation = FSS_DELAY_NONE;
+    d[8].cable.damping_nspm = 10 * m->def.cable.damping_nspm;
+    snprintf(what[8], 160, "  with ten times the cable damping (not in the paper)");
 }
 
 enum { NG_MAX = 41, NR = 6 };
@@ -64,30 +113,65 @@ static int run(report_ctx *ctx)
     static double gains[NG_MAX], gr[2][2][NG_MAX], ar[2][2][NR], rate_x[NR];
     int st = 0;
     for (int i = 0; i < ng; i++) gains[i] = i * step;
-    for (int k = 0; k < 2 && !st; k++) {
-        for (int c = 0; c < 2 && !st; c++) /* c: 0 the paper's law, 1 with delay compensation */
-            for (int i = 0; i < ng && !st; i++) {
-                fss_model_def d = pm[k]->def;
-                d.control.kind = FSS_CONTROL_DYNAMIC;
-                d.control.gain = d.control.gain_rot = gains[i];
-                d.control.delay_compensation = c ? FSS_DELAY_EXTRAPOLATE : FSS_DELAY_NONE;
-                gr[k][c][i] = growth_of(ctx, &d, NULL);
-                if (!isfinite(gr[k][c][i])) st = 2;
+    /* every loop of the section in one batch on the worker threads (and the MPI ranks): the map,
+     * then per preset the rows of the table of controlled experiments, then the headline loop */
+    int nmap = 2 * (2 * ng + 2 * nr), n = nmap + 2 * NROW + 1;
+    fss_model_def *defs = malloc((size_t)n * sizeof *defs);
+    loop_result *res = calloc((size_t)n, sizeof *res);
+    char what[2][NROW][160];
+    if (!defs || !res) {
+        free(defs);
+        free(res);
+        snprintf(ctx->err, sizeof ctx->err, "out of memory");
+        return 2;
+    }
+    int u = 0;
+    for (int k = 0; k < 2; k++) {
+        for (int c = 0; c < 2; c++) /* c: 0 the paper's law, 1 with delay compensation */
+            for (int i = 0; i < ng; i++) {
+                fss_model_def *d = &defs[u++];
+                *d = pm[k]->def;
+                d->control.kind = FSS_CONTROL_DYNAMIC;
+                d->control.gain = d->control.gain_rot = gains[i];
+                d->control.delay_compensation = c ? FSS_DELAY_EXTRAPOLATE : FSS_DELAY_NONE;
             }
-        for (int c = 0; c < 2 && !st; c++) /* c: 0 averaged samples, 1 instant */
-            for (int r = 0; r < nr && !st; r++) {
-                fss_model_def d = pm[k]->def;
-                d.control.kind = FSS_CONTROL_DYNAMIC;
-                d.control.gain = d.control.gain_rot = 2.6;
-                d.sensors.accel_rate_hz = rates[r];
-                d.sensors.accel_sampling = c ? FSS_ACCEL_INSTANT : FSS_ACCEL_AVERAGE;
-                d.sim.dt_s = fmin(d.sim.dt_s, 1.0 / rates[r]);
-                ar[k][c][r] = growth_of(ctx, &d, NULL);
+        for (int c = 0; c < 2; c++) /* c: 0 averaged samples, 1 instant */
+            for (int r = 0; r < nr; r++) {
+                fss_model_def *d = &defs[u++];
+                *d = pm[k]->def;
+                d->control.kind = FSS_CONTROL_DYNAMIC;
+                d->control.gain = d->control.gain_rot = 2.6;
+                d->sensors.accel_rate_hz = rates[r];
+                d->sensors.accel_sampling = c ? FSS_ACCEL_INSTANT : FSS_ACCEL_AVERAGE;
+                d->sim.dt_s = fmin(d->sim.dt_s, 1.0 / rates[r]);
                 rate_x[r] = rates[r];
-                if (!isfinite(ar[k][c][r])) st = 2;
             }
     }
-    if (st) return st;
+    for (int k = 0; k < 2; k++) row_defs(pm[k], best_gain_of(&ctx->head[k], pm[k]), &defs[nmap + k * NROW], what[k]);
+    defs[n - 1] = ctx->paper->def;
+    defs[n - 1].control.kind = FSS_CONTROL_DYNAMIC;
+    defs[n - 1].control.gain = defs[n - 1].control.gain_rot = 2.6;
+    loop_batch batch = {defs, res};
+    st = report_parallel(ctx, n, loop_unit, &batch, &(report_slots){res, sizeof *res, sizeof *res, n}, 1);
+    free(defs);
+    if (st) {
+        snprintf(ctx->err, sizeof ctx->err, "stability: %s", fss_status_string(st));
+        free(res);
+        return st;
+    }
+    u = 0;
+    for (int k = 0; k < 2 && !st; k++) { /* the first loop that could not be analysed, in order */
+        for (int c = 0; c < 2 && !st; c++)
+            for (int i = 0; i < ng && !st; i++)
+                if (!isfinite(gr[k][c][i] = growth_of(ctx, &res[u++]))) st = 2;
+        for (int c = 0; c < 2 && !st; c++)
+            for (int r = 0; r < nr && !st; r++)
+                if (!isfinite(ar[k][c][r] = growth_of(ctx, &res[u++]))) st = 2;
+    }
+    if (st) {
+        free(res);
+        return st;
+    }
 
     /* the map as a figure: growth rate in units of 1e-3 1/s (the extrapolating law's fast
      * sampling-rate instability beyond lambda = 2.63 is cut off by the axis) */
@@ -132,7 +216,10 @@ static int run(report_ctx *ctx)
                        "lambda = 2.6, averaged and instant samples.",
                        &f);
     rf_mem_free(&mem);
-    if (st) return st;
+    if (st) {
+        free(res);
+        return st;
+    }
 
     report_block *t = report_table_begin(ctx, "stability_map",
                                          "Growth rate (1/s) of the least stable mode against lambda (dynamic control, "
@@ -152,46 +239,17 @@ static int run(report_ctx *ctx)
                            "Is the loop of each controlled experiment of this report stable? (fss stability with the "
                            "experiment's parameters; growth of the least stable mode)",
                            "preset\texperiment\tstable\tgrowth rate (1/s)\tfrequency (Hz)\te-folding (s)");
-    for (int k = 0; k < 2 && !st && t; k++) {
-        const fss_model *m = pm[k];
-        const char *pn = fss_preset_name(k);
-        double lb = best_gain_of(&ctx->head[k], m);
-        fss_model_def d = m->def;
-        d.control.kind = FSS_CONTROL_KINEMATIC;
-        d.control.kinematic_mode = FSS_KIN_CYCLE;
-        st = loop_row(ctx, t, pn, "kinematic compensation (Figs. 16-18), 10 Hz pose", &d);
-        d.control.kinematic_mode = FSS_KIN_REST;
-        if (!st) st = loop_row(ctx, t, pn, "kinematic compensation, arrive-at-rest reading", &d);
-        d = m->def;
-        d.control.kind = FSS_CONTROL_DYNAMIC;
-        d.control.gain = d.control.gain_rot = lb;
-        char what[160];
-        snprintf(what, sizeof what, "dynamic suppression at the best gain lambda = %.2f (Figs. 21-24)", lb);
-        if (!st) st = loop_row(ctx, t, pn, what, &d);
-        d.control.gain_rot = -1;
-        snprintf(what, sizeof what, "the same with gain_rot = -1 (requirements check)");
-        if (!st) st = loop_row(ctx, t, pn, what, &d);
-        d.control.gain = d.control.gain_rot = 2.6;
-        if (!st) st = loop_row(ctx, t, pn, "dynamic, lambda = 2.6 (the paper's gain; sensitivity baseline)", &d);
-        d.control.frame = FSS_FRAME_MEASURED;
-        if (!st) st = loop_row(ctx, t, pn, "  with control.frame=measured (linearly the same loop; its drift is nonlinear)", &d);
-        d.control.frame = m->def.control.frame;
-        d.sensors.accel_sampling = FSS_ACCEL_INSTANT;
-        if (!st) st = loop_row(ctx, t, pn, "  with sensors.accel_sampling=instant", &d);
-        d.sensors.accel_sampling = m->def.sensors.accel_sampling;
-        d.control.delay_compensation = FSS_DELAY_EXTRAPOLATE;
-        if (!st) st = loop_row(ctx, t, pn, "  with control.delay_compensation=extrapolate (not in the paper)", &d);
-        d.control.delay_compensation = FSS_DELAY_NONE;
-        d.cable.damping_nspm = 10 * m->def.cable.damping_nspm;
-        if (!st) st = loop_row(ctx, t, pn, "  with ten times the cable damping (not in the paper)", &d);
+    for (int k = 0; k < 2 && !st && t; k++)
+        for (int r = 0; r < NROW && !st; r++)
+            st = loop_row(ctx, t, fss_preset_name(k), what[k][r], &res[nmap + k * NROW + r]);
+    if (st) {
+        free(res);
+        return st;
     }
-    if (st) return st;
 
-    int s26 = 0;
-    fss_model_def d = ctx->paper->def;
-    d.control.kind = FSS_CONTROL_DYNAMIC;
-    d.control.gain = d.control.gain_rot = 2.6;
-    double g26 = growth_of(ctx, &d, &s26);
+    int s26 = res[n - 1].stable;
+    double g26 = growth_of(ctx, &res[n - 1]);
+    free(res);
     report_row_add(ctx, "dynamic_loop_growth", "growth rate of the dynamic law's sampled loop at lambda = 2.6 (paper preset)",
                    "1/s", NAN, CMP_NONE, 0);
     report_set_number(ctx, "dynamic_loop_growth", g26, NAN,

@@ -95,10 +95,134 @@ static void run_one(int i, void *user)
     free(m);
 }
 
+/* This rank's runs (todo) on the thread pool. */
+typedef struct {
+    rs_run *runs;
+    const int *todo;
+} rs_batch;
+
+static void run_todo(int k, void *user)
+{
+    const rs_batch *b = user;
+    run_one(b->todo[k], b->runs);
+}
+
+/* A finished run's results as bytes (the inputs are the same on every rank): the fixed part,
+ * then its trace, n samples of each channel. */
+typedef struct {
+    int status, has_trace, trace_n;
+    char err[256];
+    fss_sim_summary sum;
+    double slope_ex_x, corr_fx_ax, stack_m;
+} rs_wire;
+
+static int has_trace(const rs_run *r)
+{
+    for (int c = 0; c < TR_N; c++)
+        if (!r->tr.v[c]) return 0;
+    return 1;
+}
+
+static size_t wire_size(const rs_run *r)
+{
+    return sizeof(rs_wire) + (has_trace(r) ? (size_t)TR_N * (size_t)r->tr.n * sizeof(double) : 0);
+}
+
+static char *wire_put(char *p, const rs_run *r)
+{
+    rs_wire w;
+    memset(&w, 0, sizeof w);
+    w.status = r->status;
+    w.has_trace = has_trace(r);
+    w.trace_n = w.has_trace ? r->tr.n : 0;
+    memcpy(w.err, r->err, sizeof w.err);
+    w.sum = r->sum;
+    w.slope_ex_x = r->slope_ex_x;
+    w.corr_fx_ax = r->corr_fx_ax;
+    w.stack_m = r->stack_m;
+    memcpy(p, &w, sizeof w);
+    p += sizeof w;
+    for (int c = 0; c < TR_N && w.has_trace; c++) {
+        memcpy(p, r->tr.v[c], (size_t)w.trace_n * sizeof(double));
+        p += (size_t)w.trace_n * sizeof(double);
+    }
+    return p;
+}
+
+/* 0, or -1 when the bytes do not fit (end) or a trace cannot be allocated */
+static int wire_get(const char **pp, const char *end, rs_run *r)
+{
+    rs_wire w;
+    if ((size_t)(end - *pp) < sizeof w) return -1;
+    memcpy(&w, *pp, sizeof w);
+    *pp += sizeof w;
+    size_t tn = (size_t)(w.trace_n > 0 ? w.trace_n : 0) * sizeof(double);
+    if (w.has_trace && (size_t)(end - *pp) < TR_N * tn) return -1;
+    r->status = w.status;
+    memcpy(r->err, w.err, sizeof r->err);
+    r->sum = w.sum;
+    r->slope_ex_x = w.slope_ex_x;
+    r->corr_fx_ax = w.corr_fx_ax;
+    r->stack_m = w.stack_m;
+    r->tr.n = w.trace_n;
+    for (int c = 0; c < TR_N && w.has_trace; c++) {
+        free(r->tr.v[c]);
+        r->tr.v[c] = malloc(tn ? tn : 1);
+        if (!r->tr.v[c]) return -1;
+        memcpy(r->tr.v[c], *pp, tn);
+        *pp += tn;
+    }
+    return 0;
+}
+
+/* Every rank's runs onto every rank (runs[i] belongs to report_owner(base, i)). */
+static void share_runs(report_ctx *ctx, long base, rs_run *runs, int n)
+{
+    for (int root = 0; root < ctx->nranks; root++) {
+        char *buf = NULL;
+        size_t len = 0;
+        if (ctx->rank == root) {
+            for (int i = 0; i < n; i++)
+                if (report_owner(ctx, base, i) == root) len += wire_size(&runs[i]);
+            buf = malloc(len ? len : 1);
+            if (!buf) report_rank_fail(ctx, 1, "out of memory (%zu bytes of run results)", len);
+            char *p = buf;
+            for (int i = 0; i < n; i++)
+                if (report_owner(ctx, base, i) == root) p = wire_put(p, &runs[i]);
+        }
+        report_share_from(ctx, root, (void **)&buf, &len);
+        if (ctx->rank != root) {
+            const char *p = buf, *end = buf + len;
+            for (int i = 0; i < n; i++)
+                if (report_owner(ctx, base, i) == root && wire_get(&p, end, &runs[i]))
+                    report_rank_fail(ctx, 1, "the results of run %d from rank %d do not fit or fit in no memory", i, root);
+            if (p != end) report_rank_fail(ctx, 1, "rank %d sent %zu bytes of run results too many", root, (size_t)(end - p));
+        }
+        free(buf);
+    }
+}
+
 int rs_run_all(report_ctx *ctx, rs_run *runs, int n)
 {
-    report_runs_begin(ctx, n);
-    fss_parallel_for(n, ctx->jobs, run_one, runs, report_progress, ctx);
+    if (n <= 0) return 0;
+    long base = report_split(ctx, n);
+    int *todo = malloc((size_t)n * sizeof *todo), nt = 0;
+    if (!todo) {
+        if (ctx->nranks > 1) report_rank_fail(ctx, 1, "out of memory (%d runs)", n);
+        snprintf(ctx->err, sizeof ctx->err, "out of memory (%d runs)", n);
+        return 2;
+    }
+    for (int i = 0; i < n; i++)
+        if (report_owner(ctx, base, i) == ctx->rank) todo[nt++] = i;
+    report_runs_begin(ctx, nt);
+    rs_batch b = {runs, todo};
+    if (fss_parallel_for(nt, ctx->jobs, run_todo, &b, report_progress, ctx))
+        for (int k = 0; k < nt; k++) {
+            runs[todo[k]].status = FSS_ERR_NOMEM;
+            snprintf(runs[todo[k]].err, sizeof runs[todo[k]].err, "out of memory (worker threads)");
+        }
+    free(todo);
+    if (ctx->nranks > 1) share_runs(ctx, base, runs, n);
     for (int i = 0; i < n; i++)
         if (runs[i].status) {
             snprintf(ctx->err, sizeof ctx->err, "run %d (seed %llu): %s", i, (unsigned long long)runs[i].def.sim.seed,
