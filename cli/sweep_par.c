@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 #ifdef FSS_HAVE_MPI
 #include <mpi.h>
@@ -59,7 +60,19 @@ void sweep_mpi_bcast_bytes(const sweep_mpi *p, void *buf, size_t n)
 void sweep_mpi_bcast_from(const sweep_mpi *p, int root, void *buf, size_t n)
 {
 #ifdef FSS_HAVE_MPI
-    if (p->active && n) MPI_Bcast(buf, (int)n, MPI_BYTE, root, MPI_COMM_WORLD);
+    if (!p->active || !n) return;
+    /* a rank that waits sleeps between tests (0.1 ms growing to 5 ms) instead of spinning in
+     * MPI_Bcast: on a shared host the spinning rank would take the core the others compute on */
+    MPI_Request req;
+    MPI_Ibcast(buf, (int)n, MPI_BYTE, root, MPI_COMM_WORLD, &req);
+    long wait_ns = 100000;
+    for (int done = 0;;) {
+        MPI_Test(&req, &done, MPI_STATUS_IGNORE);
+        if (done) break;
+        struct timespec ts = {0, wait_ns};
+        nanosleep(&ts, NULL);
+        if (wait_ns < 5000000) wait_ns += wait_ns / 2;
+    }
 #else
     (void)p, (void)root, (void)buf, (void)n;
 #endif

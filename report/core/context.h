@@ -177,6 +177,8 @@ struct report_ctx {
     int rank, nranks;
     long unit_base;                   /* work units split so far (report_split): the next unit's owner */
     unsigned long long xseq;          /* exchanges so far: every rank must reach the same ones */
+    double wait_s;                    /* wall time in the exchanges (waiting for the other ranks) */
+    double loop_s;                    /* wall time in this rank's share of the parallel loops */
 };
 
 /* --- rows (core/rows.c) --- */
@@ -249,6 +251,8 @@ void report_agree(report_ctx *ctx, int value, const char *what);
  * remove the temporary files and stop every rank with exit status code (the CLI's: 1 internal,
  * 4 output). Does not return. */
 void report_rank_fail(report_ctx *ctx, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4), noreturn));
+/* Monotonic wall clock (s). */
+double report_now_s(void);
 /* Remove the report's temporary files (core/run.c). */
 void report_remove_pending(void);
 

@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "core/context.h"
 
@@ -47,8 +48,16 @@ static void bcast(report_ctx *ctx, int root, void *buf, size_t n)
         ctx->ranks->bcast(ctx->ranks->user, root, (char *)buf + off, n - off < piece ? n - off : piece);
 }
 
+double report_now_s(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
 void report_share_from(report_ctx *ctx, int root, void **buf, size_t *len)
 {
+    double t0 = report_now_s();
     uint64_t h[2] = {ctx->xseq, ctx->rank == root ? (uint64_t)*len : 0};
     bcast(ctx, root, h, sizeof h);
     if (h[0] != ctx->xseq)
@@ -61,6 +70,7 @@ void report_share_from(report_ctx *ctx, int root, void **buf, size_t *len)
         if (!*buf) report_rank_fail(ctx, 1, "out of memory (%zu bytes from rank %d)", *len, root);
     }
     if (*len) bcast(ctx, root, *buf, *len);
+    ctx->wait_s += report_now_s() - t0;
 }
 
 void report_agree(report_ctx *ctx, int value, const char *what)

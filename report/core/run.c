@@ -122,8 +122,10 @@ int report_parallel(report_ctx *ctx, int n, int (*fn)(int i, void *user), void *
         if (report_owner(ctx, base, i) == ctx->rank) todo[nt++] = i;
     par_job j = {status, todo, fn, user};
     report_runs_begin(ctx, nt);
+    double t0 = report_now_s();
     if (fss_parallel_for(nt, ctx->jobs, par_one, &j, report_progress, ctx))
         for (int k = 0; k < nt; k++) status[todo[k]] = FSS_ERR_NOMEM;
+    ctx->loop_s += report_now_s() - t0;
     /* the results and the return values of the other ranks' units */
     if (nout > 0) memcpy(all, out, (size_t)nout * sizeof *all);
     all[nout] = (report_slots){status, sizeof(int), sizeof(int), n};
@@ -413,9 +415,15 @@ int report_run(const report_options *o)
         if (note[0])
             memcpy(row->note, note, sizeof note);
     }
-    report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads%s)",
+    char split[300] = "";
+    if (ctx->nranks > 1)
+        snprintf(split, sizeof split,
+                 "; rank 0: %.1f s in its share of the parallel loops, %.1f s waiting for the other ranks' results "
+                 "(%llu exchanges)",
+                 ctx->loop_s, ctx->wait_s, ctx->xseq);
+    report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads%s)%s",
                        now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs,
-                       ctx->nranks > 1 ? " on rank 0" : "");
+                       ctx->nranks > 1 ? " on rank 0" : "", split);
     if (ctx->rank != 0) { /* rank 0 writes the report; the others take its exit status */
         rc = failed ? 1 : 0;
         goto done;

@@ -65,9 +65,11 @@ int rs_do_sweep(report_ctx *ctx, const fss_model *m, int main)
     }
     fss_sweep_opts so = {0, 1, skip, NULL, NULL};
     report_runs_begin(ctx, nt);
+    double t0 = report_now_s();
     if (fss_sweep_gains_ex(&d, gains, ng, S, NAN, ctx->jobs, &so, runs, report_progress, ctx))
         for (int i = 0; i < n; i++)
             if (!skip[i]) runs[i].status = FSS_ERR_NOMEM;
+    ctx->loop_s += report_now_s() - t0;
     free(skip);
     report_share_slots(ctx, base, n, &(report_slots){runs, sizeof *runs, sizeof *runs, n}, 1);
     int st = 0;

@@ -24,23 +24,37 @@ static void set_controller(fss_model_def *d, int c, double lambda)
     d->control.gain_rot = c == 3 ? -1.0 : lambda;
 }
 
-/* the closed loop's stability by fss stability: "yes", "no" or "-" (could not be analysed) */
-static const char *loop_stable(const fss_model_def *d, double *growth)
+/* the closed loop's stability by fss stability: stable 1/0, -1 could not be analysed (a unit of
+ * a parallel batch: plain bytes) */
+typedef struct {
+    int stable;
+    double growth;
+} loop_stab;
+
+typedef struct {
+    const rs_run *runs; /* the loop of runs[(k * NCTL + c) * N] is unit k * NCTL + c */
+    int N;
+    loop_stab *out;
+} stab_batch;
+
+static int loop_unit(int u, void *user)
 {
+    const stab_batch *b = user;
+    loop_stab *o = &b->out[u];
     fss_model *m = malloc(sizeof *m);
     char err[256];
-    const char *r = "-";
-    *growth = NAN;
-    if (m && fss_model_init(m, d, err, sizeof err) == FSS_OK) {
+    o->stable = -1;
+    o->growth = NAN;
+    if (m && fss_model_init(m, &b->runs[u * b->N].def, err, sizeof err) == FSS_OK) {
         fss_stability st;
         if (fss_closed_loop_stability(m, &st, err, sizeof err) == FSS_OK) {
-            r = st.stable ? "yes" : "no";
-            *growth = st.max_growth_rate_per_s;
+            o->stable = st.stable != 0;
+            o->growth = st.max_growth_rate_per_s;
             fss_stability_free(&st);
         }
     }
     free(m);
-    return r;
+    return 0;
 }
 
 static int meets(const rs_run *r)
@@ -149,6 +163,13 @@ static int run(report_ctx *ctx)
         st = 2;
         goto done;
     }
+    /* every controller's loop analysed at once (threads, ranks) */
+    loop_stab stab[2 * NCTL];
+    stab_batch sb = {runs, N, stab};
+    if ((st = report_parallel(ctx, 2 * NCTL, loop_unit, &sb, &(report_slots){stab, sizeof *stab, sizeof *stab, 2 * NCTL}, 1))) {
+        snprintf(ctx->err, sizeof ctx->err, "stability: %s", fss_status_string(st));
+        goto done;
+    }
     report_stat lqg_rms[2] = {{0}}, lqg_pt[2] = {{0}};
     int lqg_ok[2] = {0, 0};
     for (int k = 0; k < 2; k++)
@@ -162,15 +183,15 @@ static int run(report_ctx *ctx)
             leg = report_stats(v, N);
             int ok = 0;
             for (int i = 0; i < N; i++) ok += meets(&r[i]);
-            double g;
-            const char *stab = loop_stable(&r[0].def, &g);
+            const loop_stab *ls = &stab[k * NCTL + c];
+            const char *stab_s = ls->stable < 0 ? "-" : (ls->stable ? "yes" : "no");
             snprintf(note, sizeof note, "%d of %d", rs_diverged(r, N), N);
             char lam[64] = ""; /* the dynamic rows' lambda (0 where every lambda > 0 makes the loop grow) */
             if (c == 2 || c == 3)
                 snprintf(lam, sizeof lam, " (lambda %.1f%s)", lambda[k], ctx->head[k].filled ? "" : ": the gain sweep did not run");
             report_table_row(t, "%s\t%s%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%d of %d", fss_preset_name(k), ctl_name[c], lam,
                              rs_fmt(a[0], 64, rms, 2), rs_fmt(a[1], 64, mx, 2), rs_fmt(a[2], 64, pt, 2),
-                             rs_fmt(a[3], 64, sas, 1), rs_fmt(a[4], 64, leg, 2), note, stab, ok, N);
+                             rs_fmt(a[3], 64, sas, 1), rs_fmt(a[4], 64, leg, 2), note, stab_s, ok, N);
             if (c == 4) {
                 lqg_rms[k] = rms;
                 lqg_pt[k] = pt;

@@ -216,11 +216,13 @@ int rs_run_all(report_ctx *ctx, rs_run *runs, int n)
         if (report_owner(ctx, base, i) == ctx->rank) todo[nt++] = i;
     report_runs_begin(ctx, nt);
     rs_batch b = {runs, todo};
+    double t0 = report_now_s();
     if (fss_parallel_for(nt, ctx->jobs, run_todo, &b, report_progress, ctx))
         for (int k = 0; k < nt; k++) {
             runs[todo[k]].status = FSS_ERR_NOMEM;
             snprintf(runs[todo[k]].err, sizeof runs[todo[k]].err, "out of memory (worker threads)");
         }
+    ctx->loop_s += report_now_s() - t0;
     free(todo);
     if (ctx->nranks > 1) share_runs(ctx, base, runs, n);
     for (int i = 0; i < n; i++)
