@@ -13,6 +13,10 @@ if [ "${FSS_MPI:-0}" != 1 ] || [ ! -x "${FSS_MPIEXEC:-}" ]; then
   cli_test_done test_report_mpi
   exit
 fi
+# (LeakSanitizer: fontconfig, under PLplot's cairo driver, keeps its font cache until exit by
+# design, as in test_report.sh; suppress that library only)
+printf 'leak:libfontconfig.so\n' >"$tmp/lsan.supp"
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$tmp/lsan.supp"
 # CI runs as root; two or three ranks on any number of cores; under AddressSanitizer OpenMPI's
 # own allocations at exit are not this program's leaks
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
