@@ -129,7 +129,20 @@ static int report_main(sweep_mpi *mp, int argc, char **argv)
     /* every rank goes on only if every rank can (a model file one host cannot read stops all) */
     if (sweep_mpi_max_int(mp, bad)) goto done;
     int svg = sweep_mpi_bcast_int(mp, !no_svg && report_device_available("svgcairo")); /* rank 0's device */
-    report_ranks ranks = {mp->rank, mp->size, ranks_bcast, ranks_abort, mp};
+    /* the figures are spread over the ranks when every rank can draw them into a private directory
+     * (report_run removes it) */
+    char privdir[1100] = "";
+    int can_draw = mp->size > 1 && report_device_available("pngcairo") && (!svg || report_device_available("svgcairo"));
+    if (can_draw && mp->rank > 0) {
+        const char *t = getenv("TMPDIR");
+        snprintf(privdir, sizeof privdir, "%s/fss-report-rank%d-XXXXXX", t && *t ? t : "/tmp", mp->rank);
+        if (!mkdtemp(privdir)) {
+            privdir[0] = 0;
+            can_draw = 0;
+        }
+    }
+    int draw_all = mp->size > 1 && !sweep_mpi_max_int(mp, !can_draw);
+    report_ranks ranks = {mp->rank, mp->size, ranks_bcast, ranks_abort, mp, draw_all, privdir};
     report_options ro = {.model = &models[0],
                          .paper = &models[1],
                          .physical = &models[2],

@@ -19,6 +19,11 @@ typedef struct {
     /* Stop every rank with exit status code (an error this rank alone met); does not return. */
     void (*abort)(void *user, int code);
     void *user;
+    /* 1: every rank can draw the figures (PLplot's devices) and has privdir, an empty private
+     * directory: the figures are spread over the ranks and their bytes sent to rank 0 at the end;
+     * 0: rank 0 draws them all */
+    int draw_all;
+    const char *privdir;
 } report_ranks;
 
 typedef struct {

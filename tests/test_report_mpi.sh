@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # fss report split over MPI ranks writes the same report as one process: every figure byte for
-# byte, summary.json without the fields naming the split or the time (*wall*, *elapsed*, *jobs*,
+# byte (the ranks draw them in turn), summary.json without the fields naming the split or the time (*wall*, *elapsed*, *jobs*,
 # *ranks*, *host*), report.html without its timing and split lines. The sections chosen run
 # every kind of split loop: report_parallel (fig08), rs_run_all with traces (fig14), the gain
 # sweep (fig20) and the stability map (stability). A failure on one rank or on all stops every
@@ -64,7 +64,8 @@ compare() {
 python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["ranks"] == 1' "$tmp/one/summary.json" &&
   ok || bad "summary.json names 1 rank"
 
-mpi -np 2 "$FSS_BIN" "${args[@]}" --out "$tmp/two" >"$tmp/two.out" 2>"$tmp/two.err" && ok ||
+mkdir -p "$tmp/ranktmp"
+TMPDIR="$tmp/ranktmp" mpi -np 2 "$FSS_BIN" "${args[@]}" --out "$tmp/two" >"$tmp/two.out" 2>"$tmp/two.err" && ok ||
   bad "mpirun -np 2: $(tail -5 "$tmp/two.err")"
 compare "$tmp/one" "$tmp/two" "1 process and 2 ranks"
 python3 -c 'import json,sys; assert json.load(open(sys.argv[1]))["ranks"] == 2' "$tmp/two/summary.json" &&
@@ -74,12 +75,16 @@ grep -q 'MPI ranks</th><td>2 ' "$tmp/two/report.html" && ok || bad "report.html 
 [ "$(grep -c '^\[[0-9]*/[0-9]*\]' "$tmp/two.err")" = "$(grep -c '^\[[0-9]*/[0-9]*\]' "$tmp/one.err")" ] && ok ||
   bad "progress lines under 2 ranks: $(cat "$tmp/two.err")"
 [ -z "$(find "$tmp/two" -name '*.tmp.*')" ] && ok || bad "temporary files left: $(find "$tmp/two" -name '*.tmp.*')"
+# rank 1's private directory for the figures it drew is gone
+[ -z "$(ls -A "$tmp/ranktmp" | grep fss-report-rank)" ] && ok || bad "a rank's private directory is left: $(ls -A "$tmp/ranktmp")"
 
-# three ranks and two threads each: an uneven split (cheap sections only)
+# three ranks and two threads each: an uneven split (cheap sections only), SVG figures too
 if [ -z "${FSS_SANITIZED:-}" ]; then
-  mpi -np 3 "$FSS_BIN" "${base[@]}" --only fig08,fig14,fig20 --jobs 2 --out "$tmp/three" 2>"$tmp/three.err" &&
+  svg=(report --quick --seeds 2 --only fig08,fig14,fig20)
+  mpi -np 3 "$FSS_BIN" "${svg[@]}" --jobs 2 --out "$tmp/three" 2>"$tmp/three.err" &&
     ok || bad "mpirun -np 3: $(tail -5 "$tmp/three.err")"
-  "$FSS_BIN" "${base[@]}" --only fig08,fig14,fig20 --jobs 1 --out "$tmp/one3" 2>/dev/null && ok || bad "one process, 3 sections"
+  "$FSS_BIN" "${svg[@]}" --jobs 1 --out "$tmp/one3" 2>/dev/null && ok || bad "one process, 3 sections"
+  for f in "$tmp/one3"/*.svg; do cmp -s "$f" "$tmp/three/${f##*/}" || bad "3 ranks: ${f##*/} differs"; done
   compare "$tmp/one3" "$tmp/three" "1 process and 3 ranks"
 fi
 

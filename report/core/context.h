@@ -179,6 +179,8 @@ struct report_ctx {
     unsigned long long xseq;          /* exchanges so far: every rank must reach the same ones */
     double wait_s;                    /* wall time in the exchanges (waiting for the other ranks) */
     double loop_s;                    /* wall time in this rank's share of the parallel loops */
+    int nfigs_drawn;                  /* figures drawn so far by every rank (their owners: report_figure) */
+    int file_owner[REPORT_MAX_FILES]; /* the rank that drew files[i] */
 };
 
 /* --- rows (core/rows.c) --- */
@@ -253,6 +255,9 @@ void report_agree(report_ctx *ctx, int value, const char *what);
 void report_rank_fail(report_ctx *ctx, int code, const char *fmt, ...) __attribute__((format(printf, 3, 4), noreturn));
 /* Monotonic wall clock (s). */
 double report_now_s(void);
+/* A file this rank writes for rank 0 (a figure it drew under draw_all): removed with the
+ * temporary files. */
+void report_pending_add(const char *path);
 /* Remove the report's temporary files (core/run.c). */
 void report_remove_pending(void);
 

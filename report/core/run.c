@@ -31,10 +31,12 @@ enum { NEXP = sizeof experiments / sizeof experiments[0] };
 /* Temporary files, removed by the signal handler if the run is interrupted. */
 static char pending[2 * REPORT_MAX_FILES + 8][1300];
 static volatile sig_atomic_t npending;
+static char pending_dir[1100]; /* a rank's private directory (draw_all), removed with its files */
 
 static void on_signal(int sig)
 {
     for (int i = 0; i < npending; i++) unlink(pending[i]);
+    if (pending_dir[0]) rmdir(pending_dir);
     signal(sig, SIG_DFL);
     raise(sig);
 }
@@ -45,6 +47,8 @@ static void add_pending(const char *path)
     snprintf(pending[npending], sizeof pending[0], "%s", path);
     npending = npending + 1;
 }
+
+void report_pending_add(const char *path) { add_pending(path); }
 
 static void tmp_name(const report_ctx *ctx, const char *file, char *buf, size_t n)
 {
@@ -256,6 +260,8 @@ static void abort_all(void)
 {
     for (int i = 0; i < npending; i++) unlink(pending[i]);
     npending = 0;
+    if (pending_dir[0]) rmdir(pending_dir);
+    pending_dir[0] = 0;
 }
 
 void report_remove_pending(void) { abort_all(); }
@@ -267,7 +273,7 @@ static void one_abort(void *user, int code)
     (void)user;
     exit(code);
 }
-static const report_ranks one_process = {0, 1, one_bcast, one_abort, NULL};
+static const report_ranks one_process = {0, 1, one_bcast, one_abort, NULL, 0, NULL};
 
 json_t *report_provenance(const fss_model *m)
 {
@@ -275,6 +281,45 @@ json_t *report_provenance(const fss_model *m)
     snprintf(hash, sizeof hash, "%016llx", (unsigned long long)m->hash);
     return json_pack("{s:s, s:s, s:s, s:I, s:s}", "fss_version", FSS_VERSION, "git_revision", FSS_GIT_REV, "preset",
                      fss_preset_name(m->def.preset), "seed", (json_int_t)m->def.sim.seed, "model_hash", hash);
+}
+
+/* The figures other ranks drew (draw_all) to rank 0, into their temporary names: 0, or 4 on
+ * rank 0 when one could not be written (then the report is not committed). Collective. */
+static int gather_figures(report_ctx *ctx)
+{
+    int rc = 0;
+    for (int i = 0; i < ctx->nfiles; i++) {
+        int r = ctx->file_owner[i];
+        if (r == 0) continue;
+        char path[1300];
+        void *buf = NULL;
+        size_t len = 0;
+        if (ctx->rank == r) { /* read the private copy */
+            snprintf(path, sizeof path, "%s/%s", ctx->ranks->privdir, ctx->files[i]);
+            FILE *fp = fopen(path, "rb");
+            long n = -1;
+            if (fp && !fseek(fp, 0, SEEK_END) && (n = ftell(fp)) >= 0 && !fseek(fp, 0, SEEK_SET) &&
+                (buf = malloc((size_t)n + 1)) && fread(buf, 1, (size_t)n, fp) == (size_t)n)
+                len = (size_t)n;
+            else
+                report_rank_fail(ctx, 4, "cannot read back %s: %s", path, strerror(errno));
+            fclose(fp);
+            remove(path);
+        }
+        report_share_from(ctx, r, &buf, &len);
+        if (ctx->rank == 0 && !rc) {
+            tmp_name(ctx, ctx->files[i], path, sizeof path);
+            FILE *fp = fopen(path, "wb");
+            int bad = !fp || fwrite(buf, 1, len, fp) != len;
+            if (fp && fclose(fp)) bad = 1;
+            if (bad) {
+                fprintf(stderr, "fss report: cannot write %s: %s\n", path, strerror(errno));
+                rc = 4; /* an output could not be written (the CLI's exit code 4) */
+            }
+        }
+        free(buf);
+    }
+    return rc;
 }
 
 int report_device_available(const char *device) { return rp_device_available(device); }
@@ -335,6 +380,8 @@ int report_run(const report_options *o)
     ctx->ranks = ranks;
     ctx->rank = ranks->rank;
     ctx->nranks = ranks->size;
+    if (ranks->rank > 0 && ranks->privdir && ranks->privdir[0])
+        snprintf(pending_dir, sizeof pending_dir, "%s", ranks->privdir);
     ctx->model = o->model;
     ctx->paper = o->paper;
     ctx->physical = o->physical;
@@ -415,6 +462,7 @@ int report_run(const report_options *o)
         if (note[0])
             memcpy(row->note, note, sizeof note);
     }
+    int gathered = ctx->nranks > 1 ? gather_figures(ctx) : 0;
     char split[300] = "";
     if (ctx->nranks > 1)
         snprintf(split, sizeof split,
@@ -426,6 +474,10 @@ int report_run(const report_options *o)
                        ctx->nranks > 1 ? " on rank 0" : "", split);
     if (ctx->rank != 0) { /* rank 0 writes the report; the others take its exit status */
         rc = failed ? 1 : 0;
+        goto done;
+    }
+    if (gathered) {
+        rc = gathered;
         goto done;
     }
 
