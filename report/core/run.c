@@ -373,7 +373,7 @@ int report_run(const report_options *o)
     const report_ranks *ranks = o->ranks && o->ranks->size > 1 ? o->ranks : &one_process;
     if (!ctx) {
         fprintf(stderr, "fss report: out of memory\n");
-        if (ranks->size > 1) ranks->abort(ranks->user, 3);
+        if (ranks->size > 1) ranks->abort(ranks->user, 1); /* the others would wait for this rank */
         return 1;
     }
     int rc = 2;
@@ -502,7 +502,7 @@ done:
         size_t n = sizeof v;
         report_share_from(ctx, 0, (void **)&p, &n);
         if (p != &v) {
-            rc = n == sizeof v ? *p : 3;
+            rc = n == sizeof v ? *p : 1;
             free(p);
         }
     }
