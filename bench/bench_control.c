@@ -1,7 +1,12 @@
-/* Cost of one control update of the built-in dynamic controller (Sect. 8.2) as an embedded,
- * real-time loop would call it at 100 Hz: a new accelerometer sample, then update(). Prints
- * nanoseconds per update (wall clock, median of 7 batches).
- *   build/bench_control [updates_per_batch]
+/* Cost of one control update as an embedded, real-time loop would call it at 100 Hz:
+ * 1. the built-in dynamic controller (Sect. 8.2): a new accelerometer sample, then update();
+ *    nanoseconds per update (wall clock, median of 7 batches);
+ * 2. the lqg controller (fss/lqg.h, docs/lqg.md) in the physical preset, fed by the simulated
+ *    sensors of a Davenport-wind run: each update() is timed inside a user controller that wraps
+ *    the public controller (the run is that of control.kind = lqg, tests/test_control.c); median,
+ *    99th percentile and maximum, over all updates and over those at which a (late) pose arrives
+ *    and the estimator re-runs its latency window.
+ *   build/bench_control [updates_per_batch [lqg_seconds]]
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,9 +28,93 @@ static int cmp(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* the lqg controller, each update timed */
+typedef struct {
+    fss_controller inner;
+    double *ns;         /* per update */
+    unsigned char *pose; /* 1: a pose arrived at that update */
+    long n, cap;
+} timed;
+
+static void timed_init(void *ctx, const fss_model *m)
+{
+    timed *t = ctx;
+    if (t->inner.init) t->inner.init(t->inner.ctx, m);
+}
+
+static void timed_update(void *ctx, const fss_model *m, const fss_measurement *meas, fss_sas_command *cmd)
+{
+    timed *t = ctx;
+    double t0 = now();
+    t->inner.update(t->inner.ctx, m, meas, cmd);
+    double dt = now() - t0;
+    if (t->n < t->cap) {
+        t->ns[t->n] = 1e9 * dt;
+        t->pose[t->n] = (unsigned char)meas->pose_new;
+        t->n++;
+    }
+}
+
+/* median, 99th percentile and maximum of v[0..n) (sorted in place) */
+static void percentiles(double *v, long n, const char *what)
+{
+    if (n <= 0) return;
+    qsort(v, (size_t)n, sizeof v[0], cmp);
+    printf("  %-28s %8ld updates  median %7.0f ns  p99 %7.0f ns  max %8.0f ns\n", what, n, v[n / 2],
+           v[(long)(0.99 * (double)(n - 1))], v[n - 1]);
+}
+
+static int bench_lqg(double seconds)
+{
+    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    d.control.kind = FSS_CONTROL_LQG;
+    d.sim.duration_s = seconds;
+    fss_model *m = malloc(sizeof *m);
+    char err[512];
+    if (!m || fss_model_init(m, &d, err, sizeof err)) {
+        fprintf(stderr, "bench_control: %s\n", m ? err : "out of memory");
+        return 1;
+    }
+    fss_lqg *c = NULL;
+    double t0 = now();
+    if (fss_lqg_create(m, &c, err, sizeof err)) {
+        fprintf(stderr, "bench_control: %s\n", err);
+        return 1;
+    }
+    double design_s = now() - t0;
+    timed t = {fss_lqg_controller(c), NULL, NULL, 0, (long)(seconds / d.sim.dt_s) + 2};
+    t.ns = malloc((size_t)t.cap * sizeof *t.ns);
+    t.pose = malloc((size_t)t.cap);
+    double *sub = malloc((size_t)t.cap * sizeof *sub);
+    if (!t.ns || !t.pose || !sub) return 1;
+    fss_controller k = {"lqg (timed)", timed_init, timed_update, &t};
+    fss_sim_summary sum;
+    if (fss_sim_run(m, &k, &sum, NULL, NULL, err, sizeof err)) {
+        fprintf(stderr, "bench_control: %s\n", err);
+        return 1;
+    }
+    printf("lqg controller (physical preset, %.0f s of Davenport wind at %.0f Hz; design %.2f s wall; "
+           "terminal error %.3f mm RMS):\n", seconds, 1.0 / d.sim.dt_s, design_s, 1e3 * sum.terminal_error_rms_m);
+    long np = 0, nq = 0;
+    for (long i = 0; i < t.n; i++)
+        if (t.pose[i]) sub[np++] = t.ns[i];
+    percentiles(sub, np, "with a pose arriving");
+    for (long i = 0; i < t.n; i++)
+        if (!t.pose[i]) sub[nq++] = t.ns[i];
+    percentiles(sub, nq, "accelerometer and gyro only");
+    percentiles(t.ns, t.n, "all");
+    free(sub);
+    free(t.ns);
+    free(t.pose);
+    fss_lqg_free(c);
+    free(m);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     long n = argc > 1 ? atol(argv[1]) : 1000000;
+    double lqg_s = argc > 2 ? atof(argv[2]) : 600.0;
     fss_model_def d = fss_default_model_def(FSS_PRESET_PAPER);
     d.control.kind = FSS_CONTROL_DYNAMIC;
     fss_model *m = malloc(sizeof *m);
@@ -57,5 +146,5 @@ int main(int argc, char **argv)
     qsort(t, 7, sizeof t[0], cmp);
     printf("dynamic controller update: %.1f ns per call (median of 7 x %ld; checksum %g)\n", t[3] * 1e9, n, sink);
     free(m);
-    return 0;
+    return lqg_s > 0 ? bench_lqg(lqg_s) : 0;
 }

@@ -5,8 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "control/lqg.h"
 #include "control/riccati.h"
+#include "fss/lqg.h"
 #include "fss/fss.h"
 #include "fss/linear.h"
 #include "fss/sim.h"
@@ -238,6 +238,30 @@ static void test_double_integrator(void)
     CHECK(fabs(det) < 1 && fabs(tr) < 1 + det);
 }
 
+/* The public API (fss/lqg.h) as an embedding program uses it, passed to fss_sim as a user
+ * controller, gives the run of the built-in control.kind = lqg bit for bit. */
+static void test_lqg_embedded_equals_builtin(void)
+{
+    fss_model *m = make(FSS_PRESET_PHYSICAL, 30);
+    char err[512];
+    fss_sim_summary a, b;
+    CHECK(fss_sim_run(m, NULL, &a, NULL, NULL, err, sizeof err) == FSS_OK);
+    fss_lqg *c = NULL;
+    CHECK(fss_lqg_create(m, &c, err, sizeof err) == FSS_OK);
+    fss_controller k = fss_lqg_controller(c);
+    CHECK(fss_sim_run(m, &k, &b, NULL, NULL, err, sizeof err) == FSS_OK);
+    printf("lqg embedded: terminal %.6f mm RMS (built-in %.6f), %ld saturated steps (built-in %ld)\n",
+           b.terminal_error_rms_m * 1e3, a.terminal_error_rms_m * 1e3, fss_lqg_saturated_steps(c),
+           a.command_saturated_steps);
+    CHECK(a.steps == b.steps && a.steps > 0 && !a.diverged);
+    CHECK(a.terminal_error_rms_m == b.terminal_error_rms_m && a.pointing_error_rms_arcmin == b.pointing_error_rms_arcmin);
+    CHECK(a.sas_displacement_max_m == b.sas_displacement_max_m && a.leg_force_max_N == b.leg_force_max_N);
+    CHECK(a.terminal_error_rms_m > 0 && a.terminal_error_rms_m < 0.002);
+    CHECK(fss_lqg_saturated_steps(c) == a.command_saturated_steps);
+    fss_lqg_free(c);
+    free(m);
+}
+
 int main(void)
 {
     test_scalar_integrator();
@@ -247,6 +271,7 @@ int main(void)
     test_lqg_estimator_bounded();
     test_lqg_saturation();
     test_lqg_antialias();
+    test_lqg_embedded_equals_builtin();
     printf("%d passed, %d failed\n", test_passed_, test_failed_);
     return test_failed_ ? 1 : 0;
 }

@@ -18,6 +18,7 @@
 #include "fss/workspace.h"
 #include "fss/lumped.h"
 #include "fss/control.h"
+#include "fss/lqg.h"
 #include "fss/sim.h"
 #include "fss/sweep.h"
 #include "fss/linear.h"

@@ -1,5 +1,5 @@
 /* The model-based controller control.kind = lqg: see lqg.h and docs/lqg.md. */
-#include "control/lqg.h"
+#include "fss/lqg.h"
 
 #include <gsl/gsl_linalg.h>
 #include <math.h>

@@ -20,7 +20,7 @@
 #include "sim/compensation.h"
 #include "sim/series.h"
 #include "sim/track.h"
-#include "control/lqg.h"
+#include "fss/lqg.h"
 #include "sim/sim_internal.h"
 
 #define CM66(a) ((const double(*)[6])(a))

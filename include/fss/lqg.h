@@ -1,4 +1,6 @@
-/* The model-based controller control.kind = lqg (internal; docs/lqg.md).
+/* The model-based controller control.kind = lqg (docs/lqg.md), for embedding in a real-time loop
+ * as well as inside fss_sim: create it for a model, then call its fss_controller's update once per
+ * control tick with the sensors' readings (fss_measurement); no allocation after fss_lqg_create.
  *
  * Design (once, at fss_sim_create): the coupled plant from fss_linearize (platform on its cables
  * carrying the cabin, SAS commanded relative acceleration as input, its reaction on the cabin
@@ -11,12 +13,16 @@
  * sensors.pose_latency_s late: the filter keeps its estimates, covariances and inputs of the last
  * latency and re-runs them from the measurement's time when a pose arrives (exact for the linear
  * filter). The SAS's own state comes from its encoders. */
-#ifndef FSS_CONTROL_LQG_H
-#define FSS_CONTROL_LQG_H
+#ifndef FSS_LQG_H
+#define FSS_LQG_H
 
 #include <stddef.h>
 
 #include "fss/control.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 typedef struct fss_lqg fss_lqg;
 
@@ -50,4 +56,7 @@ long fss_lqg_saturated_steps(const fss_lqg *c);
 int fss_lqg_state_size(const fss_lqg *c);
 void fss_lqg_state_io(fss_lqg *c, double *x, int set);
 
+#ifdef __cplusplus
+}
+#endif
 #endif
