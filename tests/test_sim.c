@@ -545,6 +545,21 @@ static void test_cable_wrench_lanes(void)
             fss_cable_wrench(m, t, (const double(*)[3])R, v, w, &a);
             fss_sim_cable_wrench_(m, t, (const double(*)[3])R, v, w, &b);
             CHECK(memcmp(&a, &b, sizeof a) == 0);
+            /* the later stages' variant: the same wrench, tensions, rates and slack count; the
+             * dampers' power of the cables that count, exactly zero for the others */
+            for (int all = 0; all < 2; all++) {
+                fss_cable_forces c;
+                double loss[6];
+                memset(&c, 0, sizeof c);
+                fss_sim_cable_wrench_stage_(m, t, (const double(*)[3])R, v, w, all, loss, &c);
+                CHECK(memcmp(c.force_N, a.force_N, sizeof a.force_N) == 0 && memcmp(c.moment_Nm, a.moment_Nm, sizeof a.moment_Nm) == 0);
+                CHECK(memcmp(c.tension_N, a.tension_N, sizeof a.tension_N) == 0 && memcmp(c.rate_mps, a.rate_mps, sizeof a.rate_mps) == 0);
+                CHECK(c.slack_count == a.slack_count);
+                for (int j = 0; j < 6; j++) {
+                    double want = all || a.tension_N[j] > 0 ? m->def.cable.damping_nspm * a.rate_mps[j] * a.rate_mps[j] : 0.0;
+                    CHECK(memcmp(&loss[j], &want, sizeof want) == 0);
+                }
+            }
             slack_seen += a.slack_count > 0;
             cases++;
         }

@@ -25,6 +25,15 @@
 
 #define CM66(a) ((const double(*)[6])(a))
 
+/* two consecutive doubles as one lane pair (unaligned 16-byte load and store) */
+static inline f2 f2_load(const double *a)
+{
+    f2 r;
+    memcpy(&r, a, sizeof r);
+    return r;
+}
+static inline void f2_store(double *a, f2 v) { memcpy(a, &v, sizeof v); }
+
 /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping, A-B drives; winches (tracking):
  * unstretched lengths and their rates */
 enum { NY = 40, Y_WINCH = 28, Y_WINCH_RATE = 34 };
@@ -241,22 +250,29 @@ static void structural_damping(const fss_sim *s, const fss_platform_state *p, do
 /* fss_cable_wrench (Eqs. 6-11) for straight cables, two cables at a time: each lane does that
  * function's operations, and the wrench is summed cable by cable in its order, so the result is
  * the same bit for bit (tests/test_sim.c: test_cable_wrench_lanes); other cable models: the
- * library's. */
-static void cable_wrench(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
-                         const double w_radps[3], fss_cable_forces *out)
+ * library's. Lanes are stored as pairs (structure of arrays) and the sums read them back in the
+ * cable order. full = 0: the wrench, tensions, rates and slack count only (unit vectors and lengths
+ * are left as they were: what an RK4 stage after the first needs). loss (may be NULL): each cable's
+ * damping power zeta Ldot^2 (as (zeta Ldot) Ldot) where it counts (every cable with all_loss, else a
+ * taut one, F > 0), +0 elsewhere. */
+static inline void cable_wrench_ex(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
+                                   const double w_radps[3], int full, int all_loss, double loss[6], fss_cable_forces *out)
 {
     const fss_cable_def *c = &m->def.cable;
+    typedef long long i2 __attribute__((vector_size(16)));
     if (c->model != FSS_CABLE_STRAIGHT) {
         fss_cable_wrench(m, t_m, R_, v_mps, w_radps, out);
+        if (loss)
+            for (int i = 0; i < 6; i++)
+                loss[i] = all_loss || out->tension_N[i] > 0 ? c->damping_nspm * out->rate_mps[i] * out->rate_mps[i] : 0.0;
         return;
     }
-    typedef long long i2 __attribute__((vector_size(16)));
     const fss_cable_model *k = &m->cable;
     const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
     m3 R = m3_load(R_);
     v3x2 t = v3x2_bcast(v3_load(t_m)), v = v3x2_bcast(v3_load(v_mps)), w = v3x2_bcast(v3_load(w_radps));
     f2 one = f2_set(1.0), zeta = f2_set(c->damping_nspm);
-    v3 fj[6], rj[6];
+    double fx[6], fy[6], fz[6], nx[6], ny[6], nz[6]; /* each cable's force and moment about O_C */
     i2 slack = {0, 0};
     for (int j = 0; j < 6; j += 2) {
         v3x2 r = m3_mulv2(R, v3x2_load2(c->platform_points_m, j));       /* G R_C d_j */
@@ -265,31 +281,43 @@ static void cable_wrench(const fss_model *m, const double t_m[3], const double R
         f2 L = f2_sqrt(v3x2_dot(S, S));                                    /* Eq. (7) */
         v3x2 u = v3x2_scale(S, one / L);                                   /* Eq. (8) */
         f2 Ld = v3x2_dot(u, Sdot);                                         /* Eq. (10) */
-        f2 F = f2_make(k->stiffness_npm[j], k->stiffness_npm[j + 1]) * (L - f2_make(k->unstretched_m[j], k->unstretched_m[j + 1])) +
-               zeta * Ld;                                                  /* Eq. (11) */
+        f2 F = f2_load(k->stiffness_npm + j) * (L - f2_load(k->unstretched_m + j)) + zeta * Ld; /* Eq. (11) */
         if (pretensioned) { /* a cable cannot push */
             i2 neg = F < f2_set(0.0);
             F = (f2)((i2)F & ~neg);
             slack -= neg;
         }
         v3x2 f = v3x2_scale(u, -F); /* the cable pulls D_j towards c_j */
-        for (int l = 0; l < 2; l++) {
-            out->length_m[j + l] = L[l];
-            out->rate_mps[j + l] = Ld[l];
-            out->tension_N[j + l] = F[l];
-            v3_store(v3x2_lane(u, l), out->unit[j + l]);
-            fj[j + l] = v3x2_lane(f, l);
-            rj[j + l] = v3x2_lane(r, l);
+        v3x2 n = v3x2_cross(r, f);
+        f2_store(fx + j, f.x), f2_store(fy + j, f.y), f2_store(fz + j, f.z);
+        f2_store(nx + j, n.x), f2_store(ny + j, n.y), f2_store(nz + j, n.z);
+        f2_store(out->rate_mps + j, Ld);
+        f2_store(out->tension_N + j, F);
+        if (full) {
+            f2_store(out->length_m + j, L);
+            v3x2_store2(u, out->unit, j);
+        }
+        if (loss) {
+            f2 p = zeta * Ld * Ld;
+            if (!all_loss) p = (f2)((i2)p & (i2)(F > f2_set(0.0)));
+            f2_store(loss + j, p);
         }
     }
     v3 Fs = v3_zero(), N = v3_zero();
     for (int j = 0; j < 6; j++) {
-        Fs = v3_add(Fs, fj[j]);
-        N = v3_add(N, v3_cross(rj[j], fj[j]));
+        Fs = v3_add(Fs, v3_make(fx[j], fy[j], fz[j]));
+        N = v3_add(N, v3_make(nx[j], ny[j], nz[j]));
     }
     out->slack_count = (int)(slack[0] + slack[1]);
     v3_store(Fs, out->force_N);
     v3_store(N, out->moment_Nm);
+}
+
+/* Every output of fss_cable_wrench (the first RK4 stage, the coupled cabin). */
+static void cable_wrench(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
+                         const double w_radps[3], fss_cable_forces *out)
+{
+    cable_wrench_ex(m, t_m, R_, v_mps, w_radps, 1, 1, NULL, out);
 }
 
 /* fss_platform_rotation with the nominal rotation kept (the product with an identity nominal
@@ -312,18 +340,23 @@ static void platform_R(const fss_sim *s, const double phi[3], eval_out *o)
 
 /* The locked cabin: the evaluation of the same equations with the cabin as one rigid body of
  * the platform, solved in {C} where its spatial inertia is constant (tests/test_sim.c compares
- * it with the full evaluation). Leg forces are left to record() (cabin_locked_forces). */
-static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o)
+ * it with the full evaluation). Leg forces are left to record() (cabin_locked_forces). full = 0
+ * (RK4 stages 2-4): the platform's acceleration, the powers and the cable wrench, tensions and
+ * rates only (no cable unit vectors and lengths, no SAS acceleration: the record's). */
+static int evaluate_locked_ex(fss_sim *s, const double y[NY], double F, int full, eval_out *o)
 {
     const fss_model *m = s->m;
     const double *tv = y, *phi = y + 3, *v = y + 6, *w = y + 9;
     platform_R(s, phi, o);
-    cable_wrench(m, tv, CM33(o->R), v, w, &o->cable);
-    fss_platform_state ps;
-    platform_of(y, &ps);
-    F = wind_force_relative(s, F, &ps, CM33(o->R)); /* issue 10: relative wind, structural damping */
-    double Ws[6], Ps;
-    structural_damping(s, &ps, Ws, &Ps);
+    double loss[6]; /* the cable dampers' power, cable by cable */
+    cable_wrench_ex(m, tv, CM33(o->R), v, w, full, s->perturbation, loss, &o->cable);
+    double Ws[6] = {0}, Ps = 0; /* structural damping: zero without C_s (structural_damping's values) */
+    if (m->def.wind.relative_velocity || s->has_cs) {
+        fss_platform_state ps;
+        platform_of(y, &ps);
+        F = wind_force_relative(s, F, &ps, CM33(o->R)); /* issue 10: relative wind, structural damping */
+        structural_damping(s, &ps, Ws, &Ps);
+    }
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     m3 R = m3_load(CM33(o->R));
     v3 pw = m3_mulv(R, v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
@@ -350,16 +383,20 @@ static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o
     mat6_mulv(&s->lk_Minv, rhs, ab);
     v3_store(m3_mulv(R, v3_load(ab)), o->acc);
     v3_store(m3_mulv(R, v3_load(ab + 3)), o->acc + 3);
-    memset(o->sas_acc, 0, sizeof o->sas_acc);
+    if (full) memset(o->sas_acc, 0, sizeof o->sas_acc);
     v3 vpt = v3_add(v3_load(v), v3_cross(v3_load(w), pw));
     o->power[0] = v3_dot(v3_load(Fv), vpt);
     o->power[1] = 0; /* the legs do not move */
-    o->power[2] = Ps; /* structural damping, then the cable dampers */
+    /* structural damping, then the cable dampers in cable order (a cable that does not count adds
+     * +0: the same sum, which is never -0) */
+    double p2 = Ps;
+    for (int i = 0; i < 6; i++) p2 += loss[i];
+    o->power[2] = p2;
     o->power[3] = 0; /* nor the rotator */
-    for (int i = 0; i < 6; i++)
-        if (s->perturbation || o->cable.tension_N[i] > 0) o->power[2] += m->def.cable.damping_nspm * o->cable.rate_mps[i] * o->cable.rate_mps[i];
     return FSS_OK;
 }
+
+static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o) { return evaluate_locked_ex(s, y, F, 1, o); }
 
 /* One evaluation of the coupled equations of motion at y with SAS command cmd and wind force F.
  * Returns FSS_OK or an error status (singular pose). */
@@ -519,6 +556,20 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
         dy[21 + i] = o->sas_acc[3 + i];
     }
     v3_store(drho, dy + 15);
+}
+
+/* derivative() of the locked cabin, only the rows RK4 advances: platform (0..11) and work (24..27). */
+static inline void derivative_locked(const double y[NY], const eval_out *o, double dy[NY])
+{
+    m3 Jp = m3_load(CM33(o->Jinv)); /* from the evaluation at the same y */
+    v3 dphi = m3_mulv(Jp, v3_make(y[9], y[10], y[11]));
+    for (int i = 0; i < 3; i++) {
+        dy[i] = y[6 + i];
+        dy[6 + i] = o->acc[i];
+        dy[9 + i] = o->acc[3 + i];
+    }
+    v3_store(dphi, dy + 3);
+    for (int i = 0; i < 4; i++) dy[24 + i] = o->power[i];
 }
 
 static double wind_at(fss_sim *s, double t)
@@ -1349,7 +1400,6 @@ int fss_sim_step(fss_sim *s)
         return 0;
     }
     accumulate(s);
-    derivative(s, s->y, &s->ev, k1);
     /* a locked SAS's rows have zero derivative: they stay (the same values, not recomputed); so do
      * the winches' rows without a track */
     const int mid = s->locked ? 24 : 12, end = s->tracking ? NY : Y_WINCH;
@@ -1358,19 +1408,34 @@ int fss_sim_step(fss_sim *s)
         for (int i = 0; i < 12; i++) stmt;              \
         for (int i = mid; i < end; i++) stmt;           \
     } while (0)
-    memcpy(yt + 12, s->y + 12, 12 * sizeof(double));
-    RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k1[i]);
-    lumped_stage(s, 1, 0.5, h);
-    int st = evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
-    derivative(s, yt, &s->ev2, k2);
-    RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k2[i]);
-    lumped_stage(s, 2, 0.5, h);
-    st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
-    derivative(s, yt, &s->ev2, k3);
-    RK_ROWS(yt[i] = s->y[i] + h * k3[i]);
-    lumped_stage(s, 3, 1.0, h);
-    st = st ? st : evaluate(s, t + h, yt, &s->exec, s->wind_force, &s->ev2);
-    derivative(s, yt, &s->ev2, k4);
+    int st = 0;
+    if (s->locked) { /* no lumped cables, no track: the platform's and the work's rows (mid = 24, end = 28) */
+        derivative_locked(s->y, &s->ev, k1);
+        RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k1[i]);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, &s->ev2);
+        derivative_locked(yt, &s->ev2, k2);
+        RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k2[i]);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, &s->ev2);
+        derivative_locked(yt, &s->ev2, k3);
+        RK_ROWS(yt[i] = s->y[i] + h * k3[i]);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, &s->ev2);
+        derivative_locked(yt, &s->ev2, k4);
+    } else {
+        derivative(s, s->y, &s->ev, k1);
+        memcpy(yt + 12, s->y + 12, 12 * sizeof(double));
+        RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k1[i]);
+        lumped_stage(s, 1, 0.5, h);
+        st = evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
+        derivative(s, yt, &s->ev2, k2);
+        RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k2[i]);
+        lumped_stage(s, 2, 0.5, h);
+        st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
+        derivative(s, yt, &s->ev2, k3);
+        RK_ROWS(yt[i] = s->y[i] + h * k3[i]);
+        lumped_stage(s, 3, 1.0, h);
+        st = st ? st : evaluate(s, t + h, yt, &s->exec, s->wind_force, &s->ev2);
+        derivative(s, yt, &s->ev2, k4);
+    }
     RK_ROWS(s->y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
 #undef RK_ROWS
     lumped_update(s, h);
@@ -1569,6 +1634,12 @@ void fss_sim_cable_wrench_(const fss_model *m, const double t_m[3], const double
                            const double w_radps[3], fss_cable_forces *out)
 {
     cable_wrench(m, t_m, R, v_mps, w_radps, out);
+}
+
+void fss_sim_cable_wrench_stage_(const fss_model *m, const double t_m[3], const double R[3][3], const double v_mps[3],
+                                 const double w_radps[3], int all_loss, double loss_W[6], fss_cable_forces *out)
+{
+    cable_wrench_ex(m, t_m, R, v_mps, w_radps, 0, all_loss, loss_W, out);
 }
 
 

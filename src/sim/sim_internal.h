@@ -34,5 +34,10 @@ enum { FSS_SIM_LOOP_TWIST = 6 };
  * that both give the same bits. */
 void fss_sim_cable_wrench_(const fss_model *m, const double t_m[3], const double R[3][3], const double v_mps[3],
                            const double w_radps[3], fss_cable_forces *out);
+/* The same for the RK4 stages after the first: force, moment, tensions, rates and slack count only
+ * (unit vectors and lengths left as they were), and each cable's damping power zeta Ldot^2 in
+ * loss_W where it counts (every cable with all_loss, else the taut ones; +0 elsewhere). */
+void fss_sim_cable_wrench_stage_(const fss_model *m, const double t_m[3], const double R[3][3], const double v_mps[3],
+                                 const double w_radps[3], int all_loss, double loss_W[6], fss_cable_forces *out);
 
 #endif
