@@ -109,7 +109,7 @@ void cabin_stage_wrench(const cabin_stage *st, const double acc[6], double w[6])
 enum { CABIN_LOCKED_NU = 15, CABIN_LOCKED_NOUT = 8 }; /* outputs: F_N[0..5], TA_Nm, TB_Nm */
 
 typedef struct {
-    double G[CABIN_LOCKED_NOUT][CABIN_LOCKED_NU];
+    double G[CABIN_LOCKED_NU][CABIN_LOCKED_NOUT]; /* column c of the map: G[c][r] (outputs r two at a time) */
     double mass_kg;            /* the 15 bodies: mass, first moment sum m r and inertia about O_C, in {C} */
     double moment_kgm[3];
     double inertia_kgm2[3][3];

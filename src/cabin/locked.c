@@ -73,14 +73,14 @@ int cabin_locked_init(const fss_model *m, const fss_cabin_motion *rel, cabin_loc
         memset(m0->def.gravity_mps2, 0, sizeof m0->def.gravity_mps2);
         if (st) goto done;
         outputs(&f, y);
-        for (int r = 0; r < CABIN_LOCKED_NOUT; r++) L->G[r][c] = y[r] - y0[r];
+        for (int r = 0; r < CABIN_LOCKED_NOUT; r++) L->G[c][r] = y[r] - y0[r];
     }
     /* off-diagonal products: Q_ij w_i w_j appears twice in the sum, and the (e_i + e_j) run holds Q_ii + Q_jj */
     for (int r = 0; r < CABIN_LOCKED_NOUT; r++) {
-        double d[3] = {L->G[r][6], L->G[r][7], L->G[r][8]};
-        L->G[r][9] -= d[0] + d[1];
-        L->G[r][10] -= d[0] + d[2];
-        L->G[r][11] -= d[1] + d[2];
+        double d[3] = {L->G[6][r], L->G[7][r], L->G[8][r]};
+        L->G[9][r] -= d[0] + d[1];
+        L->G[10][r] -= d[0] + d[2];
+        L->G[11][r] -= d[1] + d[2];
     }
 done:
     free(m0);
@@ -96,17 +96,20 @@ void cabin_locked_forces(const cabin_locked *L, const double R_[3][3], const dou
     v3_store(m3_tmulv(R, v3_load(acc + 3)), u + 3);
     w_products(m3_tmulv(R, v3_load(w_radps)), u + 6);
     v3_store(m3_tmulv(R, v3_load(g_mps2)), u + 12);
-    for (int r = 0; r < CABIN_LOCKED_NOUT; r++) {
-        double sum = 0;
-        for (int c = 0; c < CABIN_LOCKED_NU; c++) sum += L->G[r][c] * u[c];
-        y[r] = sum;
+    /* y = G u and the gravity columns' part: each output's sum over c in order, two outputs at a
+     * time (a lane per output: the same operations as a sum per output) */
+    typedef double f2 __attribute__((vector_size(16)));
+    f2 acc2[CABIN_LOCKED_NOUT / 2] = {{0, 0}}, g2[3] = {{0, 0}};
+    for (int c = 0; c < CABIN_LOCKED_NU; c++) {
+        f2 uc = {u[c], u[c]}, col[CABIN_LOCKED_NOUT / 2];
+        memcpy(col, L->G[c], sizeof col);
+        for (int k = 0; k < CABIN_LOCKED_NOUT / 2; k++) acc2[k] += col[k] * uc;
+        if (c >= 12)
+            for (int k = 0; k < 3; k++) g2[k] += col[k] * uc;
     }
+    memcpy(y, acc2, sizeof y);
     memcpy(F_N, y, 6 * sizeof(double));
-    for (int r = 0; r < 6; r++) {
-        double sum = 0;
-        for (int c = 12; c < CABIN_LOCKED_NU; c++) sum += L->G[r][c] * u[c];
-        Fg_N[r] = sum;
-    }
+    memcpy(Fg_N, g2, 6 * sizeof(double));
     *TA_Nm = y[6];
     *TB_Nm = y[7];
 }

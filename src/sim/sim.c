@@ -74,6 +74,7 @@ struct fss_sim {
     double lock_sas[12];     /* the SAS state it is locked in (y[12..23] at the start) */
     cabin_locked lk;
     mat6 lk_Minv;            /* inverse of its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
+    double lk_MinvT[6][6];   /* its transpose: column j of lk_Minv in row j (two rows of the product at a time) */
     double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
     double lk_I[3][3];       /* inertia about O_C in {C} */
     double Rnom[3][3];       /* exp(cable.nominal_rotation_rad) */
@@ -380,7 +381,16 @@ static int evaluate_locked_ex(fss_sim *s, const double y[NY], double F, int full
         mb = v3_add(mb, v3_cross(hc, gb));
     }
     double rhs[6] = {fb.x, fb.y, fb.z, mb.x, mb.y, mb.z}, ab[6];
-    mat6_mulv(&s->lk_Minv, rhs, ab);
+    { /* mat6_mulv(&s->lk_Minv, rhs, ab), rows two at a time: each row's sum over j in order */
+        f2 a01 = f2_set(0.0), a23 = a01, a45 = a01;
+        for (int j = 0; j < 6; j++) {
+            f2 x = f2_set(rhs[j]);
+            a01 += f2_load(s->lk_MinvT[j]) * x;
+            a23 += f2_load(s->lk_MinvT[j] + 2) * x;
+            a45 += f2_load(s->lk_MinvT[j] + 4) * x;
+        }
+        f2_store(ab, a01), f2_store(ab + 2, a23), f2_store(ab + 4, a45);
+    }
     v3_store(m3_mulv(R, v3_load(ab)), o->acc);
     v3_store(m3_mulv(R, v3_load(ab + 3)), o->acc + 3);
     if (full) memset(o->sas_acc, 0, sizeof o->sas_acc);
@@ -618,6 +628,8 @@ static int locked_init(fss_sim *s)
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) M.a[i][j] += s->lk.reaction[i][j];
     if (mat6_inverse(&M, &s->lk_Minv)) return FSS_ERR_SINGULAR;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) s->lk_MinvT[j][i] = s->lk_Minv.a[i][j];
     int printed = m->def.cable.platform_equation == FSS_EQ_PRINTED;
     v3 hp = printed ? v3_zero() : v3_scale(v3_load(s->platform.com_m), s->platform.mass_kg);
     v3_store(v3_add(hp, v3_load(s->lk.moment_kgm)), s->lk_h);
@@ -1290,22 +1302,28 @@ static void accumulate(fss_sim *s)
 static int all_finite(const double *y, int n)
 {
     /* without a branch per value: y * 0 is 0 for a finite y and NaN for an infinite or NaN one;
-     * two values at a time */
-    f2 z2 = f2_set(0.0);
+     * two values at a time, four independent sums */
+    f2 z0 = f2_set(0.0), z1 = z0, z2 = z0, z3 = z0, zero = z0;
     int i = 0;
-    for (; i + 2 <= n; i += 2) z2 += f2_make(y[i], y[i + 1]) * f2_set(0.0);
-    double z = z2[0] + z2[1];
+    for (; i + 8 <= n; i += 8) {
+        z0 += f2_load(y + i) * zero;
+        z1 += f2_load(y + i + 2) * zero;
+        z2 += f2_load(y + i + 4) * zero;
+        z3 += f2_load(y + i + 6) * zero;
+    }
+    for (; i + 2 <= n; i += 2) z0 += f2_load(y + i) * zero;
+    f2 z2s = (z0 + z1) + (z2 + z3);
+    double z = z2s[0] + z2s[1];
     for (; i < n; i++) z += y[i] * 0.0;
     return z == 0.0;
 }
 
-/* Every number of a record is finite (the doubles lead the struct, before slack_count). */
+/* Every number of a record is finite (the doubles lead the struct, before slack_count: read in
+ * place, as doubles). */
 static int record_finite(const fss_sim_record *r)
 {
     enum { ND = offsetof(fss_sim_record, slack_count) / sizeof(double) };
-    double d[ND];
-    memcpy(d, r, sizeof d);
-    return all_finite(d, ND);
+    return all_finite((const double *)(const void *)r, ND);
 }
 
 static void stop_diverged(fss_sim *s, double t, int reason)
