@@ -521,8 +521,10 @@ static void pretensioned(fss_model_def *d) { d->cable.convention = FSS_CABLE_PRE
 
 static void test_cable_wrench_lanes(void)
 {
+    int paths = fss_sim_cable_avx_(1) ? 2 : 1, slack_seen = 0, cases = 0;
+    for (int path = 0; path < paths; path++) {
+    fss_sim_cable_avx_(path == 0 && paths == 2); /* the AVX lanes (where the CPU has them), then the two lanes */
     uint64_t z = 12345;
-    int slack_seen = 0, cases = 0;
     for (int kind = 0; kind < 2; kind++) {
         fss_model *m = make(kind ? FSS_PRESET_PHYSICAL : FSS_PRESET_PAPER, kind ? pretensioned : NULL);
         CHECK(m->def.cable.model == FSS_CABLE_STRAIGHT);
@@ -565,8 +567,11 @@ static void test_cable_wrench_lanes(void)
         }
         free(m);
     }
+    }
+    fss_sim_cable_avx_(1);
     CHECK(slack_seen > 0); /* the pretensioned cases include slack cables */
-    printf("two-lane cable wrench: %d poses, identical bits (%d with slack cables)\n", cases, slack_seen);
+    printf("cable wrench in lanes (%s): %d poses, identical bits (%d with slack cables)\n",
+           paths == 2 ? "AVX and two lanes" : "two lanes; no AVX on this CPU", cases, slack_seen);
 }
 
 int main(void)

@@ -57,6 +57,12 @@ typedef struct {
     double sas_acc[6];      /* SAS relative {B t_P''; B eps_P} actually used */
 } eval_out;
 
+/* The straight cables' attachment points in structure-of-arrays form: d[i][j], b[i][j] coordinate i
+ * of cable j's platform point (in {C}) and base point (fss_sim_create, from the model). */
+typedef struct {
+    double d[3][6], b[3][6];
+} cable_soa;
+
 struct fss_sim {
     const fss_model *m;
     fss_model mc;            /* model of the platform coupling: gravity 0 in the perturbation convention */
@@ -74,6 +80,7 @@ struct fss_sim {
     double lock_sas[12];     /* the SAS state it is locked in (y[12..23] at the start) */
     cabin_locked lk;
     mat6 lk_Minv;            /* inverse of its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
+    cable_soa cw_soa;        /* the straight cables' points for cable_wrench_ex */
     double lk_MinvT[6][6];   /* its transpose: column j of lk_Minv in row j (two rows of the product at a time) */
     double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
     double lk_I[3][3];       /* inertia about O_C in {C} */
@@ -248,6 +255,97 @@ static void structural_damping(const fss_sim *s, const fss_platform_state *p, do
     }
 }
 
+static void cable_soa_init(const fss_model *m, cable_soa *q)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 6; j++) q->d[i][j] = m->def.cable.platform_points_m[j][i], q->b[i][j] = m->def.cable.base_points_m[j][i];
+}
+
+/* Cables j .. j + N - 1 of cable_wrench_ex in the N lanes of the vector type V (I: its integer twin,
+ * LD/ST: its unaligned load and store): each lane does the same operations, in the same order, as
+ * cable_wrench_ex's two lanes and fss_cable_wrench (no contraction: the function is never built
+ * with FMA). Writes fx..nz, out's rates and tensions (lengths and unit vectors with full), loss. */
+#define CW_LANES(V, I, LD, ST, SQRT, j)                                                                                    \
+    do {                                                                                                               \
+        V dx = LD(q->d[0] + (j)), dy = LD(q->d[1] + (j)), dz = LD(q->d[2] + (j));                                     \
+        V rx = R_[0][0] * dx + R_[0][1] * dy + R_[0][2] * dz; /* G R_C d_j (m3_mulv) */                             \
+        V ry = R_[1][0] * dx + R_[1][1] * dy + R_[1][2] * dz;                                                         \
+        V rz = R_[2][0] * dx + R_[2][1] * dy + R_[2][2] * dz;                                                         \
+        V Sx = (t_m[0] + rx) - LD(q->b[0] + (j)), Sy = (t_m[1] + ry) - LD(q->b[1] + (j));                            \
+        V Sz = (t_m[2] + rz) - LD(q->b[2] + (j)); /* Eq. (6) */                                                        \
+        V Sdx = v_mps[0] + (w_radps[1] * rz - w_radps[2] * ry); /* Eq. (9) */                                          \
+        V Sdy = v_mps[1] + (w_radps[2] * rx - w_radps[0] * rz);                                                        \
+        V Sdz = v_mps[2] + (w_radps[0] * ry - w_radps[1] * rx);                                                        \
+        V L = Sx * Sx + Sy * Sy + Sz * Sz;                                                                             \
+        L = SQRT(L); /* Eq. (7) */                                                                                     \
+        V il = 1.0 / L;                                                                                                \
+        V ux = il * Sx, uy = il * Sy, uz = il * Sz; /* Eq. (8) */                                                      \
+        V Ld = ux * Sdx + uy * Sdy + uz * Sdz;      /* Eq. (10) */                                                     \
+        V F = LD(k->stiffness_npm + (j)) * (L - LD(k->unstretched_m + (j))) + zeta * Ld; /* Eq. (11) */              \
+        if (pretensioned) { /* a cable cannot push */                                                                  \
+            I neg = F < 0.0;                                                                                           \
+            F = (V)((I)F & ~neg);                                                                                      \
+            for (int l_ = 0; l_ < (int)(sizeof(V) / sizeof(double)); l_++) slack -= (int)neg[l_];                     \
+        }                                                                                                              \
+        V mF = -F;                                                                                                     \
+        V fxx = mF * ux, fyy = mF * uy, fzz = mF * uz; /* the cable pulls D_j towards c_j */                           \
+        ST(fx + (j), fxx), ST(fy + (j), fyy), ST(fz + (j), fzz);                                                       \
+        ST(nx + (j), ry * fzz - rz * fyy), ST(ny + (j), rz * fxx - rx * fzz), ST(nz + (j), rx * fyy - ry * fxx);       \
+        ST(out->rate_mps + (j), Ld);                                                                                   \
+        ST(out->tension_N + (j), F);                                                                                   \
+        if (full) {                                                                                                    \
+            ST(out->length_m + (j), L);                                                                                \
+            for (int l_ = 0; l_ < (int)(sizeof(V) / sizeof(double)); l_++)                                            \
+                out->unit[(j) + l_][0] = ux[l_], out->unit[(j) + l_][1] = uy[l_], out->unit[(j) + l_][2] = uz[l_];     \
+        }                                                                                                              \
+        if (loss) {                                                                                                    \
+            V p = zeta * Ld * Ld;                                                                                      \
+            if (!all_loss) p = (V)((I)p & (I)(F > 0.0));                                                               \
+            ST(loss + (j), p);                                                                                         \
+        }                                                                                                              \
+    } while (0)
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(FSS_NO_AVX)
+#define FSS_CW_AVX 1
+/* cable_wrench_ex's straight cables with AVX: cables 0-3 in four lanes, 4-5 in two; the same bits
+ * as the two-lane version (tests/test_sim.c: test_cable_wrench_lanes runs both). */
+static int cw_avx; /* the CPU has AVX (set when the library is loaded) */
+__attribute__((constructor)) static void cw_avx_detect(void)
+{
+    __builtin_cpu_init();
+    cw_avx = __builtin_cpu_supports("avx");
+}
+typedef double f4 __attribute__((vector_size(32)));
+typedef long long i4 __attribute__((vector_size(32)));
+typedef long long i2x __attribute__((vector_size(16)));
+#define F4_LD(a) __extension__({ f4 r_; memcpy(&r_, (a), sizeof r_); r_; })
+#define F4_ST(a, v) __extension__({ f4 v_ = (v); memcpy((a), &v_, sizeof v_); })
+#define F2_LD(a) f2_load(a)
+#define F2_ST(a, v) f2_store((a), (v))
+__attribute__((target("avx"))) static void cable_wrench_avx(const fss_model *m, const cable_soa *q, const double t_m[3],
+                                                           const double R_[3][3], const double v_mps[3],
+                                                           const double w_radps[3], int full, int all_loss, double loss[6],
+                                                           fss_cable_forces *out)
+{
+    const fss_cable_def *c = &m->def.cable;
+    const fss_cable_model *k = &m->cable;
+    const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
+    const double zeta = c->damping_nspm;
+    double fx[6], fy[6], fz[6], nx[6], ny[6], nz[6];
+    int slack = 0;
+    CW_LANES(f4, i4, F4_LD, F4_ST, __builtin_ia32_sqrtpd256, 0); /* vsqrtpd: correctly rounded, as sqrt */
+    CW_LANES(f2, i2x, F2_LD, F2_ST, __builtin_ia32_sqrtpd, 4);
+    v3 Fs = v3_zero(), N = v3_zero();
+    for (int j = 0; j < 6; j++) {
+        Fs = v3_add(Fs, v3_make(fx[j], fy[j], fz[j]));
+        N = v3_add(N, v3_make(nx[j], ny[j], nz[j]));
+    }
+    out->slack_count = slack;
+    v3_store(Fs, out->force_N);
+    v3_store(N, out->moment_Nm);
+}
+#endif
+
 /* fss_cable_wrench (Eqs. 6-11) for straight cables, two cables at a time: each lane does that
  * function's operations, and the wrench is summed cable by cable in its order, so the result is
  * the same bit for bit (tests/test_sim.c: test_cable_wrench_lanes); other cable models: the
@@ -256,8 +354,9 @@ static void structural_damping(const fss_sim *s, const fss_platform_state *p, do
  * are left as they were: what an RK4 stage after the first needs). loss (may be NULL): each cable's
  * damping power zeta Ldot^2 (as (zeta Ldot) Ldot) where it counts (every cable with all_loss, else a
  * taut one, F > 0), +0 elsewhere. */
-static inline void cable_wrench_ex(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
-                                   const double w_radps[3], int full, int all_loss, double loss[6], fss_cable_forces *out)
+static inline void cable_wrench_ex(const fss_model *m, const cable_soa *q, const double t_m[3], const double R_[3][3],
+                                   const double v_mps[3], const double w_radps[3], int full, int all_loss, double loss[6],
+                                   fss_cable_forces *out)
 {
     const fss_cable_def *c = &m->def.cable;
     typedef long long i2 __attribute__((vector_size(16)));
@@ -268,6 +367,14 @@ static inline void cable_wrench_ex(const fss_model *m, const double t_m[3], cons
                 loss[i] = all_loss || out->tension_N[i] > 0 ? c->damping_nspm * out->rate_mps[i] * out->rate_mps[i] : 0.0;
         return;
     }
+#if FSS_CW_AVX
+    if (q && cw_avx) {
+        cable_wrench_avx(m, q, t_m, R_, v_mps, w_radps, full, all_loss, loss, out);
+        return;
+    }
+#else
+    (void)q;
+#endif
     const fss_cable_model *k = &m->cable;
     const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
     m3 R = m3_load(R_);
@@ -318,7 +425,7 @@ static inline void cable_wrench_ex(const fss_model *m, const double t_m[3], cons
 static void cable_wrench(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
                          const double w_radps[3], fss_cable_forces *out)
 {
-    cable_wrench_ex(m, t_m, R_, v_mps, w_radps, 1, 1, NULL, out);
+    cable_wrench_ex(m, NULL, t_m, R_, v_mps, w_radps, 1, 1, NULL, out);
 }
 
 /* fss_platform_rotation with the nominal rotation kept (the product with an identity nominal
@@ -350,7 +457,7 @@ static int evaluate_locked_ex(fss_sim *s, const double y[NY], double F, int full
     const double *tv = y, *phi = y + 3, *v = y + 6, *w = y + 9;
     platform_R(s, phi, o);
     double loss[6]; /* the cable dampers' power, cable by cable */
-    cable_wrench_ex(m, tv, CM33(o->R), v, w, full, s->perturbation, loss, &o->cable);
+    cable_wrench_ex(m, &s->cw_soa, tv, CM33(o->R), v, w, full, s->perturbation, loss, &o->cable);
     double Ws[6] = {0}, Ps = 0; /* structural damping: zero without C_s (structural_damping's values) */
     if (m->def.wind.relative_velocity || s->has_cs) {
         fss_platform_state ps;
@@ -779,6 +886,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     set_initial_state(s);
     /* the built-in 'none' controller never moves the SAS and the rotator stays put (until a
      * trajectory is set): the cabin is locked, one rigid body with the platform */
+    cable_soa_init(m, &s->cw_soa);
     s->locked = !controller && m->def.control.kind == FSS_CONTROL_NONE && !s->continuous &&
                 m->def.cable.model != FSS_CABLE_LUMPED; /* the chains enter in evaluate() only */
     memcpy(s->lock_sas, s->y + 12, sizeof s->lock_sas);
@@ -1651,15 +1759,29 @@ void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wren
 void fss_sim_cable_wrench_(const fss_model *m, const double t_m[3], const double R[3][3], const double v_mps[3],
                            const double w_radps[3], fss_cable_forces *out)
 {
-    cable_wrench(m, t_m, R, v_mps, w_radps, out);
+    cable_soa q;
+    cable_soa_init(m, &q);
+    cable_wrench_ex(m, &q, t_m, R, v_mps, w_radps, 1, 1, NULL, out);
 }
 
 void fss_sim_cable_wrench_stage_(const fss_model *m, const double t_m[3], const double R[3][3], const double v_mps[3],
                                  const double w_radps[3], int all_loss, double loss_W[6], fss_cable_forces *out)
 {
-    cable_wrench_ex(m, t_m, R, v_mps, w_radps, 0, all_loss, loss_W, out);
+    cable_soa q;
+    cable_soa_init(m, &q);
+    cable_wrench_ex(m, &q, t_m, R, v_mps, w_radps, 0, all_loss, loss_W, out);
 }
 
+int fss_sim_cable_avx_(int on)
+{
+#if FSS_CW_AVX
+    cw_avx = on && __builtin_cpu_supports("avx");
+    return cw_avx;
+#else
+    (void)on;
+    return 0;
+#endif
+}
 
 /* after the pose history: the executed command (servo lag), the delayed commands, the sensors'
  * anti-alias filters (issue 10) */

@@ -39,5 +39,9 @@ void fss_sim_cable_wrench_(const fss_model *m, const double t_m[3], const double
  * loss_W where it counts (every cable with all_loss, else the taut ones; +0 elsewhere). */
 void fss_sim_cable_wrench_stage_(const fss_model *m, const double t_m[3], const double R[3][3], const double v_mps[3],
                                  const double w_radps[3], int all_loss, double loss_W[6], fss_cable_forces *out);
+/* Both use AVX (four cables at a time) when the CPU has it, else two lanes: on = 0 forces the two
+ * lanes, on = 1 restores the detection; returns whether AVX is used (for the test of both paths;
+ * not thread-safe: call it while no simulation runs). */
+int fss_sim_cable_avx_(int on);
 
 #endif
