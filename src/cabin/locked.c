@@ -87,6 +87,14 @@ done:
     return st;
 }
 
+typedef double f2 __attribute__((vector_size(16)));
+static inline f2 ld2(const double *a) /* two consecutive doubles (unaligned) */
+{
+    f2 r;
+    memcpy(&r, a, sizeof r);
+    return r;
+}
+
 void cabin_locked_forces(const cabin_locked *L, const double R_[3][3], const double w_radps[3], const double acc[6],
                          const double g_mps2[3], double F_N[6], double *TA_Nm, double *TB_Nm, double Fg_N[6])
 {
@@ -98,18 +106,20 @@ void cabin_locked_forces(const cabin_locked *L, const double R_[3][3], const dou
     v3_store(m3_tmulv(R, v3_load(g_mps2)), u + 12);
     /* y = G u and the gravity columns' part: each output's sum over c in order, two outputs at a
      * time (a lane per output: the same operations as a sum per output) */
-    typedef double f2 __attribute__((vector_size(16)));
-    f2 acc2[CABIN_LOCKED_NOUT / 2] = {{0, 0}}, g2[3] = {{0, 0}};
-    for (int c = 0; c < CABIN_LOCKED_NU; c++) {
-        f2 uc = {u[c], u[c]}, col[CABIN_LOCKED_NOUT / 2];
-        memcpy(col, L->G[c], sizeof col);
-        for (int k = 0; k < CABIN_LOCKED_NOUT / 2; k++) acc2[k] += col[k] * uc;
-        if (c >= 12)
-            for (int k = 0; k < 3; k++) g2[k] += col[k] * uc;
+    f2 y01 = {0, 0}, y23 = y01, y45 = y01, y67 = y01, g01 = y01, g23 = y01, g45 = y01;
+    for (int c = 0; c < 12; c++) {
+        f2 uc = {u[c], u[c]};
+        y01 += ld2(L->G[c]) * uc, y23 += ld2(L->G[c] + 2) * uc, y45 += ld2(L->G[c] + 4) * uc, y67 += ld2(L->G[c] + 6) * uc;
     }
-    memcpy(y, acc2, sizeof y);
+    for (int c = 12; c < CABIN_LOCKED_NU; c++) { /* the gravity columns, also summed alone */
+        f2 uc = {u[c], u[c]}, c01 = ld2(L->G[c]) * uc, c23 = ld2(L->G[c] + 2) * uc, c45 = ld2(L->G[c] + 4) * uc;
+        y01 += c01, y23 += c23, y45 += c45, y67 += ld2(L->G[c] + 6) * uc;
+        g01 += c01, g23 += c23, g45 += c45;
+    }
+    f2 yv[4] = {y01, y23, y45, y67}, gv[3] = {g01, g23, g45};
+    memcpy(y, yv, sizeof y);
     memcpy(F_N, y, 6 * sizeof(double));
-    memcpy(Fg_N, g2, 6 * sizeof(double));
+    memcpy(Fg_N, gv, 6 * sizeof(double));
     *TA_Nm = y[6];
     *TB_Nm = y[7];
 }
