@@ -450,12 +450,13 @@ static void platform_R(const fss_sim *s, const double phi[3], eval_out *o)
  * the platform, solved in {C} where its spatial inertia is constant (tests/test_sim.c compares
  * it with the full evaluation). Leg forces are left to record() (cabin_locked_forces). full = 0
  * (RK4 stages 2-4): the platform's acceleration, the powers and the cable wrench, tensions and
- * rates only (no cable unit vectors and lengths, no SAS acceleration: the record's). */
-static int evaluate_locked_ex(fss_sim *s, const double y[NY], double F, int full, eval_out *o)
+ * rates only (no cable unit vectors and lengths, no SAS acceleration: the record's). have_R: the
+ * rotation and Jacobian of y are in o already (the step's first stage). */
+static int evaluate_locked_ex(fss_sim *s, const double y[NY], double F, int full, int have_R, eval_out *o)
 {
     const fss_model *m = s->m;
     const double *tv = y, *phi = y + 3, *v = y + 6, *w = y + 9;
-    platform_R(s, phi, o);
+    if (!have_R) platform_R(s, phi, o); /* have_R: o->R and o->Jinv are those of y already */
     double loss[6]; /* the cable dampers' power, cable by cable */
     cable_wrench_ex(m, &s->cw_soa, tv, CM33(o->R), v, w, full, s->perturbation, loss, &o->cable);
     double Ws[6] = {0}, Ps = 0; /* structural damping: zero without C_s (structural_damping's values) */
@@ -513,7 +514,7 @@ static int evaluate_locked_ex(fss_sim *s, const double y[NY], double F, int full
     return FSS_OK;
 }
 
-static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o) { return evaluate_locked_ex(s, y, F, 1, o); }
+static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o) { return evaluate_locked_ex(s, y, F, 1, 0, o); }
 
 /* One evaluation of the coupled equations of motion at y with SAS command cmd and wind force F.
  * Returns FSS_OK or an error status (singular pose). */
@@ -1153,7 +1154,10 @@ static int sense(fss_sim *s, double t)
         s->t_prev = t;
         /* what the instruments sense: 0..2 accelerometer, 3..5 angular accelerometer, 6..8 gyro */
         double R[3][3], u[9];
-        platform_rotation(s, s->y + 3, R);
+        if (s->locked) /* the step's rotation, already there (fss_sim_step): the same bits */
+            memcpy(R, s->ev.R, sizeof R);
+        else
+            platform_rotation(s, s->y + 3, R);
         m3 Rm = m3_load(CM33(R));
         v3 a = v3_load(acc);
         if (sd->accel_specific_force) a = m3_tmulv(Rm, v3_sub(a, v3_load(m->def.gravity_mps2)));
@@ -1396,8 +1400,10 @@ static void accumulate(fss_sim *s)
     }
     s->max_sas = max_of(s->max_sas, v3_norm(v3_load(r->sas_disp_m)));
     for (int i = 0; i < 6; i++) {
-        s->max_winch_v = max_of(s->max_winch_v, fabs(r->winch_rate_mps[i]));
-        s->max_winch_a = max_of(s->max_winch_a, fabs(s->winch_a[i]));
+        if (s->tracking) { /* (without a track both are 0 and their maxima stay) */
+            s->max_winch_v = max_of(s->max_winch_v, fabs(r->winch_rate_mps[i]));
+            s->max_winch_a = max_of(s->max_winch_a, fabs(s->winch_a[i]));
+        }
         s->max_T = max_of(s->max_T, r->cable_tension_N[i]);
         s->min_T = -max_of(-s->min_T, -r->cable_tension_N[i]);
     }
@@ -1494,6 +1500,8 @@ int fss_sim_step(fss_sim *s)
     s->wind_force = wind_at(s, t); /* held over the step */
     rotator_at(s, t);
     if (s->tracking) winch_servo(s, h);
+    if (s->locked) /* the rotation at the step's start, for the sensors and the first RK4 stage */
+        platform_R(s, s->y + 3, &s->ev);
     if (sense(s, t)) {
         stop_diverged(s, t, FSS_DIVERGED_SINGULAR);
         return 0;
@@ -1515,7 +1523,8 @@ int fss_sim_step(fss_sim *s)
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
     lumped_stage(s, 0, 0.0, h);
-    if (evaluate(s, t, s->y, &s->exec, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
+    if ((s->locked ? evaluate_locked_ex(s, s->y, s->wind_force, 1, 1, &s->ev) : evaluate(s, t, s->y, &s->exec, s->wind_force, &s->ev)) ||
+        record(s, t, &s->ev)) {
         stop_diverged(s, t, all_finite(s->y, NY) ? FSS_DIVERGED_SINGULAR : FSS_DIVERGED_NON_FINITE);
         return 0;
     }
@@ -1538,13 +1547,13 @@ int fss_sim_step(fss_sim *s)
     if (s->locked) { /* no lumped cables, no track: the platform's and the work's rows (mid = 24, end = 28) */
         derivative_locked(s->y, &s->ev, k1);
         RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k1[i]);
-        evaluate_locked_ex(s, yt, s->wind_force, 0, &s->ev2);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
         derivative_locked(yt, &s->ev2, k2);
         RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k2[i]);
-        evaluate_locked_ex(s, yt, s->wind_force, 0, &s->ev2);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
         derivative_locked(yt, &s->ev2, k3);
         RK_ROWS(yt[i] = s->y[i] + h * k3[i]);
-        evaluate_locked_ex(s, yt, s->wind_force, 0, &s->ev2);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
         derivative_locked(yt, &s->ev2, k4);
     } else {
         derivative(s, s->y, &s->ev, k1);
