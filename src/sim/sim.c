@@ -16,6 +16,7 @@
 #include "fss/wind.h"
 #include "math/lin6.h"
 #include "math/rotation.h"
+#include "math/rotation_inline.h"
 #include "math/vec3x2.h"
 #include "sim/compensation.h"
 #include "sim/series.h"
@@ -441,7 +442,7 @@ static void platform_rotation(const fss_sim *s, const double phi[3], double R[3]
 static void platform_R(const fss_sim *s, const double phi[3], eval_out *o)
 {
     m3 Re, J;
-    rot_exp_jlinv(v3_load(phi), &Re, &J);
+    rot_exp_jlinv_inline(v3_load(phi), &Re, &J); /* rot_exp_jlinv, inline here */
     m3_store(s->Rnom_identity ? Re : m3_mul(Re, m3_load(CM33(s->Rnom))), o->R);
     m3_store(J, o->Jinv);
 }
