@@ -75,13 +75,6 @@ file(GLOB FSS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*/*.c ${CMAKE_SO
 add_library(fss ${FSS_SOURCES})
 set_target_properties(fss PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                      C_VISIBILITY_PRESET default POSITION_INDEPENDENT_CODE ON)
-# The simulation's step without GCC's automatic vectorisation: it turned sim.c's short row loops and
-# copies (RK4 rows, derivative, records) into 16-byte loads of values just stored one at a time, a
-# store-to-load forwarding stall on the RK4 stages' critical path (measured: 0.120 -> 0.098 CPU-s
-# for the passive 1800-s command at 4 % more instructions; docs/performance.md). The explicit
-# two- and four-lane code (cable wrench, locked cabin) is unaffected, and so are the results:
-# automatic vectorisation never reorders a floating-point sum here (no -ffast-math).
-set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
 target_include_directories(fss
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)
@@ -89,6 +82,13 @@ target_include_directories(fss
 # direct dependency of libfss and of every executable, so it precedes libgsl's own libgslcblas
 target_link_libraries(fss PRIVATE PkgConfig::GSL PkgConfig::JANSSON
                       PkgConfig::LAPACKE Threads::Threads m slicot)
+# The simulation's step without GCC's automatic vectorisation: it turned sim.c's short row loops and
+# copies (RK4 rows, derivative, records) into 16-byte loads of values just stored one at a time, a
+# store-to-load forwarding stall on the RK4 stages' critical path (measured: 0.120 -> 0.098 CPU-s
+# for the passive 1800-s command at 4 % more instructions; docs/performance.md). The explicit
+# two- and four-lane code (cable wrench, locked cabin) is unaffected, and so are the results:
+# automatic vectorisation never reorders a floating-point sum here (no -ffast-math).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/sim/sim.c PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
 
 # the report module (report/, docs/report.md): layers core -> experiments -> figures -> documents.
 # Every report/experiments/NN_name.c is one experiment, run in the order of NN: the build gives
