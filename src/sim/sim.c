@@ -16,6 +16,7 @@
 #include "fss/wind.h"
 #include "math/lin6.h"
 #include "math/rotation.h"
+#include "math/rotation_inline.h"
 #include "math/vec3x2.h"
 #include "sim/compensation.h"
 #include "sim/series.h"
@@ -24,6 +25,15 @@
 #include "sim/sim_internal.h"
 
 #define CM66(a) ((const double(*)[6])(a))
+
+/* two consecutive doubles as one lane pair (unaligned 16-byte load and store) */
+static inline f2 f2_load(const double *a)
+{
+    f2 r;
+    memcpy(&r, a, sizeof r);
+    return r;
+}
+static inline void f2_store(double *a, f2 v) { memcpy(a, &v, sizeof v); }
 
 /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping, A-B drives; winches (tracking):
  * unstretched lengths and their rates */
@@ -48,6 +58,12 @@ typedef struct {
     double sas_acc[6];      /* SAS relative {B t_P''; B eps_P} actually used */
 } eval_out;
 
+/* The straight cables' attachment points in structure-of-arrays form: d[i][j], b[i][j] coordinate i
+ * of cable j's platform point (in {C}) and base point (fss_sim_create, from the model). */
+typedef struct {
+    double d[3][6], b[3][6];
+} cable_soa;
+
 struct fss_sim {
     const fss_model *m;
     fss_model mc;            /* model of the platform coupling: gravity 0 in the perturbation convention */
@@ -65,6 +81,8 @@ struct fss_sim {
     double lock_sas[12];     /* the SAS state it is locked in (y[12..23] at the start) */
     cabin_locked lk;
     mat6 lk_Minv;            /* inverse of its spatial inertia about O_C in {C} (the platform's as in Sect. 4) */
+    cable_soa cw_soa;        /* the straight cables' points for cable_wrench_ex */
+    double lk_MinvT[6][6];   /* its transpose: column j of lk_Minv in row j (two rows of the product at a time) */
     double lk_h[3];          /* first moment in the velocity terms (the platform's omitted when printed) */
     double lk_I[3][3];       /* inertia about O_C in {C} */
     double Rnom[3][3];       /* exp(cable.nominal_rotation_rad) */
@@ -238,25 +256,132 @@ static void structural_damping(const fss_sim *s, const fss_platform_state *p, do
     }
 }
 
+static void cable_soa_init(const fss_model *m, cable_soa *q)
+{
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 6; j++) q->d[i][j] = m->def.cable.platform_points_m[j][i], q->b[i][j] = m->def.cable.base_points_m[j][i];
+}
+
+/* Cables j .. j + N - 1 of cable_wrench_ex in the N lanes of the vector type V (I: its integer twin,
+ * LD/ST: its unaligned load and store): each lane does the same operations, in the same order, as
+ * cable_wrench_ex's two lanes and fss_cable_wrench (no contraction: the function is never built
+ * with FMA). Writes fx..nz, out's rates and tensions (lengths and unit vectors with full), loss. */
+#define CW_LANES(V, I, LD, ST, SQRT, j)                                                                                    \
+    do {                                                                                                               \
+        V dx = LD(q->d[0] + (j)), dy = LD(q->d[1] + (j)), dz = LD(q->d[2] + (j));                                     \
+        V rx = R_[0][0] * dx + R_[0][1] * dy + R_[0][2] * dz; /* G R_C d_j (m3_mulv) */                             \
+        V ry = R_[1][0] * dx + R_[1][1] * dy + R_[1][2] * dz;                                                         \
+        V rz = R_[2][0] * dx + R_[2][1] * dy + R_[2][2] * dz;                                                         \
+        V Sx = (t_m[0] + rx) - LD(q->b[0] + (j)), Sy = (t_m[1] + ry) - LD(q->b[1] + (j));                            \
+        V Sz = (t_m[2] + rz) - LD(q->b[2] + (j)); /* Eq. (6) */                                                        \
+        V Sdx = v_mps[0] + (w_radps[1] * rz - w_radps[2] * ry); /* Eq. (9) */                                          \
+        V Sdy = v_mps[1] + (w_radps[2] * rx - w_radps[0] * rz);                                                        \
+        V Sdz = v_mps[2] + (w_radps[0] * ry - w_radps[1] * rx);                                                        \
+        V L = Sx * Sx + Sy * Sy + Sz * Sz;                                                                             \
+        L = SQRT(L); /* Eq. (7) */                                                                                     \
+        V il = 1.0 / L;                                                                                                \
+        V ux = il * Sx, uy = il * Sy, uz = il * Sz; /* Eq. (8) */                                                      \
+        V Ld = ux * Sdx + uy * Sdy + uz * Sdz;      /* Eq. (10) */                                                     \
+        V F = LD(k->stiffness_npm + (j)) * (L - LD(k->unstretched_m + (j))) + zeta * Ld; /* Eq. (11) */              \
+        if (pretensioned) { /* a cable cannot push */                                                                  \
+            I neg = F < 0.0;                                                                                           \
+            F = (V)((I)F & ~neg);                                                                                      \
+            for (int l_ = 0; l_ < (int)(sizeof(V) / sizeof(double)); l_++) slack -= (int)neg[l_];                     \
+        }                                                                                                              \
+        V mF = -F;                                                                                                     \
+        V fxx = mF * ux, fyy = mF * uy, fzz = mF * uz; /* the cable pulls D_j towards c_j */                           \
+        ST(fx + (j), fxx), ST(fy + (j), fyy), ST(fz + (j), fzz);                                                       \
+        ST(nx + (j), ry * fzz - rz * fyy), ST(ny + (j), rz * fxx - rx * fzz), ST(nz + (j), rx * fyy - ry * fxx);       \
+        ST(out->rate_mps + (j), Ld);                                                                                   \
+        ST(out->tension_N + (j), F);                                                                                   \
+        if (full) {                                                                                                    \
+            ST(out->length_m + (j), L);                                                                                \
+            for (int l_ = 0; l_ < (int)(sizeof(V) / sizeof(double)); l_++)                                            \
+                out->unit[(j) + l_][0] = ux[l_], out->unit[(j) + l_][1] = uy[l_], out->unit[(j) + l_][2] = uz[l_];     \
+        }                                                                                                              \
+        if (loss) {                                                                                                    \
+            V p = zeta * Ld * Ld;                                                                                      \
+            if (!all_loss) p = (V)((I)p & (I)(F > 0.0));                                                               \
+            ST(loss + (j), p);                                                                                         \
+        }                                                                                                              \
+    } while (0)
+
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(FSS_NO_AVX)
+#define FSS_CW_AVX 1
+/* cable_wrench_ex's straight cables with AVX: cables 0-3 in four lanes, 4-5 in two; the same bits
+ * as the two-lane version (tests/test_sim.c: test_cable_wrench_lanes runs both). */
+static int cw_avx; /* the CPU has AVX (set when the library is loaded) */
+__attribute__((constructor)) static void cw_avx_detect(void)
+{
+    __builtin_cpu_init();
+    cw_avx = __builtin_cpu_supports("avx");
+}
+typedef double f4 __attribute__((vector_size(32)));
+typedef long long i4 __attribute__((vector_size(32)));
+typedef long long i2x __attribute__((vector_size(16)));
+#define F4_LD(a) __extension__({ f4 r_; memcpy(&r_, (a), sizeof r_); r_; })
+#define F4_ST(a, v) __extension__({ f4 v_ = (v); memcpy((a), &v_, sizeof v_); })
+#define F2_LD(a) f2_load(a)
+#define F2_ST(a, v) f2_store((a), (v))
+__attribute__((target("avx"))) static void cable_wrench_avx(const fss_model *m, const cable_soa *q, const double t_m[3],
+                                                           const double R_[3][3], const double v_mps[3],
+                                                           const double w_radps[3], int full, int all_loss, double loss[6],
+                                                           fss_cable_forces *out)
+{
+    const fss_cable_def *c = &m->def.cable;
+    const fss_cable_model *k = &m->cable;
+    const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
+    const double zeta = c->damping_nspm;
+    double fx[6], fy[6], fz[6], nx[6], ny[6], nz[6];
+    int slack = 0;
+    CW_LANES(f4, i4, F4_LD, F4_ST, __builtin_ia32_sqrtpd256, 0); /* vsqrtpd: correctly rounded, as sqrt */
+    CW_LANES(f2, i2x, F2_LD, F2_ST, __builtin_ia32_sqrtpd, 4);
+    v3 Fs = v3_zero(), N = v3_zero();
+    for (int j = 0; j < 6; j++) {
+        Fs = v3_add(Fs, v3_make(fx[j], fy[j], fz[j]));
+        N = v3_add(N, v3_make(nx[j], ny[j], nz[j]));
+    }
+    out->slack_count = slack;
+    v3_store(Fs, out->force_N);
+    v3_store(N, out->moment_Nm);
+}
+#endif
+
 /* fss_cable_wrench (Eqs. 6-11) for straight cables, two cables at a time: each lane does that
  * function's operations, and the wrench is summed cable by cable in its order, so the result is
  * the same bit for bit (tests/test_sim.c: test_cable_wrench_lanes); other cable models: the
- * library's. */
-static void cable_wrench(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
-                         const double w_radps[3], fss_cable_forces *out)
+ * library's. Lanes are stored as pairs (structure of arrays) and the sums read them back in the
+ * cable order. full = 0: the wrench, tensions, rates and slack count only (unit vectors and lengths
+ * are left as they were: what an RK4 stage after the first needs). loss (may be NULL): each cable's
+ * damping power zeta Ldot^2 (as (zeta Ldot) Ldot) where it counts (every cable with all_loss, else a
+ * taut one, F > 0), +0 elsewhere. */
+static inline void cable_wrench_ex(const fss_model *m, const cable_soa *q, const double t_m[3], const double R_[3][3],
+                                   const double v_mps[3], const double w_radps[3], int full, int all_loss, double loss[6],
+                                   fss_cable_forces *out)
 {
     const fss_cable_def *c = &m->def.cable;
+    typedef long long i2 __attribute__((vector_size(16)));
     if (c->model != FSS_CABLE_STRAIGHT) {
         fss_cable_wrench(m, t_m, R_, v_mps, w_radps, out);
+        if (loss)
+            for (int i = 0; i < 6; i++)
+                loss[i] = all_loss || out->tension_N[i] > 0 ? c->damping_nspm * out->rate_mps[i] * out->rate_mps[i] : 0.0;
         return;
     }
-    typedef long long i2 __attribute__((vector_size(16)));
+#if FSS_CW_AVX
+    if (q && cw_avx) {
+        cable_wrench_avx(m, q, t_m, R_, v_mps, w_radps, full, all_loss, loss, out);
+        return;
+    }
+#else
+    (void)q;
+#endif
     const fss_cable_model *k = &m->cable;
     const int pretensioned = c->convention == FSS_CABLE_PRETENSIONED;
     m3 R = m3_load(R_);
     v3x2 t = v3x2_bcast(v3_load(t_m)), v = v3x2_bcast(v3_load(v_mps)), w = v3x2_bcast(v3_load(w_radps));
     f2 one = f2_set(1.0), zeta = f2_set(c->damping_nspm);
-    v3 fj[6], rj[6];
+    double fx[6], fy[6], fz[6], nx[6], ny[6], nz[6]; /* each cable's force and moment about O_C */
     i2 slack = {0, 0};
     for (int j = 0; j < 6; j += 2) {
         v3x2 r = m3_mulv2(R, v3x2_load2(c->platform_points_m, j));       /* G R_C d_j */
@@ -265,31 +390,43 @@ static void cable_wrench(const fss_model *m, const double t_m[3], const double R
         f2 L = f2_sqrt(v3x2_dot(S, S));                                    /* Eq. (7) */
         v3x2 u = v3x2_scale(S, one / L);                                   /* Eq. (8) */
         f2 Ld = v3x2_dot(u, Sdot);                                         /* Eq. (10) */
-        f2 F = f2_make(k->stiffness_npm[j], k->stiffness_npm[j + 1]) * (L - f2_make(k->unstretched_m[j], k->unstretched_m[j + 1])) +
-               zeta * Ld;                                                  /* Eq. (11) */
+        f2 F = f2_load(k->stiffness_npm + j) * (L - f2_load(k->unstretched_m + j)) + zeta * Ld; /* Eq. (11) */
         if (pretensioned) { /* a cable cannot push */
             i2 neg = F < f2_set(0.0);
             F = (f2)((i2)F & ~neg);
             slack -= neg;
         }
         v3x2 f = v3x2_scale(u, -F); /* the cable pulls D_j towards c_j */
-        for (int l = 0; l < 2; l++) {
-            out->length_m[j + l] = L[l];
-            out->rate_mps[j + l] = Ld[l];
-            out->tension_N[j + l] = F[l];
-            v3_store(v3x2_lane(u, l), out->unit[j + l]);
-            fj[j + l] = v3x2_lane(f, l);
-            rj[j + l] = v3x2_lane(r, l);
+        v3x2 n = v3x2_cross(r, f);
+        f2_store(fx + j, f.x), f2_store(fy + j, f.y), f2_store(fz + j, f.z);
+        f2_store(nx + j, n.x), f2_store(ny + j, n.y), f2_store(nz + j, n.z);
+        f2_store(out->rate_mps + j, Ld);
+        f2_store(out->tension_N + j, F);
+        if (full) {
+            f2_store(out->length_m + j, L);
+            v3x2_store2(u, out->unit, j);
+        }
+        if (loss) {
+            f2 p = zeta * Ld * Ld;
+            if (!all_loss) p = (f2)((i2)p & (i2)(F > f2_set(0.0)));
+            f2_store(loss + j, p);
         }
     }
     v3 Fs = v3_zero(), N = v3_zero();
     for (int j = 0; j < 6; j++) {
-        Fs = v3_add(Fs, fj[j]);
-        N = v3_add(N, v3_cross(rj[j], fj[j]));
+        Fs = v3_add(Fs, v3_make(fx[j], fy[j], fz[j]));
+        N = v3_add(N, v3_make(nx[j], ny[j], nz[j]));
     }
     out->slack_count = (int)(slack[0] + slack[1]);
     v3_store(Fs, out->force_N);
     v3_store(N, out->moment_Nm);
+}
+
+/* Every output of fss_cable_wrench (the first RK4 stage, the coupled cabin). */
+static void cable_wrench(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
+                         const double w_radps[3], fss_cable_forces *out)
+{
+    cable_wrench_ex(m, NULL, t_m, R_, v_mps, w_radps, 1, 1, NULL, out);
 }
 
 /* fss_platform_rotation with the nominal rotation kept (the product with an identity nominal
@@ -305,25 +442,31 @@ static void platform_rotation(const fss_sim *s, const double phi[3], double R[3]
 static void platform_R(const fss_sim *s, const double phi[3], eval_out *o)
 {
     m3 Re, J;
-    rot_exp_jlinv(v3_load(phi), &Re, &J);
+    rot_exp_jlinv_inline(v3_load(phi), &Re, &J); /* rot_exp_jlinv, inline here */
     m3_store(s->Rnom_identity ? Re : m3_mul(Re, m3_load(CM33(s->Rnom))), o->R);
     m3_store(J, o->Jinv);
 }
 
 /* The locked cabin: the evaluation of the same equations with the cabin as one rigid body of
  * the platform, solved in {C} where its spatial inertia is constant (tests/test_sim.c compares
- * it with the full evaluation). Leg forces are left to record() (cabin_locked_forces). */
-static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o)
+ * it with the full evaluation). Leg forces are left to record() (cabin_locked_forces). full = 0
+ * (RK4 stages 2-4): the platform's acceleration, the powers and the cable wrench, tensions and
+ * rates only (no cable unit vectors and lengths, no SAS acceleration: the record's). have_R: the
+ * rotation and Jacobian of y are in o already (the step's first stage). */
+static int evaluate_locked_ex(fss_sim *s, const double y[NY], double F, int full, int have_R, eval_out *o)
 {
     const fss_model *m = s->m;
     const double *tv = y, *phi = y + 3, *v = y + 6, *w = y + 9;
-    platform_R(s, phi, o);
-    cable_wrench(m, tv, CM33(o->R), v, w, &o->cable);
-    fss_platform_state ps;
-    platform_of(y, &ps);
-    F = wind_force_relative(s, F, &ps, CM33(o->R)); /* issue 10: relative wind, structural damping */
-    double Ws[6], Ps;
-    structural_damping(s, &ps, Ws, &Ps);
+    if (!have_R) platform_R(s, phi, o); /* have_R: o->R and o->Jinv are those of y already */
+    double loss[6]; /* the cable dampers' power, cable by cable */
+    cable_wrench_ex(m, &s->cw_soa, tv, CM33(o->R), v, w, full, s->perturbation, loss, &o->cable);
+    double Ws[6] = {0}, Ps = 0; /* structural damping: zero without C_s (structural_damping's values) */
+    if (m->def.wind.relative_velocity || s->has_cs) {
+        fss_platform_state ps;
+        platform_of(y, &ps);
+        F = wind_force_relative(s, F, &ps, CM33(o->R)); /* issue 10: relative wind, structural damping */
+        structural_damping(s, &ps, Ws, &Ps);
+    }
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
     m3 R = m3_load(CM33(o->R));
     v3 pw = m3_mulv(R, v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
@@ -347,19 +490,32 @@ static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o
         mb = v3_add(mb, v3_cross(hc, gb));
     }
     double rhs[6] = {fb.x, fb.y, fb.z, mb.x, mb.y, mb.z}, ab[6];
-    mat6_mulv(&s->lk_Minv, rhs, ab);
+    { /* mat6_mulv(&s->lk_Minv, rhs, ab), rows two at a time: each row's sum over j in order */
+        f2 a01 = f2_set(0.0), a23 = a01, a45 = a01;
+        for (int j = 0; j < 6; j++) {
+            f2 x = f2_set(rhs[j]);
+            a01 += f2_load(s->lk_MinvT[j]) * x;
+            a23 += f2_load(s->lk_MinvT[j] + 2) * x;
+            a45 += f2_load(s->lk_MinvT[j] + 4) * x;
+        }
+        f2_store(ab, a01), f2_store(ab + 2, a23), f2_store(ab + 4, a45);
+    }
     v3_store(m3_mulv(R, v3_load(ab)), o->acc);
     v3_store(m3_mulv(R, v3_load(ab + 3)), o->acc + 3);
-    memset(o->sas_acc, 0, sizeof o->sas_acc);
+    if (full) memset(o->sas_acc, 0, sizeof o->sas_acc);
     v3 vpt = v3_add(v3_load(v), v3_cross(v3_load(w), pw));
     o->power[0] = v3_dot(v3_load(Fv), vpt);
     o->power[1] = 0; /* the legs do not move */
-    o->power[2] = Ps; /* structural damping, then the cable dampers */
+    /* structural damping, then the cable dampers in cable order (a cable that does not count adds
+     * +0: the same sum, which is never -0) */
+    double p2 = Ps;
+    for (int i = 0; i < 6; i++) p2 += loss[i];
+    o->power[2] = p2;
     o->power[3] = 0; /* nor the rotator */
-    for (int i = 0; i < 6; i++)
-        if (s->perturbation || o->cable.tension_N[i] > 0) o->power[2] += m->def.cable.damping_nspm * o->cable.rate_mps[i] * o->cable.rate_mps[i];
     return FSS_OK;
 }
+
+static int evaluate_locked(fss_sim *s, const double y[NY], double F, eval_out *o) { return evaluate_locked_ex(s, y, F, 1, 0, o); }
 
 /* One evaluation of the coupled equations of motion at y with SAS command cmd and wind force F.
  * Returns FSS_OK or an error status (singular pose). */
@@ -521,6 +677,20 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
     v3_store(drho, dy + 15);
 }
 
+/* derivative() of the locked cabin, only the rows RK4 advances: platform (0..11) and work (24..27). */
+static inline void derivative_locked(const double y[NY], const eval_out *o, double dy[NY])
+{
+    m3 Jp = m3_load(CM33(o->Jinv)); /* from the evaluation at the same y */
+    v3 dphi = m3_mulv(Jp, v3_make(y[9], y[10], y[11]));
+    for (int i = 0; i < 3; i++) {
+        dy[i] = y[6 + i];
+        dy[6 + i] = o->acc[i];
+        dy[9 + i] = o->acc[3 + i];
+    }
+    v3_store(dphi, dy + 3);
+    for (int i = 0; i < 4; i++) dy[24 + i] = o->power[i];
+}
+
 static double wind_at(fss_sim *s, double t)
 {
     const fss_model *m = s->m;
@@ -567,6 +737,8 @@ static int locked_init(fss_sim *s)
     for (int i = 0; i < 6; i++)
         for (int j = 0; j < 6; j++) M.a[i][j] += s->lk.reaction[i][j];
     if (mat6_inverse(&M, &s->lk_Minv)) return FSS_ERR_SINGULAR;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 6; j++) s->lk_MinvT[j][i] = s->lk_Minv.a[i][j];
     int printed = m->def.cable.platform_equation == FSS_EQ_PRINTED;
     v3 hp = printed ? v3_zero() : v3_scale(v3_load(s->platform.com_m), s->platform.mass_kg);
     v3_store(v3_add(hp, v3_load(s->lk.moment_kgm)), s->lk_h);
@@ -716,6 +888,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     set_initial_state(s);
     /* the built-in 'none' controller never moves the SAS and the rotator stays put (until a
      * trajectory is set): the cabin is locked, one rigid body with the platform */
+    cable_soa_init(m, &s->cw_soa);
     s->locked = !controller && m->def.control.kind == FSS_CONTROL_NONE && !s->continuous &&
                 m->def.cable.model != FSS_CABLE_LUMPED; /* the chains enter in evaluate() only */
     memcpy(s->lock_sas, s->y + 12, sizeof s->lock_sas);
@@ -982,7 +1155,10 @@ static int sense(fss_sim *s, double t)
         s->t_prev = t;
         /* what the instruments sense: 0..2 accelerometer, 3..5 angular accelerometer, 6..8 gyro */
         double R[3][3], u[9];
-        platform_rotation(s, s->y + 3, R);
+        if (s->locked) /* the step's rotation, already there (fss_sim_step): the same bits */
+            memcpy(R, s->ev.R, sizeof R);
+        else
+            platform_rotation(s, s->y + 3, R);
         m3 Rm = m3_load(CM33(R));
         v3 a = v3_load(acc);
         if (sd->accel_specific_force) a = m3_tmulv(Rm, v3_sub(a, v3_load(m->def.gravity_mps2)));
@@ -1225,8 +1401,10 @@ static void accumulate(fss_sim *s)
     }
     s->max_sas = max_of(s->max_sas, v3_norm(v3_load(r->sas_disp_m)));
     for (int i = 0; i < 6; i++) {
-        s->max_winch_v = max_of(s->max_winch_v, fabs(r->winch_rate_mps[i]));
-        s->max_winch_a = max_of(s->max_winch_a, fabs(s->winch_a[i]));
+        if (s->tracking) { /* (without a track both are 0 and their maxima stay) */
+            s->max_winch_v = max_of(s->max_winch_v, fabs(r->winch_rate_mps[i]));
+            s->max_winch_a = max_of(s->max_winch_a, fabs(s->winch_a[i]));
+        }
         s->max_T = max_of(s->max_T, r->cable_tension_N[i]);
         s->min_T = -max_of(-s->min_T, -r->cable_tension_N[i]);
     }
@@ -1239,22 +1417,28 @@ static void accumulate(fss_sim *s)
 static int all_finite(const double *y, int n)
 {
     /* without a branch per value: y * 0 is 0 for a finite y and NaN for an infinite or NaN one;
-     * two values at a time */
-    f2 z2 = f2_set(0.0);
+     * two values at a time, four independent sums */
+    f2 z0 = f2_set(0.0), z1 = z0, z2 = z0, z3 = z0, zero = z0;
     int i = 0;
-    for (; i + 2 <= n; i += 2) z2 += f2_make(y[i], y[i + 1]) * f2_set(0.0);
-    double z = z2[0] + z2[1];
+    for (; i + 8 <= n; i += 8) {
+        z0 += f2_load(y + i) * zero;
+        z1 += f2_load(y + i + 2) * zero;
+        z2 += f2_load(y + i + 4) * zero;
+        z3 += f2_load(y + i + 6) * zero;
+    }
+    for (; i + 2 <= n; i += 2) z0 += f2_load(y + i) * zero;
+    f2 z2s = (z0 + z1) + (z2 + z3);
+    double z = z2s[0] + z2s[1];
     for (; i < n; i++) z += y[i] * 0.0;
     return z == 0.0;
 }
 
-/* Every number of a record is finite (the doubles lead the struct, before slack_count). */
+/* Every number of a record is finite (the doubles lead the struct, before slack_count: read in
+ * place, as doubles). */
 static int record_finite(const fss_sim_record *r)
 {
     enum { ND = offsetof(fss_sim_record, slack_count) / sizeof(double) };
-    double d[ND];
-    memcpy(d, r, sizeof d);
-    return all_finite(d, ND);
+    return all_finite((const double *)(const void *)r, ND);
 }
 
 static void stop_diverged(fss_sim *s, double t, int reason)
@@ -1317,6 +1501,8 @@ int fss_sim_step(fss_sim *s)
     s->wind_force = wind_at(s, t); /* held over the step */
     rotator_at(s, t);
     if (s->tracking) winch_servo(s, h);
+    if (s->locked) /* the rotation at the step's start, for the sensors and the first RK4 stage */
+        platform_R(s, s->y + 3, &s->ev);
     if (sense(s, t)) {
         stop_diverged(s, t, FSS_DIVERGED_SINGULAR);
         return 0;
@@ -1338,7 +1524,8 @@ int fss_sim_step(fss_sim *s)
     /* classical RK4 (Eq. 12 recurrence), wind and command held over the step */
     double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
     lumped_stage(s, 0, 0.0, h);
-    if (evaluate(s, t, s->y, &s->exec, s->wind_force, &s->ev) || record(s, t, &s->ev)) {
+    if ((s->locked ? evaluate_locked_ex(s, s->y, s->wind_force, 1, 1, &s->ev) : evaluate(s, t, s->y, &s->exec, s->wind_force, &s->ev)) ||
+        record(s, t, &s->ev)) {
         stop_diverged(s, t, all_finite(s->y, NY) ? FSS_DIVERGED_SINGULAR : FSS_DIVERGED_NON_FINITE);
         return 0;
     }
@@ -1349,7 +1536,6 @@ int fss_sim_step(fss_sim *s)
         return 0;
     }
     accumulate(s);
-    derivative(s, s->y, &s->ev, k1);
     /* a locked SAS's rows have zero derivative: they stay (the same values, not recomputed); so do
      * the winches' rows without a track */
     const int mid = s->locked ? 24 : 12, end = s->tracking ? NY : Y_WINCH;
@@ -1358,19 +1544,34 @@ int fss_sim_step(fss_sim *s)
         for (int i = 0; i < 12; i++) stmt;              \
         for (int i = mid; i < end; i++) stmt;           \
     } while (0)
-    memcpy(yt + 12, s->y + 12, 12 * sizeof(double));
-    RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k1[i]);
-    lumped_stage(s, 1, 0.5, h);
-    int st = evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
-    derivative(s, yt, &s->ev2, k2);
-    RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k2[i]);
-    lumped_stage(s, 2, 0.5, h);
-    st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
-    derivative(s, yt, &s->ev2, k3);
-    RK_ROWS(yt[i] = s->y[i] + h * k3[i]);
-    lumped_stage(s, 3, 1.0, h);
-    st = st ? st : evaluate(s, t + h, yt, &s->exec, s->wind_force, &s->ev2);
-    derivative(s, yt, &s->ev2, k4);
+    int st = 0;
+    if (s->locked) { /* no lumped cables, no track: the platform's and the work's rows (mid = 24, end = 28) */
+        derivative_locked(s->y, &s->ev, k1);
+        RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k1[i]);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
+        derivative_locked(yt, &s->ev2, k2);
+        RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k2[i]);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
+        derivative_locked(yt, &s->ev2, k3);
+        RK_ROWS(yt[i] = s->y[i] + h * k3[i]);
+        evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
+        derivative_locked(yt, &s->ev2, k4);
+    } else {
+        derivative(s, s->y, &s->ev, k1);
+        memcpy(yt + 12, s->y + 12, 12 * sizeof(double));
+        RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k1[i]);
+        lumped_stage(s, 1, 0.5, h);
+        st = evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
+        derivative(s, yt, &s->ev2, k2);
+        RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k2[i]);
+        lumped_stage(s, 2, 0.5, h);
+        st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->exec, s->wind_force, &s->ev2);
+        derivative(s, yt, &s->ev2, k3);
+        RK_ROWS(yt[i] = s->y[i] + h * k3[i]);
+        lumped_stage(s, 3, 1.0, h);
+        st = st ? st : evaluate(s, t + h, yt, &s->exec, s->wind_force, &s->ev2);
+        derivative(s, yt, &s->ev2, k4);
+    }
     RK_ROWS(s->y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
 #undef RK_ROWS
     lumped_update(s, h);
@@ -1568,9 +1769,29 @@ void fss_sim_set_ext_wrench_(fss_sim *s, const double W[6]) { memcpy(s->ext_wren
 void fss_sim_cable_wrench_(const fss_model *m, const double t_m[3], const double R[3][3], const double v_mps[3],
                            const double w_radps[3], fss_cable_forces *out)
 {
-    cable_wrench(m, t_m, R, v_mps, w_radps, out);
+    cable_soa q;
+    cable_soa_init(m, &q);
+    cable_wrench_ex(m, &q, t_m, R, v_mps, w_radps, 1, 1, NULL, out);
 }
 
+void fss_sim_cable_wrench_stage_(const fss_model *m, const double t_m[3], const double R[3][3], const double v_mps[3],
+                                 const double w_radps[3], int all_loss, double loss_W[6], fss_cable_forces *out)
+{
+    cable_soa q;
+    cable_soa_init(m, &q);
+    cable_wrench_ex(m, &q, t_m, R, v_mps, w_radps, 0, all_loss, loss_W, out);
+}
+
+int fss_sim_cable_avx_(int on)
+{
+#if FSS_CW_AVX
+    cw_avx = on && __builtin_cpu_supports("avx");
+    return cw_avx;
+#else
+    (void)on;
+    return 0;
+#endif
+}
 
 /* after the pose history: the executed command (servo lag), the delayed commands, the sensors'
  * anti-alias filters (issue 10) */
