@@ -75,6 +75,16 @@ file(GLOB FSS_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*/*.c ${CMAKE_SO
 add_library(fss ${FSS_SOURCES})
 set_target_properties(fss PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                      C_VISIBILITY_PRESET default POSITION_INDEPENDENT_CODE ON)
+# the cabin stage's AVX2 build (src/cabin/stage_avx2.c, chosen at run time; docs/performance.md):
+# x86-64 and a compiler with -mavx2; never FMA, so both builds round alike
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  check_c_compiler_flag("-mavx2 -mno-fma -ffp-contract=off" FSS_HAVE_MAVX2)
+endif()
+if(FSS_HAVE_MAVX2)
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/src/cabin/stage_avx2.c PROPERTIES
+                              COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off")
+  target_compile_definitions(fss PRIVATE FSS_HAVE_AVX2=1)
+endif()
 target_include_directories(fss
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_BINARY_DIR}/generated)

@@ -902,6 +902,71 @@ static void test_stage(void)
            "wrench %.2g\n", worst[0], worst[1], worst[2], worst[3], worst[4]);
 }
 
+/* ==== 10b. the stage's two instruction-set builds (stage.c, stage_avx2.c) give the same bits ====
+ * Random motions as above, both presets' legs and general legs, rotator moving or at rest, the
+ * platform acceleration zero (the simulation's case) or not, statics: every output of the
+ * generic and the AVX2 pair compared with memcmp. Reports (and passes) when the processor has no
+ * AVX2 (the generic pair is then the only one). */
+static void test_stage_isa(void)
+{
+    if (!cabin_stage_avx2()) {
+        printf("stage AVX2 build: not available on this processor/build (generic only)\n");
+        return;
+    }
+    int n = sanitized() ? 20 : 200, compared = 0;
+    for (int variant = 0; variant < 3; variant++) {
+        fss_model_def d = fss_default_model_def(variant == 1 ? FSS_PRESET_PHYSICAL : FSS_PRESET_PAPER);
+        if (variant == 2) {
+            d.sas.leg_base_side.com_m[1] = 0.05, d.sas.leg_base_side.com_m[2] = -0.03;
+            double J[3][3] = {{1830, 40, -25}, {40, 690, 12}, {-25, 12, 650}};
+            memcpy(d.sas.leg_base_side.inertia_kgm2, J, sizeof J);
+        }
+        fss_model m;
+        char err[256];
+        CHECK_MSG(fss_model_init(&m, &d, err, sizeof err) == FSS_OK, "%s", err);
+        cabin_stage sg, sv;
+        memset(&sg, 0, sizeof sg);
+        memset(&sv, 0, sizeof sv);
+        for (int trial = 0; trial < n; trial++) {
+            traj T = traj_rand(&m, 1);
+            fss_cabin_motion in;
+            traj_motion(&m, &T, 10 * urand(), &in);
+            if (trial % 2) in.thA_radps = in.thA_radps2 = in.thB_radps = in.thB_radps2 = 0;
+            if (trial % 3) { /* the simulation's stage: zero platform acceleration */
+                memset(in.aC_mps2, 0, sizeof in.aC_mps2);
+                memset(in.eC_radps2, 0, sizeof in.eC_radps2);
+            }
+            double acc[6];
+            for (int i = 0; i < 6; i++) acc[i] = srand1(0.5);
+            m3 BRP = rot_zyx(in.angP_rad[0], in.angP_rad[1], in.angP_rad[2]);
+            double BRPa[3][3];
+            m3_store(BRP, BRPa);
+            fss_cabin_kin kg, kv;
+            memset(&kg, 0, sizeof kg);
+            memset(&kv, 0, sizeof kv);
+            CHECK(cabin_stage_eval_generic(&m, &in, (const double(*)[3])BRPa, &kg, &sg) == FSS_OK);
+            CHECK(cabin_stage_eval_avx2(&m, &in, (const double(*)[3])BRPa, &kv, &sv) == FSS_OK);
+            CHECK_MSG(memcmp(&sg, &sv, sizeof sg) == 0, "stage state differs (variant %d, trial %d)", variant, trial);
+            CHECK_MSG(memcmp(&kg, &kv, sizeof kg) == 0, "stage kinematics differ (variant %d, trial %d)", variant, trial);
+            for (int statics = 0; statics < 2; statics++) {
+                cabin_hcache hg, hv;
+                fss_cabin_forces fg, fv;
+                memset(&hg, 0, sizeof hg);
+                memset(&hv, 0, sizeof hv);
+                memset(&fg, 0, sizeof fg);
+                memset(&fv, 0, sizeof fv);
+                const double *g = statics ? m.def.gravity_mps2 : NULL;
+                CHECK(cabin_stage_forces_generic(&m, &kg, &sg, acc, g, &hg, &fg) == FSS_OK);
+                CHECK(cabin_stage_forces_avx2(&m, &kv, &sv, acc, g, &hv, &fv) == FSS_OK);
+                CHECK_MSG(memcmp(&fg, &fv, sizeof fg) == 0, "stage forces differ (variant %d, trial %d)", variant, trial);
+                CHECK_MSG(memcmp(&hg, &hv, sizeof hg) == 0, "H's LU differs (variant %d, trial %d)", variant, trial);
+                compared++;
+            }
+        }
+    }
+    printf("stage AVX2 build vs generic: %d evaluations, the same bits\n", compared);
+}
+
 /* ==== 11. the spatial-inertia solve (math/lin6.c) against the general LU ==== */
 static void test_spatial_solve(void)
 {
@@ -941,6 +1006,7 @@ int main(void)
     test_reaction_inertia();
     test_details();
     test_stage();
+    test_stage_isa();
     test_spatial_solve();
     return test_report("test_cabin");
 }

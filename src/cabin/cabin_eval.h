@@ -96,6 +96,19 @@ int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const doubl
  * stage). Returns FSS_OK or FSS_ERR_SINGULAR. */
 int cabin_stage_forces(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
                        const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out);
+/* The same two functions for each instruction set (stage.c, stage_avx2.c): cabin_stage_eval and
+ * cabin_stage_forces call the AVX2 pair when cabin_stage_avx2() (built with FSS_HAVE_AVX2 and the
+ * processor has it), the generic pair otherwise; both give the same bits (tests/test_cabin.c).
+ * Without FSS_HAVE_AVX2 the _avx2 pair is the generic one. */
+int cabin_stage_avx2(void);
+int cabin_stage_eval_generic(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
+                             cabin_stage *st);
+int cabin_stage_forces_generic(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
+                               const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out);
+int cabin_stage_eval_avx2(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
+                          cabin_stage *st);
+int cabin_stage_forces_avx2(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
+                            const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out);
 /* The cabin's wrench on the platform (force; moment about O_C; global) at the platform
  * acceleration acc: w0 - A acc (the cab_force_N, cab_moment_Nm of fss_cabin_dynamics). */
 void cabin_stage_wrench(const cabin_stage *st, const double acc[6], double w[6]);
