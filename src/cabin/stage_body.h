@@ -30,9 +30,11 @@
 
 #include "cabin/cabin_eval.h"
 #include "cabin/cabin_internal.h"
+#include "math/lin6_lu.h"
 #include "math/vec3x2.h"
 
 #define CM3(a) ((const double(*)[3])(a))
+#define CM6(a) ((const double(*)[6])(a))
 
 /* A leg part symmetric about the leg axis (Ibody = diag(a, b, b)) with its mass centre on it. */
 static int part_axial(const fss_body_def *b)
@@ -473,18 +475,19 @@ int STAGE_FN(cabin_stage_forces)(const fss_model *m, const fss_cabin_kin *k, con
         MAs = v3_add(MAs, v3_sub(v3_cross(v3_sub(rB, rM), v3_add(fL, fU)), D));
     }
     N[0] = nf.x, N[1] = nf.y, N[2] = nf.z, N[3] = nm.x, N[4] = nm.y, N[5] = nm.z;
-    if (!hc->have) {
-        mat6 H; /* Eq. (29): columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i; the pose's alone */
+    if (!hc->have) { /* mat6_lu_factor of H, inline (this file's instruction set) */
+        double(*H)[6] = hc->lu.a; /* Eq. (29): columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i; the pose's alone */
         for (int i = 0; i < 6; i++) {
             v3 s = v3_load(st->s[i]), rho = v3_cross(v3_load(st->brp_m[i]), s);
-            H.a[0][i] = s.x, H.a[1][i] = s.y, H.a[2][i] = s.z;
-            H.a[3][i] = rho.x, H.a[4][i] = rho.y, H.a[5][i] = rho.z;
+            H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
+            H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
         }
-        mat6_lu_factor(&H, &hc->lu);
+        hc->lu.ok = lu6(hc->lu.a, hc->lu.piv, &hc->lu.minpiv, &hc->lu.maxpiv) == 0;
         hc->have = 1;
     }
-    if (!hc->lu.ok || !(mat6_lu_pivot_ratio(&hc->lu) <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
-    mat6_lu_solve(&hc->lu, N, FLeg);
+    if (!hc->lu.ok || !(hc->lu.maxpiv / hc->lu.minpiv <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
+    memcpy(FLeg, N, sizeof FLeg); /* mat6_lu_solve */
+    lu6_solve(CM6(hc->lu.a), hc->lu.piv, FLeg);
     for (int i = 0; i < 6; i++) {
         out->L_m[i] = k->L_m[i];
         out->Ldot_mps[i] = k->Ldot_mps[i];
