@@ -58,10 +58,11 @@ typedef struct {
     double A[6][6];            /* the reaction inertia about O_C, global (fss_cabin_kin_reaction_inertia) */
     double w0[6];              /* the cabin's wrench on the platform at zero platform acceleration, global */
     double d_m[3], rM_m[3];    /* O_B and the rotator centre M, in {B} from O_C */
-    double s[6][3], brp_m[6][3], L_m[6]; /* unit leg vectors, B R_P p_i, leg lengths */
-    double rB_m[6][3];         /* B_i in {B} from O_C */
-    double rL_m[6][3], rU_m[6][3]; /* the leg parts' mass centres from B_i (A.19, A.20) */
-    double fL_N[6][3], fU_N[6][3], M_Nm[6][3]; /* their loads m (g - a); both parts' moment -(I A + W x I W) */
+    /* per leg, by component: x[c][leg] */
+    double s[3][6], brp_m[3][6], L_m[6]; /* unit leg vectors, B R_P p_i, leg lengths */
+    double rB_m[3][6];         /* B_i in {B} from O_C */
+    double rL_m[3][6], rU_m[3][6]; /* the leg parts' mass centres from B_i (A.19, A.20) */
+    double fL_N[3][6], fU_N[3][6], M_Nm[3][6]; /* their loads m (g - a); both parts' moment -(I A + W x I W) */
     double I_kgm2[6][3][3];    /* both parts' inertia, {B} axes (not axial only) */
     int axial;                 /* leg parts symmetric about the leg axis, mass centres on it: r_L = cL s, */
     double cL_m, lU_m[6];      /* r_U = lU s (lU = L + cU), inertia bI 1 + dI s s^T (both parts) */
@@ -75,6 +76,8 @@ typedef struct {
     double fR_N[2][3], MR_Nm[2][3]; /* their loads, {B} */
     /* with the rotator at rest relative to the platform, what depends on the model and its two
      * angles alone (recomputed when they change; zero the struct before its first use) */
+    const fss_model *c_legs_m; /* the model's base and platform points by component */
+    double c_b[3][6], c_p[3][6];
     const fss_model *c_m;
     double c_thA, c_thB;
     double c_CRB[3][3], c_d[3], c_rR[2][3], c_IR[2][3][3]; /* C R_B; O_B, the bodies in {B} */

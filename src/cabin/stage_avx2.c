@@ -8,6 +8,7 @@
 #error "stage_avx2.c must be compiled with -mavx2 -mno-fma"
 #endif
 #define STAGE_FN(f) f##_avx2
+#define STAGE_W 4 /* legs 0..3, then 4, 5 */
 #include "cabin/stage_body.h"
 #else /* not built for AVX2: the generic pair */
 int cabin_stage_eval_avx2(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,

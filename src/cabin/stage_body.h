@@ -36,6 +36,86 @@
 #define CM3(a) ((const double(*)[3])(a))
 #define CM6(a) ((const double(*)[6])(a))
 
+/* The legs in lanes: STAGE_W = 2 (three iterations of legs (0, 1), (2, 3), (4, 5)) or 4 (legs
+ * (0..3), then (4, 5) with lanes 2, 3 repeating them, never stored). Per-leg quantities are kept
+ * by component, a[c][leg] (cabin_stage). Sums over the legs are formed in the order of the
+ * two-lane loop whatever the width: per lane pair ((0 + legs 0, 1) + legs 2, 3) + legs 4, 5, then
+ * the two lanes added. */
+#ifndef STAGE_W
+#define STAGE_W 2
+#endif
+#if STAGE_W == 4
+#include "math/vec3x4.h"
+typedef f4 fw;
+typedef v3x4 v3w;
+#define VW(op) v3x4_##op
+#define FW(op) f4_##op
+#else
+typedef f2 fw;
+typedef v3x2 v3w;
+#define VW(op) v3x2_##op
+#define FW(op) f2_##op
+#endif
+
+/* lanes of legs i.. from a[6] (the repeated lanes of the last four-lane iteration: legs 4, 5) */
+static inline fw ldw(const double *a, int i)
+{
+    fw v;
+    if (i + STAGE_W <= 6) {
+        memcpy(&v, a + i, sizeof v);
+    } else {
+        f2 h;
+        memcpy(&h, a + i, sizeof h);
+        for (int j = 0; j < STAGE_W; j++) v[j] = h[j % 2];
+    }
+    return v;
+}
+/* legs i.. (those that exist) to a[6] */
+static inline void stw(double *a, int i, fw v)
+{
+    if (i + STAGE_W <= 6)
+        memcpy(a + i, &v, sizeof v);
+    else {
+        f2 h = {v[0], v[1]};
+        memcpy(a + i, &h, sizeof h);
+    }
+}
+static inline v3w ld3w(const double (*a)[6], int i) { return VW(make)(ldw(a[0], i), ldw(a[1], i), ldw(a[2], i)); }
+static inline void st3w(double (*a)[6], int i, v3w v)
+{
+    stw(a[0], i, v.x);
+    stw(a[1], i, v.y);
+    stw(a[2], i, v.z);
+}
+/* acc += the lanes of legs i.. in the two-lane loop's order */
+static inline f2 acc2(f2 acc, fw x, int i)
+{
+#if STAGE_W == 4
+    if (i + 4 <= 6) return (acc + f4_lo(x)) + f4_hi(x);
+    return acc + f4_lo(x);
+#else
+    (void)i;
+    return acc + x;
+#endif
+}
+static inline v3x2 acc32(v3x2 acc, v3w x, int i)
+{
+    return v3x2_make(acc2(acc.x, x.x, i), acc2(acc.y, x.y, i), acc2(acc.z, x.z, i));
+}
+/* one leg of the a[c][leg] arrays */
+static inline v3 ld3(const double (*a)[6], int i) { return v3_make(a[0][i], a[1][i], a[2][i]); }
+static inline void st3(double (*a)[6], int i, v3 v) { a[0][i] = v.x, a[1][i] = v.y, a[2][i] = v.z; }
+
+/* the model's base and platform points by component (cabin_stage's cache) */
+static void legs_const(const fss_model *m, cabin_stage *st)
+{
+    for (int i = 0; i < 6; i++) {
+        st3(st->c_b, i, v3_load(m->def.sas.base_points_m[i]));
+        st3(st->c_p, i, v3_load(m->def.sas.platform_points_m[i]));
+    }
+    st->c_legs_m = m;
+}
+
 /* A leg part symmetric about the leg axis (Ibody = diag(a, b, b)) with its mass centre on it. */
 static int part_axial(const fss_body_def *b)
 {
@@ -181,72 +261,75 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     const double(*Jl)[3] = lb->inertia_kgm2, (*Ju)[3] = lp->inertia_kgm2;
     double bI = Jl[1][1] + Ju[1][1], dI = (Jl[0][0] - Jl[1][1]) + (Ju[0][0] - Ju[1][1]); /* axial: summed parts */
     st->axial = axial, st->bI_kgm2 = bI, st->dI_kgm2 = dI, st->cL_m = lb->com_m[0];
-    if (axial) { /* two legs at a time, the scalar loop's operations in each lane */
-        v3x2 btP2 = v3x2_bcast(btP), bvP2 = v3x2_bcast(bvP), baP2 = v3x2_bcast(baP), bwP2 = v3x2_bcast(bwP);
-        v3x2 beP2 = v3x2_bcast(beP), wB2 = v3x2_bcast(wB), eB2 = v3x2_bcast(eB), aB2 = v3x2_bcast(aB);
-        v3x2 g2 = v3x2_bcast(g), d2 = v3x2_bcast(d);
-        f2 cL = f2_set(lb->com_m[0]), cU = f2_set(lp->com_m[0]), bI2 = f2_set(bI), dI2 = f2_set(dI);
-        f2 m_lo = f2_set(mlo), m_up = f2_set(mup), two = f2_set(2.0), one = f2_set(1.0);
+    if (axial) { /* STAGE_W legs at a time, the scalar loop's operations in each lane */
+        if (st->c_legs_m != m) legs_const(m, st);
+        v3w btP2 = VW(bcast)(btP), bvP2 = VW(bcast)(bvP), baP2 = VW(bcast)(baP), bwP2 = VW(bcast)(bwP);
+        v3w beP2 = VW(bcast)(beP), wB2 = VW(bcast)(wB), eB2 = VW(bcast)(eB), aB2 = VW(bcast)(aB);
+        v3w g2 = VW(bcast)(g), d2 = VW(bcast)(d);
+        fw cL = FW(set)(lb->com_m[0]), cU = FW(set)(lp->com_m[0]), bI2 = FW(set)(bI), dI2 = FW(set)(dI);
+        fw m_lo = FW(set)(mlo), m_up = FW(set)(mup), two = FW(set)(2.0), one = FW(set)(1.0);
         v3x2 zero2 = v3x2_bcast(v3_zero());
         v3x2 c2 = zero2, f2s = zero2, n2s = zero2;
         f2 S00 = f2_set(0), S01 = S00, S02 = S00, S11 = S00, S12 = S00, S22 = S00;
         f2 q00 = S00, q01 = S00, q02 = S00, q11 = S00, q12 = S00, q22 = S00; /* sum of s s^T */
-        for (int i = 0; i < 6; i += 2) {
-            v3x2 bi = v3x2_load2(sd->base_points_m, i);
-            v3x2 brp = m3_mulv2(BRP, v3x2_load2(sd->platform_points_m, i)); /* B R_P p_i */
-            v3x2 bS = v3x2_add(v3x2_sub(btP2, bi), brp);                    /* (A.4), (A.5) */
-            f2 L = f2_sqrt(v3x2_dot(bS, bS));                                /* (A.6) */
-            if (!(L[0] > 1e-9) || !(L[1] > 1e-9)) return FSS_ERR_SINGULAR;
-            f2 iL = one / L;
-            v3x2 s = v3x2_scale(bS, iL);                                     /* (A.7) */
-            v3x2 rSd = v3x2_add(bvP2, v3x2_cross(bwP2, brp));                /* (A.8) */
-            v3x2 Sd = v3x2_add(v3x2_cross(wB2, bS), rSd);
-            f2 Ld = v3x2_dot(s, Sd);                                         /* (A.10) */
-            v3x2 Wp = v3x2_scale(v3x2_cross(s, Sd), iL);                     /* (A.11) */
-            f2 spin = v3x2_dot(wB2, s);
-            v3x2 W = v3x2_axpy(spin, s, Wp);
-            v3x2 sdot = v3x2_cross(Wp, s);
-            v3x2 rSdd = v3x2_add(baP2, v3x2_add(v3x2_cross(beP2, brp), v3x2_cross(bwP2, v3x2_cross(bwP2, brp)))); /* (A.13) */
-            v3x2 Sdd = v3x2_cross(wB2, v3x2_add(Sd, rSd)); /* (A.12) */
-            if (!e0) Sdd = v3x2_add(v3x2_cross(eB2, bS), Sdd);
-            Sdd = v3x2_add(Sdd, rSdd);
-            f2 Ldd = L * v3x2_dot(Wp, Wp) + v3x2_dot(s, Sdd);                /* (A.16) */
-            v3x2 A = v3x2_scale(v3x2_sub(v3x2_cross(s, Sdd), v3x2_scale(Wp, two * Ld)), iL); /* (A.17) */
-            f2 sa = v3x2_dot(wB2, sdot);
-            if (!e0) sa = v3x2_dot(eB2, s) + sa;
-            A = v3x2_add(A, v3x2_add(v3x2_scale(s, sa), v3x2_scale(sdot, spin)));
-            v3x2 aBi = e0 ? v3x2_add(aB2, v3x2_cross(wB2, v3x2_cross(wB2, bi))) : v3x2_point_acc(aB2, wB2, eB2, bi); /* (A.23) */
-            v3x2 rBi = v3x2_add(d2, bi);
-            v3x2 cor = v3x2_add(v3x2_scale(s, Ldd), v3x2_scale(sdot, two * Ld));
-            f2 lU = L + cU;
-            v3x2 rL = v3x2_scale(s, cL), rU = v3x2_scale(s, lU);
-            v3x2 q = v3x2_add(v3x2_cross(A, s), v3x2_cross(W, sdot));
-            v3x2 aL = v3x2_axpy(cL, q, aBi);
-            v3x2 aU = v3x2_add(v3x2_axpy(lU, q, aBi), cor);
-            v3x2 Mleg = v3x2_neg(v3x2_add(v3x2_scale(A, bI2), v3x2_scale(v3x2_axpy(v3x2_dot(s, A), s, v3x2_scale(sdot, spin)), dI2)));
-            v3x2 fL = v3x2_scale(v3x2_sub(g2, aL), m_lo), fU = v3x2_scale(v3x2_sub(g2, aU), m_up);
-            v3x2 pL = v3x2_add(rBi, rL), pU = v3x2_add(rBi, rU);
-            v3x2_store2(s, st->s, i);
-            v3x2_store2(brp, st->brp_m, i);
-            v3x2_store2(rL, st->rL_m, i);
-            v3x2_store2(rU, st->rU_m, i);
-            v3x2_store2(rBi, st->rB_m, i);
-            v3x2_store2(fL, st->fL_N, i);
-            v3x2_store2(fU, st->fU_N, i);
-            v3x2_store2(Mleg, st->M_Nm, i);
-            for (int j = 0; j < 2; j++) {
-                st->lU_m[i + j] = lU[j];
-                st->L_m[i + j] = k->L_m[i + j] = L[j];
-                k->Ldot_mps[i + j] = Ld[j];
-                k->Lddot_mps2[i + j] = Ldd[j];
-            }
-            q00 += s.x * s.x, q01 += s.x * s.y, q02 += s.x * s.z, q11 += s.y * s.y, q12 += s.y * s.z, q22 += s.z * s.z;
-            v3x2 mpL = v3x2_scale(pL, m_lo), mpU = v3x2_scale(pU, m_up);
-            c2 = v3x2_add(c2, v3x2_add(mpL, mpU));
-            S00 += mpL.x * pL.x + mpU.x * pU.x, S01 += mpL.x * pL.y + mpU.x * pU.y, S02 += mpL.x * pL.z + mpU.x * pU.z;
-            S11 += mpL.y * pL.y + mpU.y * pU.y, S12 += mpL.y * pL.z + mpU.y * pU.z, S22 += mpL.z * pL.z + mpU.z * pU.z;
-            f2s = v3x2_add(f2s, v3x2_add(fL, fU));
-            n2s = v3x2_add(n2s, v3x2_add(v3x2_add(v3x2_cross(pL, fL), v3x2_cross(pU, fU)), Mleg));
+        for (int i = 0; i < 6; i += STAGE_W) {
+            v3w bi = ld3w(CM6(st->c_b), i);
+            v3w brp = VW(m3mulv)(BRP, ld3w(CM6(st->c_p), i));             /* B R_P p_i */
+            v3w bS = VW(add)(VW(sub)(btP2, bi), brp);                    /* (A.4), (A.5) */
+            fw L = FW(sqrt)(VW(dot)(bS, bS));                            /* (A.6) */
+            for (int j = 0; j < STAGE_W && i + j < 6; j++)
+                if (!(L[j] > 1e-9)) return FSS_ERR_SINGULAR;
+            fw iL = one / L;
+            v3w s = VW(scale)(bS, iL);                                   /* (A.7) */
+            v3w rSd = VW(add)(bvP2, VW(cross)(bwP2, brp));               /* (A.8) */
+            v3w Sd = VW(add)(VW(cross)(wB2, bS), rSd);
+            fw Ld = VW(dot)(s, Sd);                                      /* (A.10) */
+            v3w Wp = VW(scale)(VW(cross)(s, Sd), iL);                    /* (A.11) */
+            fw spin = VW(dot)(wB2, s);
+            v3w W = VW(axpy)(spin, s, Wp);
+            v3w sdot = VW(cross)(Wp, s);
+            v3w rSdd = VW(add)(baP2, VW(add)(VW(cross)(beP2, brp), VW(cross)(bwP2, VW(cross)(bwP2, brp)))); /* (A.13) */
+            v3w Sdd = VW(cross)(wB2, VW(add)(Sd, rSd)); /* (A.12) */
+            if (!e0) Sdd = VW(add)(VW(cross)(eB2, bS), Sdd);
+            Sdd = VW(add)(Sdd, rSdd);
+            fw Ldd = L * VW(dot)(Wp, Wp) + VW(dot)(s, Sdd);              /* (A.16) */
+            v3w A = VW(scale)(VW(sub)(VW(cross)(s, Sdd), VW(scale)(Wp, two * Ld)), iL); /* (A.17) */
+            fw sa = VW(dot)(wB2, sdot);
+            if (!e0) sa = VW(dot)(eB2, s) + sa;
+            A = VW(add)(A, VW(add)(VW(scale)(s, sa), VW(scale)(sdot, spin)));
+            v3w aBi = e0 ? VW(add)(aB2, VW(cross)(wB2, VW(cross)(wB2, bi))) : VW(point_acc)(aB2, wB2, eB2, bi); /* (A.23) */
+            v3w rBi = VW(add)(d2, bi);
+            v3w cor = VW(add)(VW(scale)(s, Ldd), VW(scale)(sdot, two * Ld));
+            fw lU = L + cU;
+            v3w rL = VW(scale)(s, cL), rU = VW(scale)(s, lU);
+            v3w q = VW(add)(VW(cross)(A, s), VW(cross)(W, sdot));
+            v3w aL = VW(axpy)(cL, q, aBi);
+            v3w aU = VW(add)(VW(axpy)(lU, q, aBi), cor);
+            v3w Mleg = VW(neg)(VW(add)(VW(scale)(A, bI2), VW(scale)(VW(axpy)(VW(dot)(s, A), s, VW(scale)(sdot, spin)), dI2)));
+            v3w fL = VW(scale)(VW(sub)(g2, aL), m_lo), fU = VW(scale)(VW(sub)(g2, aU), m_up);
+            v3w pL = VW(add)(rBi, rL), pU = VW(add)(rBi, rU);
+            st3w(st->s, i, s);
+            st3w(st->brp_m, i, brp);
+            st3w(st->rL_m, i, rL);
+            st3w(st->rU_m, i, rU);
+            st3w(st->rB_m, i, rBi);
+            st3w(st->fL_N, i, fL);
+            st3w(st->fU_N, i, fU);
+            st3w(st->M_Nm, i, Mleg);
+            stw(st->lU_m, i, lU);
+            stw(st->L_m, i, L);
+            stw(k->L_m, i, L);
+            stw(k->Ldot_mps, i, Ld);
+            stw(k->Lddot_mps2, i, Ldd);
+            q00 = acc2(q00, s.x * s.x, i), q01 = acc2(q01, s.x * s.y, i), q02 = acc2(q02, s.x * s.z, i);
+            q11 = acc2(q11, s.y * s.y, i), q12 = acc2(q12, s.y * s.z, i), q22 = acc2(q22, s.z * s.z, i);
+            v3w mpL = VW(scale)(pL, m_lo), mpU = VW(scale)(pU, m_up);
+            c2 = acc32(c2, VW(add)(mpL, mpU), i);
+            S00 = acc2(S00, mpL.x * pL.x + mpU.x * pU.x, i), S01 = acc2(S01, mpL.x * pL.y + mpU.x * pU.y, i);
+            S02 = acc2(S02, mpL.x * pL.z + mpU.x * pU.z, i), S11 = acc2(S11, mpL.y * pL.y + mpU.y * pU.y, i);
+            S12 = acc2(S12, mpL.y * pL.z + mpU.y * pU.z, i), S22 = acc2(S22, mpL.z * pL.z + mpU.z * pU.z, i);
+            f2s = acc32(f2s, VW(add)(fL, fU), i);
+            n2s = acc32(n2s, VW(add)(VW(add)(VW(cross)(pL, fL), VW(cross)(pU, fU)), Mleg), i);
         }
         Msum = 6.0 * (mlo + mup);
         c = v3_add(v3x2_lane(c2, 0), v3x2_lane(c2, 1));
@@ -301,14 +384,14 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         }
         v3 fL = v3_scale(v3_sub(g, aL), mlo), fU = v3_scale(v3_sub(g, aU), mup);
         v3 pL = v3_add(rBi, rL), pU = v3_add(rBi, rU);
-        v3_store(s, st->s[i]);
-        v3_store(brp, st->brp_m[i]);
-        v3_store(rL, st->rL_m[i]);
-        v3_store(rU, st->rU_m[i]);
-        v3_store(rBi, st->rB_m[i]);
-        v3_store(fL, st->fL_N[i]);
-        v3_store(fU, st->fU_N[i]);
-        v3_store(Mleg, st->M_Nm[i]);
+        st3(st->s, i, s);
+        st3(st->brp_m, i, brp);
+        st3(st->rL_m, i, rL);
+        st3(st->rU_m, i, rU);
+        st3(st->rB_m, i, rBi);
+        st3(st->fL_N, i, fL);
+        st3(st->fU_N, i, fU);
+        st3(st->M_Nm, i, Mleg);
         st->L_m[i] = L;
         k->L_m[i] = L;
         k->Ldot_mps[i] = Ld;
@@ -405,8 +488,7 @@ int STAGE_FN(cabin_stage_forces)(const fss_model *m, const fss_cabin_kin *k, con
     v3 gb = statics ? m3_tmulv(RB, v3_load(g_statics)) : v3_zero();
     v3 aCb = m3_tmulv(RB, aC), eCb = m3_tmulv(RB, eC);
     v3 rM = v3_load(st->rM_m);
-    double N[6], FLeg[6];
-    v3 FU[6];
+    double N[6], FLeg[6], sFU[6]; /* sFU: s_i . f_U,i */
 
     /* the loads at the platform acceleration {aC; eC}: f -= m (aC + eC x r), M -= I eC
      * (cabin_loads_shift); at rest (statics): the weights alone */
@@ -422,66 +504,72 @@ int STAGE_FN(cabin_stage_forces)(const fss_model *m, const fss_cabin_kin *k, con
     v3 nf = fE, nm = v3_add(v3_cross(v3_load(st->eo_m), fE), ME);
     /* the SAS's loads about M (base excluded): for M_A */
     v3 MAs = v3_add(v3_cross(v3_sub(v3_load(st->rE_m), rM), fE), ME);
-    if (st->axial) { /* two legs at a time, as the scalar loop below */
+    int fillH = !hc->have;
+    double(*H)[6] = hc->lu.a; /* Eq. (29), when not cached: columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i */
+    if (st->axial) { /* STAGE_W legs at a time, as the scalar loop below */
         v3x2 zero2 = v3x2_bcast(v3_zero()), nf2 = zero2, nm2 = zero2, MA2 = zero2;
-        v3x2 gb2 = v3x2_bcast(gb), aCb2 = v3x2_bcast(aCb), eCb2 = v3x2_bcast(eCb), rM2 = v3x2_bcast(rM);
-        f2 m_lo = f2_set(mlo), m_up = f2_set(mup), cL = f2_set(st->cL_m), bI2 = f2_set(st->bI_kgm2);
-        f2 dI2 = f2_set(st->dI_kgm2), one = f2_set(1.0);
-        for (int i = 0; i < 6; i += 2) {
-            v3x2 s = v3x2_load2(st->s, i), rB = v3x2_load2(st->rB_m, i);
-            f2 lU = f2_make(st->lU_m[i], st->lU_m[i + 1]), L = f2_make(st->L_m[i], st->L_m[i + 1]);
-            v3x2 fL, fU, Mleg;
+        v3w gb2 = VW(bcast)(gb), aCb2 = VW(bcast)(aCb), eCb2 = VW(bcast)(eCb), rM2 = VW(bcast)(rM);
+        fw m_lo = FW(set)(mlo), m_up = FW(set)(mup), cL = FW(set)(st->cL_m), bI2 = FW(set)(st->bI_kgm2);
+        fw dI2 = FW(set)(st->dI_kgm2), one = FW(set)(1.0);
+        for (int i = 0; i < 6; i += STAGE_W) {
+            v3w s = ld3w(CM6(st->s), i), rB = ld3w(CM6(st->rB_m), i), brp = ld3w(CM6(st->brp_m), i);
+            fw lU = ldw(st->lU_m, i), L = ldw(st->L_m, i);
+            v3w fL, fU, Mleg;
             if (statics) {
-                fL = v3x2_scale(gb2, m_lo);
-                fU = v3x2_scale(gb2, m_up);
-                Mleg = zero2;
+                fL = VW(scale)(gb2, m_lo);
+                fU = VW(scale)(gb2, m_up);
+                Mleg = VW(bcast)(v3_zero());
             } else {
-                v3x2 eB = v3x2_cross(eCb2, rB), es = v3x2_cross(eCb2, s);
-                fL = v3x2_sub(v3x2_load2(st->fL_N, i), v3x2_scale(v3x2_add(aCb2, v3x2_axpy(cL, es, eB)), m_lo));
-                fU = v3x2_sub(v3x2_load2(st->fU_N, i), v3x2_scale(v3x2_add(aCb2, v3x2_axpy(lU, es, eB)), m_up));
-                Mleg = v3x2_sub(v3x2_load2(st->M_Nm, i), v3x2_axpy(dI2 * v3x2_dot(s, eCb2), s, v3x2_scale(eCb2, bI2)));
+                v3w eB = VW(cross)(eCb2, rB), es = VW(cross)(eCb2, s);
+                fL = VW(sub)(ld3w(CM6(st->fL_N), i), VW(scale)(VW(add)(aCb2, VW(axpy)(cL, es, eB)), m_lo));
+                fU = VW(sub)(ld3w(CM6(st->fU_N), i), VW(scale)(VW(add)(aCb2, VW(axpy)(lU, es, eB)), m_up));
+                Mleg = VW(sub)(ld3w(CM6(st->M_Nm), i), VW(axpy)(dI2 * VW(dot)(s, eCb2), s, VW(scale)(eCb2, bI2)));
             }
-            FU[i] = v3x2_lane(fU, 0), FU[i + 1] = v3x2_lane(fU, 1);
-            v3x2 Dv = v3x2_neg(v3x2_add(v3x2_cross(s, v3x2_add(v3x2_scale(fL, cL), v3x2_scale(fU, lU))), Mleg));
-            v3x2 Cv = v3x2_scale(v3x2_cross(Dv, s), one / L);
-            nf2 = v3x2_sub(nf2, Cv);
-            nm2 = v3x2_sub(nm2, v3x2_cross(v3x2_load2(st->brp_m, i), Cv));
-            MA2 = v3x2_add(MA2, v3x2_sub(v3x2_cross(v3x2_sub(rB, rM2), v3x2_add(fL, fU)), Dv));
+            stw(sFU, i, VW(dot)(s, fU));
+            v3w Dv = VW(neg)(VW(add)(VW(cross)(s, VW(add)(VW(scale)(fL, cL), VW(scale)(fU, lU))), Mleg));
+            v3w Cv = VW(scale)(VW(cross)(Dv, s), one / L);
+            nf2 = acc32(nf2, VW(neg)(Cv), i);
+            nm2 = acc32(nm2, VW(neg)(VW(cross)(brp, Cv)), i);
+            MA2 = acc32(MA2, VW(sub)(VW(cross)(VW(sub)(rB, rM2), VW(add)(fL, fU)), Dv), i);
+            if (fillH) {
+                v3w rho = VW(cross)(brp, s);
+                stw(H[0], i, s.x), stw(H[1], i, s.y), stw(H[2], i, s.z);
+                stw(H[3], i, rho.x), stw(H[4], i, rho.y), stw(H[5], i, rho.z);
+            }
         }
         nf = v3_add(nf, v3_add(v3x2_lane(nf2, 0), v3x2_lane(nf2, 1)));
         nm = v3_add(nm, v3_add(v3x2_lane(nm2, 0), v3x2_lane(nm2, 1)));
         MAs = v3_add(MAs, v3_add(v3x2_lane(MA2, 0), v3x2_lane(MA2, 1)));
     } else
     for (int i = 0; i < 6; i++) {
-        v3 s = v3_load(st->s[i]), rL = v3_load(st->rL_m[i]), rU = v3_load(st->rU_m[i]), rB = v3_load(st->rB_m[i]);
+        v3 s = ld3(CM6(st->s), i), rL = ld3(CM6(st->rL_m), i), rU = ld3(CM6(st->rU_m), i), rB = ld3(CM6(st->rB_m), i);
         v3 fL, fU, Mleg;
         if (statics) {
             fL = v3_scale(gb, mlo);
             fU = v3_scale(gb, mup);
             Mleg = v3_zero();
         } else {
-            fL = v3_sub(v3_load(st->fL_N[i]), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rL))), mlo));
-            fU = v3_sub(v3_load(st->fU_N[i]), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rU))), mup));
-            Mleg = v3_sub(v3_load(st->M_Nm[i]), m3_mulv(m3_load(st->I_kgm2[i]), eCb));
+            fL = v3_sub(ld3(CM6(st->fL_N), i), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rL))), mlo));
+            fU = v3_sub(ld3(CM6(st->fU_N), i), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rU))), mup));
+            Mleg = v3_sub(ld3(CM6(st->M_Nm), i), m3_mulv(m3_load(st->I_kgm2[i]), eCb));
         }
-        FU[i] = fU;
+        sFU[i] = v3_dot(s, fU);
         /* Eq. (30) about B_i; Eq. (26): C_i = D_i x s_i / L_i */
         v3 D = v3_neg(v3_add(v3_add(v3_cross(rL, fL), v3_cross(rU, fU)), Mleg));
         v3 C = v3_scale(v3_cross(D, s), 1.0 / st->L_m[i]);
-        v3 rp = v3_load(st->brp_m[i]);
+        v3 rp = ld3(CM6(st->brp_m), i);
         nf = v3_sub(nf, C);
         nm = v3_sub(nm, v3_cross(rp, C));
         /* the leg's loads about M: (B_i - M) x (f_L + f_U) - D_i */
         MAs = v3_add(MAs, v3_sub(v3_cross(v3_sub(rB, rM), v3_add(fL, fU)), D));
-    }
-    N[0] = nf.x, N[1] = nf.y, N[2] = nf.z, N[3] = nm.x, N[4] = nm.y, N[5] = nm.z;
-    if (!hc->have) { /* mat6_lu_factor of H, inline (this file's instruction set) */
-        double(*H)[6] = hc->lu.a; /* Eq. (29): columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i; the pose's alone */
-        for (int i = 0; i < 6; i++) {
-            v3 s = v3_load(st->s[i]), rho = v3_cross(v3_load(st->brp_m[i]), s);
+        if (fillH) {
+            v3 rho = v3_cross(rp, s);
             H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
             H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
         }
+    }
+    N[0] = nf.x, N[1] = nf.y, N[2] = nf.z, N[3] = nm.x, N[4] = nm.y, N[5] = nm.z;
+    if (fillH) { /* mat6_lu_factor of H, inline (this file's instruction set) */
         hc->lu.ok = lu6(hc->lu.a, hc->lu.piv, &hc->lu.minpiv, &hc->lu.maxpiv) == 0;
         hc->have = 1;
     }
@@ -492,7 +580,7 @@ int STAGE_FN(cabin_stage_forces)(const fss_model *m, const fss_cabin_kin *k, con
         out->L_m[i] = k->L_m[i];
         out->Ldot_mps[i] = k->Ldot_mps[i];
         out->Lddot_mps2[i] = k->Lddot_mps2[i];
-        out->F_N[i] = -(FLeg[i] + v3_dot(v3_load(st->s[i]), FU[i])); /* Eq. (31), extension-positive */
+        out->F_N[i] = -(FLeg[i] + sFU[i]); /* Eq. (31), extension-positive */
     }
 
     /* drive torques from the sums of the loads, in {B}: M_A = -(SAS's and base's loads about M),

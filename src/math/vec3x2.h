@@ -46,6 +46,7 @@ static inline v3x2 m3_mulv2(m3 a, v3x2 v)
                      f2_set(a.m[1][0]) * v.x + f2_set(a.m[1][1]) * v.y + f2_set(a.m[1][2]) * v.z,
                      f2_set(a.m[2][0]) * v.x + f2_set(a.m[2][1]) * v.y + f2_set(a.m[2][2]) * v.z);
 }
+static inline v3x2 v3x2_m3mulv(m3 a, v3x2 v) { return m3_mulv2(a, v); }
 /* a + e x r + w x (w x r) (cabin_point_acc) */
 static inline v3x2 v3x2_point_acc(v3x2 a, v3x2 w, v3x2 e, v3x2 r)
 {
