@@ -858,8 +858,23 @@ static void test_stage(void)
             double BRPa[3][3];
             m3_store(BRP, BRPa);
             CHECK(cabin_stage_eval(&m, &in0, (const double(*)[3])BRPa, &ks, &st) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks, &st, acc, NULL, &hc, &fst) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks, &st, NULL, m.def.gravity_mps2, &hc, &gst) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &ks, &st, acc, 1, NULL, &hc, &fst, NULL) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &ks, &st, NULL, 0, m.def.gravity_mps2, &hc, NULL, &gst) == FSS_OK);
+            /* both sets in one pass: the same bits as one at a time; without torques they are 0 */
+            fss_cabin_forces fb, gb;
+            cabin_hcache hcb = {0};
+            memset(&fb, 0, sizeof fb);
+            memset(&gb, 0, sizeof gb);
+            CHECK(cabin_stage_forces(&m, &ks, &st, acc, trial % 2, m.def.gravity_mps2, &hcb, &fb, &gb) == FSS_OK);
+            for (int i = 0; i < 6; i++) {
+                CHECK(memcmp(&fb.F_N[i], &fst.F_N[i], sizeof(double)) == 0);
+                CHECK(memcmp(&gb.F_N[i], &gst.F_N[i], sizeof(double)) == 0);
+            }
+            CHECK(memcmp(&gb.TA_Nm, &gst.TA_Nm, sizeof(double)) == 0 && memcmp(&gb.TB_Nm, &gst.TB_Nm, sizeof(double)) == 0);
+            if (trial % 2)
+                CHECK(memcmp(&fb.TA_Nm, &fst.TA_Nm, sizeof(double)) == 0 && memcmp(&fb.TB_Nm, &fst.TB_Nm, sizeof(double)) == 0);
+            else
+                CHECK(fb.TA_Nm == 0 && fb.TB_Nm == 0);
 
             /* the platform's acceleration given in the motion instead (the stage's general form) */
             cabin_stage st2 = st;
@@ -868,7 +883,7 @@ static void test_stage(void)
             fss_cabin_forces fst2;
             static const double zero6[6] = {0};
             CHECK(cabin_stage_eval(&m, &in, (const double(*)[3])BRPa, &ks2, &st2) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks2, &st2, zero6, NULL, &hc2, &fst2) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &ks2, &st2, zero6, 1, NULL, &hc2, &fst2, NULL) == FSS_OK);
             double wst[6];
             cabin_stage_wrench(&st, acc, wst);
             double sA = fabs(A[5][5]), sF = 0, sT = fabs(f.TA_Nm) + fabs(f.TB_Nm) + 1, sW = 0;
@@ -904,7 +919,8 @@ static void test_stage(void)
 
 /* ==== 10b. the stage's two instruction-set builds (stage.c, stage_avx2.c) give the same bits ====
  * Random motions as above, both presets' legs and general legs, rotator moving or at rest, the
- * platform acceleration zero (the simulation's case) or not, statics: every output of the
+ * platform acceleration zero (the simulation's case) or not, forces at an acceleration, at rest
+ * or both, with or without the torques: every output of the
  * generic and the AVX2 pair compared with memcmp. Reports (and passes) when the processor has no
  * AVX2 (the generic pair is then the only one). */
 static void test_stage_isa(void)
@@ -948,17 +964,18 @@ static void test_stage_isa(void)
             CHECK(cabin_stage_eval_avx2(&m, &in, (const double(*)[3])BRPa, &kv, &sv) == FSS_OK);
             CHECK_MSG(memcmp(&sg, &sv, sizeof sg) == 0, "stage state differs (variant %d, trial %d)", variant, trial);
             CHECK_MSG(memcmp(&kg, &kv, sizeof kg) == 0, "stage kinematics differ (variant %d, trial %d)", variant, trial);
-            for (int statics = 0; statics < 2; statics++) {
+            for (int sets = 1; sets < 4; sets++) { /* at acc, at rest, both */
                 cabin_hcache hg, hv;
-                fss_cabin_forces fg, fv;
+                fss_cabin_forces fg[2], fv[2];
                 memset(&hg, 0, sizeof hg);
                 memset(&hv, 0, sizeof hv);
-                memset(&fg, 0, sizeof fg);
-                memset(&fv, 0, sizeof fv);
-                const double *g = statics ? m.def.gravity_mps2 : NULL;
-                CHECK(cabin_stage_forces_generic(&m, &kg, &sg, acc, g, &hg, &fg) == FSS_OK);
-                CHECK(cabin_stage_forces_avx2(&m, &kv, &sv, acc, g, &hv, &fv) == FSS_OK);
-                CHECK_MSG(memcmp(&fg, &fv, sizeof fg) == 0, "stage forces differ (variant %d, trial %d)", variant, trial);
+                memset(fg, 0, sizeof fg);
+                memset(fv, 0, sizeof fv);
+                const double *a = sets & 1 ? acc : NULL, *g = sets & 2 ? m.def.gravity_mps2 : NULL;
+                int torques = trial % 4 != 1;
+                CHECK(cabin_stage_forces_generic(&m, &kg, &sg, a, torques, g, &hg, &fg[0], &fg[1]) == FSS_OK);
+                CHECK(cabin_stage_forces_avx2(&m, &kv, &sv, a, torques, g, &hv, &fv[0], &fv[1]) == FSS_OK);
+                CHECK_MSG(memcmp(fg, fv, sizeof fg) == 0, "stage forces differ (variant %d, trial %d)", variant, trial);
                 CHECK_MSG(memcmp(&hg, &hv, sizeof hg) == 0, "H's LU differs (variant %d, trial %d)", variant, trial);
                 compared++;
             }

@@ -93,12 +93,17 @@ typedef struct {
  * Returns FSS_OK, FSS_ERR_INVALID (non-finite input) or FSS_ERR_SINGULAR (a leg of zero length). */
 int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                      cabin_stage *st);
-/* Leg forces (out->F_N, with lengths and rates) and drive torques at the platform acceleration
- * acc = {a; eps} (global), as cabin_dynamics_ex; with g_statics != NULL every body at rest under
- * that gravity instead (acc unused). The other fields of out are not written. hc caches the LU of H (have = 0 for a new
- * stage). Returns FSS_OK or FSS_ERR_SINGULAR. */
-int cabin_stage_forces(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
-                       const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out);
+/* Leg forces (F_N, with lengths and rates) and drive torques (TA_Nm, TB_Nm) as cabin_dynamics_ex,
+ * for up to two sets of loads in one pass over the legs (they share the pose, H and its LU):
+ * acc != NULL: at the platform acceleration acc = {a; eps} (global) into out, the torques only
+ * with torques != 0 (else 0: the simulation reads them for the record and the A-B drives' power
+ * while the rotator turns); g_static != NULL: every body at rest under that gravity into
+ * out_static (torques always). The other fields are not written. hc caches the LU of H (have = 0
+ * for a new stage). Returns FSS_OK or FSS_ERR_SINGULAR. */
+#define CABIN_STAGE_FORCES_ARGS                                                                                       \
+    const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6], int torques,              \
+        const double *g_static, cabin_hcache *hc, fss_cabin_forces *out, fss_cabin_forces *out_static
+int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS);
 /* The same two functions for each instruction set (stage.c, stage_avx2.c): cabin_stage_eval and
  * cabin_stage_forces call the AVX2 pair when cabin_stage_avx2() (built with FSS_HAVE_AVX2 and the
  * processor has it), the generic pair otherwise; both give the same bits (tests/test_cabin.c).
@@ -106,12 +111,10 @@ int cabin_stage_forces(const fss_model *m, const fss_cabin_kin *k, const cabin_s
 int cabin_stage_avx2(void);
 int cabin_stage_eval_generic(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                              cabin_stage *st);
-int cabin_stage_forces_generic(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
-                               const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out);
+int cabin_stage_forces_generic(CABIN_STAGE_FORCES_ARGS);
 int cabin_stage_eval_avx2(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                           cabin_stage *st);
-int cabin_stage_forces_avx2(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
-                            const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out);
+int cabin_stage_forces_avx2(CABIN_STAGE_FORCES_ARGS);
 /* The cabin's wrench on the platform (force; moment about O_C; global) at the platform
  * acceleration acc: w0 - A acc (the cab_force_N, cab_moment_Nm of fss_cabin_dynamics). */
 void cabin_stage_wrench(const cabin_stage *st, const double acc[6], double w[6]);

@@ -27,13 +27,12 @@ int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const doubl
     return cabin_stage_eval_generic(m, in, BRP, k, st);
 }
 
-int cabin_stage_forces(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
-                       const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out)
+int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS)
 {
 #if FSS_HAVE_AVX2
-    if (__builtin_cpu_supports("avx2")) return cabin_stage_forces_avx2(m, k, st, acc, g_statics, hc, out);
+    if (__builtin_cpu_supports("avx2")) return cabin_stage_forces_avx2(m, k, st, acc, torques, g_static, hc, out, out_static);
 #endif
-    return cabin_stage_forces_generic(m, k, st, acc, g_statics, hc, out);
+    return cabin_stage_forces_generic(m, k, st, acc, torques, g_static, hc, out, out_static);
 }
 
 void cabin_stage_wrench(const cabin_stage *st, const double acc[6], double w[6])

@@ -16,9 +16,8 @@ int cabin_stage_eval_avx2(const fss_model *m, const fss_cabin_motion *in, const 
 {
     return cabin_stage_eval_generic(m, in, BRP, k, st);
 }
-int cabin_stage_forces_avx2(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
-                            const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out)
+int cabin_stage_forces_avx2(CABIN_STAGE_FORCES_ARGS)
 {
-    return cabin_stage_forces_generic(m, k, st, acc, g_statics, hc, out);
+    return cabin_stage_forces_generic(m, k, st, acc, torques, g_static, hc, out, out_static);
 }
 #endif

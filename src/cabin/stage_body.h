@@ -61,6 +61,7 @@ typedef v3x2 v3w;
 static inline fw ldw(const double *a, int i)
 {
     fw v;
+#if STAGE_W == 4
     if (i + STAGE_W <= 6) {
         memcpy(&v, a + i, sizeof v);
     } else {
@@ -68,17 +69,24 @@ static inline fw ldw(const double *a, int i)
         memcpy(&h, a + i, sizeof h);
         for (int j = 0; j < STAGE_W; j++) v[j] = h[j % 2];
     }
+#else
+    memcpy(&v, a + i, sizeof v);
+#endif
     return v;
 }
 /* legs i.. (those that exist) to a[6] */
 static inline void stw(double *a, int i, fw v)
 {
+#if STAGE_W == 4
     if (i + STAGE_W <= 6)
         memcpy(a + i, &v, sizeof v);
     else {
         f2 h = {v[0], v[1]};
         memcpy(a + i, &h, sizeof h);
     }
+#else
+    memcpy(a + i, &v, sizeof v);
+#endif
 }
 static inline v3w ld3w(const double (*a)[6], int i) { return VW(make)(ldw(a[0], i), ldw(a[1], i), ldw(a[2], i)); }
 static inline void st3w(double (*a)[6], int i, v3w v)
@@ -477,130 +485,162 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     return FSS_OK;
 }
 
-int STAGE_FN(cabin_stage_forces)(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
-                       const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out)
+/* One set of the bodies' loads through Eqs. (26)-(30) and (33)-(36): the end effector's and the
+ * legs' sums, two lanes (axial legs) or scalar. */
+typedef struct {
+    v3 nf, nm, MAs;          /* Newton/Euler sums of the end effector and legs; the SAS's loads about M */
+    v3x2 nf2, nm2, MA2;      /* the legs' lanes (axial) */
+    double sFU[6];           /* s_i . f_U,i */
+} stage_chain;
+
+/* the legs i.. with loads fL, fU, Mleg: Eq. (30) about B_i, Eq. (26) C_i = D_i x s_i / L_i */
+static inline void chain_legs(stage_chain *c, int i, v3w s, v3w rB, v3w brp, fw iL, fw cL, fw lU, v3w rM2, v3w fL,
+                              v3w fU, v3w Mleg, int torques)
+{
+    stw(c->sFU, i, VW(dot)(s, fU));
+    v3w Dv = VW(neg)(VW(add)(VW(cross)(s, VW(add)(VW(scale)(fL, cL), VW(scale)(fU, lU))), Mleg));
+    v3w Cv = VW(scale)(VW(cross)(Dv, s), iL);
+    c->nf2 = acc32(c->nf2, VW(neg)(Cv), i);
+    c->nm2 = acc32(c->nm2, VW(neg)(VW(cross)(brp, Cv)), i);
+    if (torques) c->MA2 = acc32(c->MA2, VW(sub)(VW(cross)(VW(sub)(rB, rM2), VW(add)(fL, fU)), Dv), i);
+}
+static inline void chain_leg(stage_chain *c, int i, v3 s, v3 rL, v3 rU, v3 rB, v3 rp, double L, v3 rM, v3 fL, v3 fU,
+                             v3 Mleg, int torques)
+{
+    c->sFU[i] = v3_dot(s, fU);
+    v3 D = v3_neg(v3_add(v3_add(v3_cross(rL, fL), v3_cross(rU, fU)), Mleg));
+    v3 C = v3_scale(v3_cross(D, s), 1.0 / L);
+    c->nf = v3_sub(c->nf, C);
+    c->nm = v3_sub(c->nm, v3_cross(rp, C));
+    /* the leg's loads about M: (B_i - M) x (f_L + f_U) - D_i */
+    if (torques) c->MAs = v3_add(c->MAs, v3_sub(v3_cross(v3_sub(rB, rM), v3_add(fL, fU)), D));
+}
+/* end effector: Newton (27), Euler about o (28); its loads about M (for M_A) */
+static inline void chain_start(stage_chain *c, const cabin_stage *st, v3 rM, v3 fE, v3 ME, int torques)
+{
+    c->nf = fE;
+    c->nm = v3_add(v3_cross(v3_load(st->eo_m), fE), ME);
+    if (torques) c->MAs = v3_add(v3_cross(v3_sub(v3_load(st->rE_m), rM), fE), ME);
+    c->nf2 = c->nm2 = c->MA2 = v3x2_bcast(v3_zero());
+}
+/* the leg forces from the sums (Eqs. 29, 31) and the drive torques (fj, Mj: the SAS base's and
+ * the framework's loads) */
+static inline void chain_finish(stage_chain *c, const fss_cabin_kin *k, const cabin_stage *st, const cabin_hcache *hc,
+                                int axial, int torques, v3 rM, const v3 fj[2], const v3 Mj[2], fss_cabin_forces *out)
+{
+    if (axial) {
+        c->nf = v3_add(c->nf, v3_add(v3x2_lane(c->nf2, 0), v3x2_lane(c->nf2, 1)));
+        c->nm = v3_add(c->nm, v3_add(v3x2_lane(c->nm2, 0), v3x2_lane(c->nm2, 1)));
+        if (torques) c->MAs = v3_add(c->MAs, v3_add(v3x2_lane(c->MA2, 0), v3x2_lane(c->MA2, 1)));
+    }
+    double FLeg[6] = {c->nf.x, c->nf.y, c->nf.z, c->nm.x, c->nm.y, c->nm.z}; /* N, then H^-1 N (mat6_lu_solve) */
+    lu6_solve(CM6(hc->lu.a), hc->lu.piv, FLeg);
+    for (int i = 0; i < 6; i++) {
+        out->L_m[i] = k->L_m[i];
+        out->Ldot_mps[i] = k->Ldot_mps[i];
+        out->Lddot_mps2[i] = k->Lddot_mps2[i];
+        out->F_N[i] = -(FLeg[i] + c->sFU[i]); /* Eq. (31), extension-positive */
+    }
+    if (!torques) {
+        out->TA_Nm = out->TB_Nm = 0;
+        return;
+    }
+    /* drive torques from the sums of the loads, in {B}: M_A = -(SAS's and base's loads about M),
+     * M_B adds the framework's (Eqs. 33-36 summed) */
+    v3 MA = v3_neg(c->MAs);
+    for (int j = 1; j >= 0; j--) { /* SAS base, then framework */
+        v3 r = v3_load(st->rR_m[j]);
+        MA = v3_sub(MA, v3_add(v3_cross(v3_sub(r, rM), fj[j]), Mj[j]));
+        if (j == 1)
+            out->TA_Nm = v3_dot(v3_load(st->axA), MA);
+        else
+            out->TB_Nm = v3_dot(v3_load(st->axB), MA); /* M_B */
+    }
+}
+
+int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
 {
     const fss_sas_def *sd = &m->def.sas;
     const double mlo = sd->leg_base_side.mass_kg, mup = sd->leg_platform_side.mass_kg, mE = sd->end_effector.mass_kg;
+    const double mR[2] = {m->def.cabin.framework.mass_kg, m->def.cabin.sas_base.mass_kg};
     m3 RB = m3_load(CM3(st->RB));
-    int statics = g_statics != NULL;
-    v3 aC = statics ? v3_zero() : v3_load(acc), eC = statics ? v3_zero() : v3_load(acc + 3);
-    v3 gb = statics ? m3_tmulv(RB, v3_load(g_statics)) : v3_zero();
-    v3 aCb = m3_tmulv(RB, aC), eCb = m3_tmulv(RB, eC);
+    int dyn = acc != NULL, sta = g_static != NULL;
     v3 rM = v3_load(st->rM_m);
-    double N[6], FLeg[6], sFU[6]; /* sFU: s_i . f_U,i */
+    stage_chain cd, cs; /* at the platform acceleration acc; at rest under g_static */
+    v3 aCb = v3_zero(), eCb = v3_zero(), gb = v3_zero();
 
     /* the loads at the platform acceleration {aC; eC}: f -= m (aC + eC x r), M -= I eC
      * (cabin_loads_shift); at rest (statics): the weights alone */
-    v3 fE, ME;
-    if (statics) {
-        fE = v3_scale(gb, mE);
-        ME = v3_zero();
-    } else {
-        fE = v3_sub(v3_load(st->fE_N), v3_scale(v3_add(aCb, v3_cross(eCb, v3_load(st->rE_m))), mE));
-        ME = v3_sub(v3_load(st->ME_Nm), m3_mulv(m3_load(st->IE_kgm2), eCb));
+    if (dyn) {
+        aCb = m3_tmulv(RB, v3_load(acc)), eCb = m3_tmulv(RB, v3_load(acc + 3));
+        v3 fE = v3_sub(v3_load(st->fE_N), v3_scale(v3_add(aCb, v3_cross(eCb, v3_load(st->rE_m))), mE));
+        v3 ME = v3_sub(v3_load(st->ME_Nm), m3_mulv(m3_load(st->IE_kgm2), eCb));
+        chain_start(&cd, st, rM, fE, ME, torques);
     }
-    /* end effector: Newton (27), Euler about o (28) */
-    v3 nf = fE, nm = v3_add(v3_cross(v3_load(st->eo_m), fE), ME);
-    /* the SAS's loads about M (base excluded): for M_A */
-    v3 MAs = v3_add(v3_cross(v3_sub(v3_load(st->rE_m), rM), fE), ME);
+    if (sta) {
+        gb = m3_tmulv(RB, v3_load(g_static));
+        chain_start(&cs, st, rM, v3_scale(gb, mE), v3_zero(), 1);
+    }
     int fillH = !hc->have;
     double(*H)[6] = hc->lu.a; /* Eq. (29), when not cached: columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i */
     if (st->axial) { /* STAGE_W legs at a time, as the scalar loop below */
-        v3x2 zero2 = v3x2_bcast(v3_zero()), nf2 = zero2, nm2 = zero2, MA2 = zero2;
         v3w gb2 = VW(bcast)(gb), aCb2 = VW(bcast)(aCb), eCb2 = VW(bcast)(eCb), rM2 = VW(bcast)(rM);
         fw m_lo = FW(set)(mlo), m_up = FW(set)(mup), cL = FW(set)(st->cL_m), bI2 = FW(set)(st->bI_kgm2);
         fw dI2 = FW(set)(st->dI_kgm2), one = FW(set)(1.0);
         for (int i = 0; i < 6; i += STAGE_W) {
             v3w s = ld3w(CM6(st->s), i), rB = ld3w(CM6(st->rB_m), i), brp = ld3w(CM6(st->brp_m), i);
-            fw lU = ldw(st->lU_m, i), L = ldw(st->L_m, i);
-            v3w fL, fU, Mleg;
-            if (statics) {
-                fL = VW(scale)(gb2, m_lo);
-                fU = VW(scale)(gb2, m_up);
-                Mleg = VW(bcast)(v3_zero());
-            } else {
+            fw lU = ldw(st->lU_m, i), iL = one / ldw(st->L_m, i);
+            if (dyn) {
                 v3w eB = VW(cross)(eCb2, rB), es = VW(cross)(eCb2, s);
-                fL = VW(sub)(ld3w(CM6(st->fL_N), i), VW(scale)(VW(add)(aCb2, VW(axpy)(cL, es, eB)), m_lo));
-                fU = VW(sub)(ld3w(CM6(st->fU_N), i), VW(scale)(VW(add)(aCb2, VW(axpy)(lU, es, eB)), m_up));
-                Mleg = VW(sub)(ld3w(CM6(st->M_Nm), i), VW(axpy)(dI2 * VW(dot)(s, eCb2), s, VW(scale)(eCb2, bI2)));
+                v3w fL = VW(sub)(ld3w(CM6(st->fL_N), i), VW(scale)(VW(add)(aCb2, VW(axpy)(cL, es, eB)), m_lo));
+                v3w fU = VW(sub)(ld3w(CM6(st->fU_N), i), VW(scale)(VW(add)(aCb2, VW(axpy)(lU, es, eB)), m_up));
+                v3w Mleg = VW(sub)(ld3w(CM6(st->M_Nm), i), VW(axpy)(dI2 * VW(dot)(s, eCb2), s, VW(scale)(eCb2, bI2)));
+                chain_legs(&cd, i, s, rB, brp, iL, cL, lU, rM2, fL, fU, Mleg, torques);
             }
-            stw(sFU, i, VW(dot)(s, fU));
-            v3w Dv = VW(neg)(VW(add)(VW(cross)(s, VW(add)(VW(scale)(fL, cL), VW(scale)(fU, lU))), Mleg));
-            v3w Cv = VW(scale)(VW(cross)(Dv, s), one / L);
-            nf2 = acc32(nf2, VW(neg)(Cv), i);
-            nm2 = acc32(nm2, VW(neg)(VW(cross)(brp, Cv)), i);
-            MA2 = acc32(MA2, VW(sub)(VW(cross)(VW(sub)(rB, rM2), VW(add)(fL, fU)), Dv), i);
+            if (sta)
+                chain_legs(&cs, i, s, rB, brp, iL, cL, lU, rM2, VW(scale)(gb2, m_lo), VW(scale)(gb2, m_up),
+                           VW(bcast)(v3_zero()), 1);
             if (fillH) {
                 v3w rho = VW(cross)(brp, s);
                 stw(H[0], i, s.x), stw(H[1], i, s.y), stw(H[2], i, s.z);
                 stw(H[3], i, rho.x), stw(H[4], i, rho.y), stw(H[5], i, rho.z);
             }
         }
-        nf = v3_add(nf, v3_add(v3x2_lane(nf2, 0), v3x2_lane(nf2, 1)));
-        nm = v3_add(nm, v3_add(v3x2_lane(nm2, 0), v3x2_lane(nm2, 1)));
-        MAs = v3_add(MAs, v3_add(v3x2_lane(MA2, 0), v3x2_lane(MA2, 1)));
     } else
     for (int i = 0; i < 6; i++) {
         v3 s = ld3(CM6(st->s), i), rL = ld3(CM6(st->rL_m), i), rU = ld3(CM6(st->rU_m), i), rB = ld3(CM6(st->rB_m), i);
-        v3 fL, fU, Mleg;
-        if (statics) {
-            fL = v3_scale(gb, mlo);
-            fU = v3_scale(gb, mup);
-            Mleg = v3_zero();
-        } else {
-            fL = v3_sub(ld3(CM6(st->fL_N), i), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rL))), mlo));
-            fU = v3_sub(ld3(CM6(st->fU_N), i), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rU))), mup));
-            Mleg = v3_sub(ld3(CM6(st->M_Nm), i), m3_mulv(m3_load(st->I_kgm2[i]), eCb));
-        }
-        sFU[i] = v3_dot(s, fU);
-        /* Eq. (30) about B_i; Eq. (26): C_i = D_i x s_i / L_i */
-        v3 D = v3_neg(v3_add(v3_add(v3_cross(rL, fL), v3_cross(rU, fU)), Mleg));
-        v3 C = v3_scale(v3_cross(D, s), 1.0 / st->L_m[i]);
         v3 rp = ld3(CM6(st->brp_m), i);
-        nf = v3_sub(nf, C);
-        nm = v3_sub(nm, v3_cross(rp, C));
-        /* the leg's loads about M: (B_i - M) x (f_L + f_U) - D_i */
-        MAs = v3_add(MAs, v3_sub(v3_cross(v3_sub(rB, rM), v3_add(fL, fU)), D));
+        if (dyn) {
+            v3 fL = v3_sub(ld3(CM6(st->fL_N), i), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rL))), mlo));
+            v3 fU = v3_sub(ld3(CM6(st->fU_N), i), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rU))), mup));
+            v3 Mleg = v3_sub(ld3(CM6(st->M_Nm), i), m3_mulv(m3_load(st->I_kgm2[i]), eCb));
+            chain_leg(&cd, i, s, rL, rU, rB, rp, st->L_m[i], rM, fL, fU, Mleg, torques);
+        }
+        if (sta) chain_leg(&cs, i, s, rL, rU, rB, rp, st->L_m[i], rM, v3_scale(gb, mlo), v3_scale(gb, mup), v3_zero(), 1);
         if (fillH) {
             v3 rho = v3_cross(rp, s);
             H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
             H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
         }
     }
-    N[0] = nf.x, N[1] = nf.y, N[2] = nf.z, N[3] = nm.x, N[4] = nm.y, N[5] = nm.z;
     if (fillH) { /* mat6_lu_factor of H, inline (this file's instruction set) */
         hc->lu.ok = lu6(hc->lu.a, hc->lu.piv, &hc->lu.minpiv, &hc->lu.maxpiv) == 0;
         hc->have = 1;
     }
     if (!hc->lu.ok || !(hc->lu.maxpiv / hc->lu.minpiv <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
-    memcpy(FLeg, N, sizeof FLeg); /* mat6_lu_solve */
-    lu6_solve(CM6(hc->lu.a), hc->lu.piv, FLeg);
-    for (int i = 0; i < 6; i++) {
-        out->L_m[i] = k->L_m[i];
-        out->Ldot_mps[i] = k->Ldot_mps[i];
-        out->Lddot_mps2[i] = k->Lddot_mps2[i];
-        out->F_N[i] = -(FLeg[i] + sFU[i]); /* Eq. (31), extension-positive */
+    v3 fj[2], Mj[2];
+    if (dyn) {
+        if (torques)
+            for (int j = 0; j < 2; j++) {
+                v3 r = v3_load(st->rR_m[j]);
+                fj[j] = v3_sub(v3_load(st->fR_N[j]), v3_scale(v3_add(aCb, v3_cross(eCb, r)), mR[j]));
+                Mj[j] = v3_sub(v3_load(st->MR_Nm[j]), m3_mulv(m3_load(CM3(st->IR_kgm2[j])), eCb));
+            }
+        chain_finish(&cd, k, st, hc, st->axial, torques, rM, fj, Mj, out);
     }
-
-    /* drive torques from the sums of the loads, in {B}: M_A = -(SAS's and base's loads about M),
-     * M_B adds the framework's (Eqs. 33-36 summed) */
-    v3 MA = v3_neg(MAs);
-    for (int j = 1; j >= 0; j--) { /* SAS base, then framework */
-        v3 r = v3_load(st->rR_m[j]), fj, Mj;
-        double mj = j ? m->def.cabin.sas_base.mass_kg : m->def.cabin.framework.mass_kg;
-        if (statics) {
-            fj = v3_scale(gb, mj);
-            Mj = v3_zero();
-        } else {
-            fj = v3_sub(v3_load(st->fR_N[j]), v3_scale(v3_add(aCb, v3_cross(eCb, r)), mj));
-            Mj = v3_sub(v3_load(st->MR_Nm[j]), m3_mulv(m3_load(CM3(st->IR_kgm2[j])), eCb));
-        }
-        MA = v3_sub(MA, v3_add(v3_cross(v3_sub(r, rM), fj), Mj));
-        if (j == 1)
-            out->TA_Nm = v3_dot(v3_load(st->axA), MA);
-        else
-            out->TB_Nm = v3_dot(v3_load(st->axB), MA); /* M_B */
+    if (sta) {
+        for (int j = 0; j < 2; j++) fj[j] = v3_scale(gb, mR[j]), Mj[j] = v3_zero();
+        chain_finish(&cs, k, st, hc, st->axial, 1, rM, fj, Mj, out_static);
     }
     return FSS_OK;
 }

@@ -41,6 +41,8 @@ typedef struct {
     cabin_stage stage;      /* the cabin at zero platform acceleration (without the continuous compensation) */
     fss_cabin_forces cab;   /* with the platform acceleration set to zero */
     fss_cabin_forces cabf;  /* at the solved platform acceleration (leg forces, joint forces, torques) */
+    fss_cabin_forces cabs;  /* the record's evaluation without the continuous compensation, the coupling without
+                               gravity: leg forces and drive torques of the bodies at rest under gravity */
     cabin_hcache hc;        /* H of Eq. (29) for kin */
     double power[4];        /* wind, SAS actuators (sum F_i Ldot_i), cable damping loss, A-B drives (W) */
     double wind_wrench[6];
@@ -466,8 +468,14 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &o->cabf);
     } else {
         /* the cabin's forces at the solved platform acceleration: the same kinematics with the
-         * platform's rigid acceleration field added (the SAS's relative motion is the command) */
-        st = cabin_stage_forces(&s->mc, &o->kin, &o->stage, o->acc, NULL, &o->hc, &o->cabf);
+         * platform's rigid acceleration field added (the SAS's relative motion is the command).
+         * The drive torques where they are read: the record's evaluation (s->ev) and the A-B
+         * drives' power while the rotator turns (else TA * 0 + TB * 0 adds nothing to the work).
+         * The record's static-gravity part in the same pass over the legs (s->mc's masses are
+         * s->m's). */
+        int rec = o == &s->ev, torques = rec || s->ab_now[1] != 0 || s->ab_now[4] != 0;
+        const double *gs = rec && !s->coupling_gravity ? m->def.gravity_mps2 : NULL;
+        st = cabin_stage_forces(&s->mc, &o->kin, &o->stage, o->acc, torques, gs, &o->hc, &o->cabf, &o->cabs);
     }
     if (st) return st;
     /* power flows: wind at its point, the SAS actuators, the cable dampers */
@@ -1107,14 +1115,17 @@ static int record(fss_sim *s, double t, const eval_out *o)
         if (!s->coupling_gravity) {
             /* leg forces and drive torques with gravity: add the static gravity part at this
              * configuration (every body at rest, same pose) */
-            cabin_motion_shift rest = {.statics = 1};
-            cabin_hcache hc = o->hc;
-            int st = s->continuous ? cabin_dynamics_ex(m, &o->kin, &rest, &hc, &s->cab2)
-                                   : cabin_stage_forces(m, &o->kin, &o->stage, NULL, m->def.gravity_mps2, &hc, &s->cab2);
-            if (st) return st;
-            for (int i = 0; i < 6; i++) F[i] += s->cab2.F_N[i];
-            TA += s->cab2.TA_Nm;
-            TB += s->cab2.TB_Nm;
+            const fss_cabin_forces *gf = &o->cabs; /* evaluate's, without the continuous compensation */
+            if (s->continuous) {
+                cabin_motion_shift rest = {.statics = 1};
+                cabin_hcache hc = o->hc;
+                int st = cabin_dynamics_ex(m, &o->kin, &rest, &hc, &s->cab2);
+                if (st) return st;
+                gf = &s->cab2;
+            }
+            for (int i = 0; i < 6; i++) F[i] += gf->F_N[i];
+            TA += gf->TA_Nm;
+            TB += gf->TB_Nm;
         }
         for (int i = 0; i < 6; i++) r->leg_force_N[i] = F[i];
         /* feedback force: the reaction minus that of a SAS locked at nominal, same platform motion */
