@@ -144,16 +144,18 @@ static m3 leg_frame_b(v3 s, v3 bi)
     return m3_cols(s, y, v3_cross(s, y));
 }
 
-static int finite_all(const double *a, size_t n)
+static int finite_all(const double *a, int n)
 {
-    f2 z = f2_set(0.0); /* x - x is 0 for a finite x, NaN otherwise */
-    size_t i = 0;
-    for (; i + 2 <= n; i += 2) {
-        f2 x = f2_make(a[i], a[i + 1]);
+    fw z = FW(set)(0.0); /* x - x is 0 for a finite x, NaN otherwise (in any order) */
+    int nw = n / STAGE_W;
+    for (int i = 0; i < nw; i++) {
+        fw x;
+        memcpy(&x, a + STAGE_W * i, sizeof x);
         z += x - x;
     }
-    double r = z[0] + z[1];
-    for (; i < n; i++) r += a[i] - a[i];
+    double r = 0;
+    for (int j = 0; j < STAGE_W; j++) r += z[j];
+    for (int i = STAGE_W * nw; i < n; i++) r += a[i] - a[i];
     return r == 0;
 }
 
@@ -208,7 +210,7 @@ static void rotator_const(const fss_model *m, double thA, double thB, cabin_stag
 int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, const double BRPa[3][3], fss_cabin_kin *k,
                      cabin_stage *st)
 {
-    if (!finite_all((const double *)in, sizeof *in / sizeof(double)) || !finite_all(&BRPa[0][0], 9)) return FSS_ERR_INVALID;
+    if (!finite_all((const double *)in, (int)(sizeof *in / sizeof(double))) || !finite_all(&BRPa[0][0], 9)) return FSS_ERR_INVALID;
     const fss_sas_def *sd = &m->def.sas;
     const fss_body_def *lb = &sd->leg_base_side, *lp = &sd->leg_platform_side, *ee = &sd->end_effector;
     m3 RC = m3_load(in->RC), BRP = m3_load(BRPa), RB;
