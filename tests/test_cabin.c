@@ -858,14 +858,14 @@ static void test_stage(void)
             double BRPa[3][3];
             m3_store(BRP, BRPa);
             CHECK(cabin_stage_eval(&m, &in0, (const double(*)[3])BRPa, &ks, &st) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks, &st, acc, 1, NULL, &hc, &fst, NULL) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks, &st, NULL, 0, m.def.gravity_mps2, &hc, NULL, &gst) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, acc, 1, NULL, &hc, &fst, NULL) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, NULL, 0, m.def.gravity_mps2, &hc, NULL, &gst) == FSS_OK);
             /* both sets in one pass: the same bits as one at a time; without torques they are 0 */
             fss_cabin_forces fb, gb;
             cabin_hcache hcb = {0};
             memset(&fb, 0, sizeof fb);
             memset(&gb, 0, sizeof gb);
-            CHECK(cabin_stage_forces(&m, &ks, &st, acc, trial % 2, m.def.gravity_mps2, &hcb, &fb, &gb) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, acc, trial % 2, m.def.gravity_mps2, &hcb, &fb, &gb) == FSS_OK);
             for (int i = 0; i < 6; i++) {
                 CHECK(memcmp(&fb.F_N[i], &fst.F_N[i], sizeof(double)) == 0);
                 CHECK(memcmp(&gb.F_N[i], &gst.F_N[i], sizeof(double)) == 0);
@@ -883,7 +883,7 @@ static void test_stage(void)
             fss_cabin_forces fst2;
             static const double zero6[6] = {0};
             CHECK(cabin_stage_eval(&m, &in, (const double(*)[3])BRPa, &ks2, &st2) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks2, &st2, zero6, 1, NULL, &hc2, &fst2, NULL) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st2, zero6, 1, NULL, &hc2, &fst2, NULL) == FSS_OK);
             double wst[6];
             cabin_stage_wrench(&st, acc, wst);
             double sA = fabs(A[5][5]), sF = 0, sT = fabs(f.TA_Nm) + fabs(f.TB_Nm) + 1, sW = 0;
@@ -973,8 +973,8 @@ static void test_stage_isa(void)
                 memset(fv, 0, sizeof fv);
                 const double *a = sets & 1 ? acc : NULL, *g = sets & 2 ? m.def.gravity_mps2 : NULL;
                 int torques = trial % 4 != 1;
-                CHECK(cabin_stage_forces_generic(&m, &kg, &sg, a, torques, g, &hg, &fg[0], &fg[1]) == FSS_OK);
-                CHECK(cabin_stage_forces_avx2(&m, &kv, &sv, a, torques, g, &hv, &fv[0], &fv[1]) == FSS_OK);
+                CHECK(cabin_stage_forces_generic(&m, &sg, a, torques, g, &hg, &fg[0], &fg[1]) == FSS_OK);
+                CHECK(cabin_stage_forces_avx2(&m, &sv, a, torques, g, &hv, &fv[0], &fv[1]) == FSS_OK);
                 CHECK_MSG(memcmp(fg, fv, sizeof fg) == 0, "stage forces differ (variant %d, trial %d)", variant, trial);
                 CHECK_MSG(memcmp(&hg, &hv, sizeof hg) == 0, "H's LU differs (variant %d, trial %d)", variant, trial);
                 compared++;

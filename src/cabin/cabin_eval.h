@@ -93,7 +93,7 @@ typedef struct {
  * Returns FSS_OK, FSS_ERR_INVALID (non-finite input) or FSS_ERR_SINGULAR (a leg of zero length). */
 int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                      cabin_stage *st);
-/* Leg forces (F_N, with lengths and rates) and drive torques (TA_Nm, TB_Nm) as cabin_dynamics_ex,
+/* Leg forces (F_N) and drive torques (TA_Nm, TB_Nm) as cabin_dynamics_ex,
  * for up to two sets of loads in one pass over the legs (they share the pose, H and its LU):
  * acc != NULL: at the platform acceleration acc = {a; eps} (global) into out, the torques only
  * with torques != 0 (else 0: the simulation reads them for the record and the A-B drives' power
@@ -101,7 +101,7 @@ int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const doubl
  * out_static (torques always). The other fields are not written. hc caches the LU of H (have = 0
  * for a new stage). Returns FSS_OK or FSS_ERR_SINGULAR. */
 #define CABIN_STAGE_FORCES_ARGS                                                                                       \
-    const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6], int torques,              \
+    const fss_model *m, const cabin_stage *st, const double acc[6], int torques,              \
         const double *g_static, cabin_hcache *hc, fss_cabin_forces *out, fss_cabin_forces *out_static
 int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS);
 /* The same two functions for each instruction set (stage.c, stage_avx2.c): cabin_stage_eval and

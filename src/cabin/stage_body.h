@@ -114,22 +114,29 @@ static inline v3x2 acc32(v3x2 acc, v3w x, int i)
 static inline v3 ld3(const double (*a)[6], int i) { return v3_make(a[0][i], a[1][i], a[2][i]); }
 static inline void st3(double (*a)[6], int i, v3 v) { a[0][i] = v.x, a[1][i] = v.y, a[2][i] = v.z; }
 
-/* the model's base and platform points by component (cabin_stage's cache) */
-static void legs_const(const fss_model *m, cabin_stage *st)
-{
-    for (int i = 0; i < 6; i++) {
-        st3(st->c_b, i, v3_load(m->def.sas.base_points_m[i]));
-        st3(st->c_p, i, v3_load(m->def.sas.platform_points_m[i]));
-    }
-    st->c_legs_m = m;
-}
-
 /* A leg part symmetric about the leg axis (Ibody = diag(a, b, b)) with its mass centre on it. */
 static int part_axial(const fss_body_def *b)
 {
     const double(*J)[3] = b->inertia_kgm2;
     return b->com_m[1] == 0 && b->com_m[2] == 0 && J[0][1] == 0 && J[0][2] == 0 && J[1][0] == 0 && J[1][2] == 0 &&
            J[2][0] == 0 && J[2][1] == 0 && J[1][1] == J[2][2];
+}
+
+/* what the legs' equations read of the model alone (cabin_stage's cache): the base and platform
+ * points by component; whether the leg parts are axial, and then their summed inertia terms */
+static void legs_const(const fss_model *m, cabin_stage *st)
+{
+    const fss_body_def *lb = &m->def.sas.leg_base_side, *lp = &m->def.sas.leg_platform_side;
+    for (int i = 0; i < 6; i++) {
+        st3(st->c_b, i, v3_load(m->def.sas.base_points_m[i]));
+        st3(st->c_p, i, v3_load(m->def.sas.platform_points_m[i]));
+    }
+    const double(*Jl)[3] = lb->inertia_kgm2, (*Ju)[3] = lp->inertia_kgm2;
+    st->axial = part_axial(lb) && part_axial(lp);
+    st->bI_kgm2 = Jl[1][1] + Ju[1][1];
+    st->dI_kgm2 = (Jl[0][0] - Jl[1][1]) + (Ju[0][0] - Ju[1][1]);
+    st->cL_m = lb->com_m[0];
+    st->c_legs_m = m;
 }
 
 /* (A.18) as in sas_kinematics.c (the frame is equivariant: the same columns in any axes). */
@@ -266,13 +273,11 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     v3 c = v3_zero(), fsum = v3_zero(), nsum = v3_zero();
     m3 Isum = m3_zero(), S = m3_zero();
 
-    int axial = part_axial(lb) && part_axial(lp);
-    double mlo = lb->mass_kg, mup = lp->mass_kg;
+    if (st->c_legs_m != m) legs_const(m, st);
+    int axial = st->axial;
+    double mlo = lb->mass_kg, mup = lp->mass_kg, bI = st->bI_kgm2, dI = st->dI_kgm2;
     const double(*Jl)[3] = lb->inertia_kgm2, (*Ju)[3] = lp->inertia_kgm2;
-    double bI = Jl[1][1] + Ju[1][1], dI = (Jl[0][0] - Jl[1][1]) + (Ju[0][0] - Ju[1][1]); /* axial: summed parts */
-    st->axial = axial, st->bI_kgm2 = bI, st->dI_kgm2 = dI, st->cL_m = lb->com_m[0];
     if (axial) { /* STAGE_W legs at a time, the scalar loop's operations in each lane */
-        if (st->c_legs_m != m) legs_const(m, st);
         v3w btP2 = VW(bcast)(btP), bvP2 = VW(bcast)(bvP), baP2 = VW(bcast)(baP), bwP2 = VW(bcast)(bwP);
         v3w beP2 = VW(bcast)(beP), wB2 = VW(bcast)(wB), eB2 = VW(bcast)(eB), aB2 = VW(bcast)(aB);
         v3w g2 = VW(bcast)(g), d2 = VW(bcast)(d);
@@ -527,7 +532,7 @@ static inline void chain_start(stage_chain *c, const cabin_stage *st, v3 rM, v3 
 }
 /* the leg forces from the sums (Eqs. 29, 31) and the drive torques (fj, Mj: the SAS base's and
  * the framework's loads) */
-static inline void chain_finish(stage_chain *c, const fss_cabin_kin *k, const cabin_stage *st, const cabin_hcache *hc,
+static inline void chain_finish(stage_chain *c, const cabin_stage *st, const cabin_hcache *hc,
                                 int axial, int torques, v3 rM, const v3 fj[2], const v3 Mj[2], fss_cabin_forces *out)
 {
     if (axial) {
@@ -537,12 +542,7 @@ static inline void chain_finish(stage_chain *c, const fss_cabin_kin *k, const ca
     }
     double FLeg[6] = {c->nf.x, c->nf.y, c->nf.z, c->nm.x, c->nm.y, c->nm.z}; /* N, then H^-1 N (mat6_lu_solve) */
     lu6_solve(CM6(hc->lu.a), hc->lu.piv, FLeg);
-    for (int i = 0; i < 6; i++) {
-        out->L_m[i] = k->L_m[i];
-        out->Ldot_mps[i] = k->Ldot_mps[i];
-        out->Lddot_mps2[i] = k->Lddot_mps2[i];
-        out->F_N[i] = -(FLeg[i] + c->sFU[i]); /* Eq. (31), extension-positive */
-    }
+    for (int i = 0; i < 6; i++) out->F_N[i] = -(FLeg[i] + c->sFU[i]); /* Eq. (31), extension-positive */
     if (!torques) {
         out->TA_Nm = out->TB_Nm = 0;
         return;
@@ -638,11 +638,11 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
                 fj[j] = v3_sub(v3_load(st->fR_N[j]), v3_scale(v3_add(aCb, v3_cross(eCb, r)), mR[j]));
                 Mj[j] = v3_sub(v3_load(st->MR_Nm[j]), m3_mulv(m3_load(CM3(st->IR_kgm2[j])), eCb));
             }
-        chain_finish(&cd, k, st, hc, st->axial, torques, rM, fj, Mj, out);
+        chain_finish(&cd, st, hc, st->axial, torques, rM, fj, Mj, out);
     }
     if (sta) {
         for (int j = 0; j < 2; j++) fj[j] = v3_scale(gb, mR[j]), Mj[j] = v3_zero();
-        chain_finish(&cs, k, st, hc, st->axial, 1, rM, fj, Mj, out_static);
+        chain_finish(&cs, st, hc, st->axial, 1, rM, fj, Mj, out_static);
     }
     return FSS_OK;
 }
