@@ -8,6 +8,7 @@
 #error "math/vec3x4.h is for files built with -mavx2"
 #endif
 
+#include <immintrin.h>
 #include <math.h>
 
 #include "math/vec3x2.h"
@@ -16,7 +17,8 @@ typedef double f4 __attribute__((vector_size(32)));
 typedef struct { f4 x, y, z; } v3x4;
 
 static inline f4 f4_set(double a) { return (f4){a, a, a, a}; }
-static inline f4 f4_sqrt(f4 a) { return (f4){sqrt(a[0]), sqrt(a[1]), sqrt(a[2]), sqrt(a[3])}; }
+/* the correctly rounded square root of each lane (IEEE 754, as sqrt(); one instruction, no errno) */
+static inline f4 f4_sqrt(f4 a) { return (f4)_mm256_sqrt_pd((__m256d)a); }
 static inline f2 f4_lo(f4 a) { return (f2){a[0], a[1]}; }
 static inline f2 f4_hi(f4 a) { return (f2){a[2], a[3]}; }
 
