@@ -355,7 +355,9 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         m3 ss = {{{q00[0] + q00[1], q01[0] + q01[1], q02[0] + q02[1]},
                   {q01[0] + q01[1], q11[0] + q11[1], q12[0] + q12[1]},
                   {q02[0] + q02[1], q12[0] + q12[1], q22[0] + q22[1]}}};
-        Isum = m3_add(m3_scale(m3_identity(), 6.0 * bI), m3_scale(ss, dI));
+        double b6 = 6.0 * bI, zb = 0.0 * b6; /* m3_add(m3_scale(1, 6 bI), m3_scale(ss, dI)) written out */
+        for (int r = 0; r < 3; r++)
+            for (int q = 0; q < 3; q++) Isum.m[r][q] = (r == q ? b6 : zb) + ss.m[r][q] * dI;
     } else
     for (int i = 0; i < 6; i++) {
         v3 bi = v3_load(sd->base_points_m[i]);
@@ -471,22 +473,30 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     }
     /* to {G} */
     S.m[1][0] = S.m[0][1], S.m[2][0] = S.m[0][2], S.m[2][1] = S.m[1][2];
-    double trS = S.m[0][0] + S.m[1][1] + S.m[2][2];
-    m3 IO = m3_add(Isum, m3_sub(m3_scale(m3_identity(), trS), S)); /* about O_C: I + m (|r|^2 1 - r r^T) */
+    double trS = S.m[0][0] + S.m[1][1] + S.m[2][2], ztr = 0.0 * trS;
+    m3 IO; /* about O_C: I + m (|r|^2 1 - r r^T), m3_add(I, m3_sub(m3_scale(1, trS), S)) written out */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) IO.m[i][j] = Isum.m[i][j] + ((i == j ? trS : ztr) - S.m[i][j]);
     if (rigid) {
         Msum += st->c_M;
         c = v3_add(c, v3_load(st->c_c));
-        IO = m3_add(IO, m3_load(CM3(st->c_I)));
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) IO.m[i][j] += st->c_I[i][j];
     }
     v3 cg = m3_mulv(RB, c);
     m3 IOg = rotate_sym(RB, IO);
     v3 f = m3_mulv(RB, fsum), n = m3_mulv(RB, nsum);
-    /* spatial inertia about O_C: [[M 1, -[c]x], [[c]x, I_O]] (fss_cabin_kin_reaction_inertia) */
-    m3 blk[2][2] = {{m3_scale(m3_identity(), Msum), m3_scale(m3_skew(cg), -1.0)}, {m3_skew(cg), IOg}};
-    for (int r = 0; r < 2; r++)
-        for (int q = 0; q < 2; q++)
-            for (int i = 0; i < 3; i++)
-                for (int j = 0; j < 3; j++) st->A[3 * r + i][3 * q + j] = blk[r][q].m[i][j];
+    /* spatial inertia about O_C: [[M 1, -[c]x], [[c]x, I_O]] (fss_cabin_kin_reaction_inertia); the
+     * entries of M 1, -1 [c]x and [c]x written out (the same values: 1 M = M, -1 (-c) = c) */
+    double(*A)[6] = st->A, zM = 0.0 * Msum;
+    A[0][0] = Msum, A[0][1] = zM, A[0][2] = zM, A[0][3] = -0.0, A[0][4] = cg.z, A[0][5] = -cg.y;
+    A[1][0] = zM, A[1][1] = Msum, A[1][2] = zM, A[1][3] = -cg.z, A[1][4] = -0.0, A[1][5] = cg.x;
+    A[2][0] = zM, A[2][1] = zM, A[2][2] = Msum, A[2][3] = cg.y, A[2][4] = -cg.x, A[2][5] = -0.0;
+    A[3][0] = 0.0, A[3][1] = -cg.z, A[3][2] = cg.y;
+    A[4][0] = cg.z, A[4][1] = 0.0, A[4][2] = -cg.x;
+    A[5][0] = -cg.y, A[5][1] = cg.x, A[5][2] = 0.0;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) A[3 + i][3 + j] = IOg.m[i][j];
     v3_store(f, st->w0);
     v3_store(n, st->w0 + 3);
     return FSS_OK;
