@@ -23,15 +23,27 @@ static inline int lu6(double a[6][6], int piv[6], double *minpiv, double *maxpiv
     typedef long long i2 __attribute__((vector_size(16)));
     const f2 sign = f2_set(-0.0);
     double mn = INFINITY, mx = 0.0, scale = 0.0;
-    f2 sc2 = f2_set(0.0);
-    for (int i = 0; i < 6; i++)
+    /* the largest magnitude, lane 0 over the even columns, lane 1 over the odd: row by row from 0
+     * (a NaN never replaces a running value), then the rows' maxima pairwise (a maximum is exact
+     * in any order: the same value as one running maximum, without its chain of 18 dependent steps) */
+    f2 rm[6];
+    for (int i = 0; i < 6; i++) {
+        f2 r = f2_set(0.0);
         for (int j = 0; j < 6; j += 2) {
             f2 x;
             memcpy(&x, &a[i][j], sizeof x);
             x = (f2)((i2)x & ~(i2)sign); /* |x| */
-            i2 gt = x > sc2;
-            sc2 = (f2)((gt & (i2)x) | (~gt & (i2)sc2));
+            i2 gt = x > r;
+            r = (f2)((gt & (i2)x) | (~gt & (i2)r));
         }
+        rm[i] = r;
+    }
+    for (int w = 1; w < 6; w *= 2)
+        for (int i = 0; i + w < 6; i += 2 * w) {
+            i2 gt = rm[i + w] > rm[i];
+            rm[i] = (f2)((gt & (i2)rm[i + w]) | (~gt & (i2)rm[i]));
+        }
+    f2 sc2 = rm[0];
     scale = max_of(max_of(scale, sc2[0]), sc2[1]);
     const double tiny = 1e-14 * scale;
     int st = 0;
