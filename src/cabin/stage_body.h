@@ -542,16 +542,19 @@ static inline void chain_start(stage_chain *c, const cabin_stage *st, v3 rM, v3 
 }
 /* the leg forces from the sums (Eqs. 29, 31) and the drive torques (fj, Mj: the SAS base's and
  * the framework's loads) */
-static inline void chain_finish(stage_chain *c, const cabin_stage *st, const cabin_hcache *hc,
-                                int axial, int torques, v3 rM, const v3 fj[2], const v3 Mj[2], fss_cabin_forces *out)
+static inline void chain_sum(stage_chain *c, int axial, int torques)
 {
     if (axial) {
         c->nf = v3_add(c->nf, v3_add(v3x2_lane(c->nf2, 0), v3x2_lane(c->nf2, 1)));
         c->nm = v3_add(c->nm, v3_add(v3x2_lane(c->nm2, 0), v3x2_lane(c->nm2, 1)));
         if (torques) c->MAs = v3_add(c->MAs, v3_add(v3x2_lane(c->MA2, 0), v3x2_lane(c->MA2, 1)));
     }
-    double FLeg[6] = {c->nf.x, c->nf.y, c->nf.z, c->nm.x, c->nm.y, c->nm.z}; /* N, then H^-1 N (mat6_lu_solve) */
-    lu6_solve(CM6(hc->lu.a), hc->lu.piv, FLeg);
+}
+/* the leg forces from FLeg = H^-1 N (Eq. 31) and the drive torques (fj, Mj: the SAS base's and the
+ * framework's loads) */
+static inline void chain_out(const stage_chain *c, const double FLeg[6], const cabin_stage *st, int torques, v3 rM,
+                             const v3 fj[2], const v3 Mj[2], fss_cabin_forces *out)
+{
     for (int i = 0; i < 6; i++) out->F_N[i] = -(FLeg[i] + c->sFU[i]); /* Eq. (31), extension-positive */
     if (!torques) {
         out->TA_Nm = out->TB_Nm = 0;
@@ -568,6 +571,11 @@ static inline void chain_finish(stage_chain *c, const cabin_stage *st, const cab
         else
             out->TB_Nm = v3_dot(v3_load(st->axB), MA); /* M_B */
     }
+}
+/* N (Eqs. 27, 28) of a chain */
+static inline void chain_N(const stage_chain *c, double N[6])
+{
+    N[0] = c->nf.x, N[1] = c->nf.y, N[2] = c->nf.z, N[3] = c->nm.x, N[4] = c->nm.y, N[5] = c->nm.z;
 }
 
 int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
@@ -640,6 +648,14 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
         hc->have = 1;
     }
     if (!hc->lu.ok || !(hc->lu.maxpiv / hc->lu.minpiv <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
+    /* FLeg = H^-1 N (mat6_lu_solve), both sets in the two lanes of one substitution */
+    double Fd[6], Fs[6];
+    if (dyn) chain_sum(&cd, st->axial, torques), chain_N(&cd, Fd);
+    if (sta) chain_sum(&cs, st->axial, 1), chain_N(&cs, Fs);
+    if (dyn && sta)
+        lu6_solve2(CM6(hc->lu.a), hc->lu.piv, Fd, Fs);
+    else
+        lu6_solve(CM6(hc->lu.a), hc->lu.piv, dyn ? Fd : Fs);
     v3 fj[2], Mj[2];
     if (dyn) {
         if (torques)
@@ -648,11 +664,11 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
                 fj[j] = v3_sub(v3_load(st->fR_N[j]), v3_scale(v3_add(aCb, v3_cross(eCb, r)), mR[j]));
                 Mj[j] = v3_sub(v3_load(st->MR_Nm[j]), m3_mulv(m3_load(CM3(st->IR_kgm2[j])), eCb));
             }
-        chain_finish(&cd, st, hc, st->axial, torques, rM, fj, Mj, out);
+        chain_out(&cd, Fd, st, torques, rM, fj, Mj, out);
     }
     if (sta) {
         for (int j = 0; j < 2; j++) fj[j] = v3_scale(gb, mR[j]), Mj[j] = v3_zero();
-        chain_finish(&cs, st, hc, st->axial, 1, rM, fj, Mj, out_static);
+        chain_out(&cs, Fs, st, 1, rM, fj, Mj, out_static);
     }
     return FSS_OK;
 }

@@ -106,4 +106,24 @@ static inline void lu6_solve(const double (*a)[6], const int piv[6], double x_[6
     for (int i = 0; i < 6; i++) x_[i] = x[i];
 }
 
+/* lu6_solve for two right-hand sides at once, one per lane (each lane's operations those of
+ * lu6_solve: the same results); the two substitutions' division chains overlap. */
+static inline void lu6_solve2(const double (*a)[6], const int piv[6], double x0[6], double x1[6])
+{
+    f2 x[6];
+    for (int i = 0; i < 6; i++) x[i] = f2_make(x0[i], x1[i]);
+    for (int k = 0; k < 6; k++) {
+        f2 t = x[k];
+        x[k] = x[piv[k]];
+        x[piv[k]] = t;
+    }
+    for (int i = 1; i < 6; i++)
+        for (int j = 0; j < i; j++) x[i] -= f2_set(a[i][j]) * x[j];
+    for (int i = 5; i >= 0; i--) {
+        for (int j = i + 1; j < 6; j++) x[i] -= f2_set(a[i][j]) * x[j];
+        x[i] /= f2_set(a[i][i]);
+    }
+    for (int i = 0; i < 6; i++) x0[i] = x[i][0], x1[i] = x[i][1];
+}
+
 #endif
