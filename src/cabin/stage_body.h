@@ -487,16 +487,20 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     m3 IOg = rotate_sym(RB, IO);
     v3 f = m3_mulv(RB, fsum), n = m3_mulv(RB, nsum);
     /* spatial inertia about O_C: [[M 1, -[c]x], [[c]x, I_O]] (fss_cabin_kin_reaction_inertia); the
-     * entries of M 1, -1 [c]x and [c]x written out (the same values: 1 M = M, -1 (-c) = c) */
-    double(*A)[6] = st->A, zM = 0.0 * Msum;
-    A[0][0] = Msum, A[0][1] = zM, A[0][2] = zM, A[0][3] = -0.0, A[0][4] = cg.z, A[0][5] = -cg.y;
-    A[1][0] = zM, A[1][1] = Msum, A[1][2] = zM, A[1][3] = -cg.z, A[1][4] = -0.0, A[1][5] = cg.x;
-    A[2][0] = zM, A[2][1] = zM, A[2][2] = Msum, A[2][3] = cg.y, A[2][4] = -cg.x, A[2][5] = -0.0;
-    A[3][0] = 0.0, A[3][1] = -cg.z, A[3][2] = cg.y;
-    A[4][0] = cg.z, A[4][1] = 0.0, A[4][2] = -cg.x;
-    A[5][0] = -cg.y, A[5][1] = cg.x, A[5][2] = 0.0;
-    for (int i = 0; i < 3; i++)
-        for (int j = 0; j < 3; j++) A[3 + i][3 + j] = IOg.m[i][j];
+     * entries of M 1, -1 [c]x and [c]x written out (the same values: 1 M = M, -1 (-c) = c).
+     * Stored two entries at a time (the reader copies the matrix in 16-byte pieces: each then comes
+     * whole from one store). */
+    double zM = 0.0 * Msum;
+    const f2 Arow[6][3] = {
+        {{Msum, zM}, {zM, -0.0}, {cg.z, -cg.y}},
+        {{zM, Msum}, {zM, -cg.z}, {-0.0, cg.x}},
+        {{zM, zM}, {Msum, cg.y}, {-cg.x, -0.0}},
+        {{0.0, -cg.z}, {cg.y, IOg.m[0][0]}, {IOg.m[0][1], IOg.m[0][2]}},
+        {{cg.z, 0.0}, {-cg.x, IOg.m[1][0]}, {IOg.m[1][1], IOg.m[1][2]}},
+        {{-cg.y, cg.x}, {0.0, IOg.m[2][0]}, {IOg.m[2][1], IOg.m[2][2]}},
+    };
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 3; j++) memcpy(&st->A[i][2 * j], &Arow[i][j], sizeof(f2));
     v3_store(f, st->w0);
     v3_store(n, st->w0 + 3);
     return FSS_OK;
