@@ -853,19 +853,17 @@ static void test_stage(void)
             cabin_motion_shift rest = {.statics = 1};
             CHECK(cabin_dynamics_ex(&m, &k0, &rest, NULL, &gs) == FSS_OK);
 
-            cabin_hcache hc = {0};
             m3 BRP = rot_zyx(in.angP_rad[0], in.angP_rad[1], in.angP_rad[2]);
             double BRPa[3][3];
             m3_store(BRP, BRPa);
             CHECK(cabin_stage_eval(&m, &in0, (const double(*)[3])BRPa, &ks, &st) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &st, acc, 1, NULL, &hc, &fst, NULL) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &st, NULL, 0, m.def.gravity_mps2, &hc, NULL, &gst) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, acc, 1, NULL, &fst, NULL) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, NULL, 0, m.def.gravity_mps2, NULL, &gst) == FSS_OK);
             /* both sets in one pass: the same bits as one at a time; without torques they are 0 */
             fss_cabin_forces fb, gb;
-            cabin_hcache hcb = {0};
             memset(&fb, 0, sizeof fb);
             memset(&gb, 0, sizeof gb);
-            CHECK(cabin_stage_forces(&m, &st, acc, trial % 2, m.def.gravity_mps2, &hcb, &fb, &gb) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, acc, trial % 2, m.def.gravity_mps2, &fb, &gb) == FSS_OK);
             for (int i = 0; i < 6; i++) {
                 CHECK(memcmp(&fb.F_N[i], &fst.F_N[i], sizeof(double)) == 0);
                 CHECK(memcmp(&gb.F_N[i], &gst.F_N[i], sizeof(double)) == 0);
@@ -878,12 +876,11 @@ static void test_stage(void)
 
             /* the platform's acceleration given in the motion instead (the stage's general form) */
             cabin_stage st2 = st;
-            cabin_hcache hc2 = {0};
             fss_cabin_kin ks2;
             fss_cabin_forces fst2;
             static const double zero6[6] = {0};
             CHECK(cabin_stage_eval(&m, &in, (const double(*)[3])BRPa, &ks2, &st2) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &st2, zero6, 1, NULL, &hc2, &fst2, NULL) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st2, zero6, 1, NULL, &fst2, NULL) == FSS_OK);
             double wst[6];
             cabin_stage_wrench(&st, acc, wst);
             double sA = fabs(A[5][5]), sF = 0, sT = fabs(f.TA_Nm) + fabs(f.TB_Nm) + 1, sW = 0;
@@ -965,18 +962,14 @@ static void test_stage_isa(void)
             CHECK_MSG(memcmp(&sg, &sv, sizeof sg) == 0, "stage state differs (variant %d, trial %d)", variant, trial);
             CHECK_MSG(memcmp(&kg, &kv, sizeof kg) == 0, "stage kinematics differ (variant %d, trial %d)", variant, trial);
             for (int sets = 1; sets < 4; sets++) { /* at acc, at rest, both */
-                cabin_hcache hg, hv;
                 fss_cabin_forces fg[2], fv[2];
-                memset(&hg, 0, sizeof hg);
-                memset(&hv, 0, sizeof hv);
                 memset(fg, 0, sizeof fg);
                 memset(fv, 0, sizeof fv);
                 const double *a = sets & 1 ? acc : NULL, *g = sets & 2 ? m.def.gravity_mps2 : NULL;
                 int torques = trial % 4 != 1;
-                CHECK(cabin_stage_forces_generic(&m, &sg, a, torques, g, &hg, &fg[0], &fg[1]) == FSS_OK);
-                CHECK(cabin_stage_forces_avx2(&m, &sv, a, torques, g, &hv, &fv[0], &fv[1]) == FSS_OK);
+                CHECK(cabin_stage_forces_generic(&m, &sg, a, torques, g, &fg[0], &fg[1]) == FSS_OK);
+                CHECK(cabin_stage_forces_avx2(&m, &sv, a, torques, g, &fv[0], &fv[1]) == FSS_OK);
                 CHECK_MSG(memcmp(fg, fv, sizeof fg) == 0, "stage forces differ (variant %d, trial %d)", variant, trial);
-                CHECK_MSG(memcmp(&hg, &hv, sizeof hg) == 0, "H's LU differs (variant %d, trial %d)", variant, trial);
                 compared++;
             }
         }

@@ -67,6 +67,7 @@ typedef struct {
     int axial;                 /* leg parts symmetric about the leg axis, mass centres on it: r_L = cL s, */
     double cL_m, lU_m[6];      /* r_U = lU s (lU = L + cU), inertia bI 1 + dI s s^T (both parts) */
     double bI_kgm2, dI_kgm2;
+    mat6_lu lu;                /* of H of Eq. (29), columns (s_i; B R_P p_i x s_i) */
     double eo_m[3], rE_m[3];   /* end effector: mass centre from t_P and from O_C */
     double fE_N[3], ME_Nm[3], IE_kgm2[3][3];
     double RB[3][3];           /* G R_B */
@@ -90,6 +91,7 @@ typedef struct {
  * axis), L_m, Ldot_mps, Lddot_mps2 (and,
  * while the rotator turns, its rotator part); nothing else of k is written. st must be zeroed
  * before its first use (its cache of the resting rotator is keyed by the model's address).
+ * It also factorises H of Eq. (29) (st->lu) for cabin_stage_forces.
  * Returns FSS_OK, FSS_ERR_INVALID (non-finite input) or FSS_ERR_SINGULAR (a leg of zero length). */
 int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                      cabin_stage *st);
@@ -98,11 +100,11 @@ int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const doubl
  * acc != NULL: at the platform acceleration acc = {a; eps} (global) into out, the torques only
  * with torques != 0 (else 0: the simulation reads them for the record and the A-B drives' power
  * while the rotator turns); g_static != NULL: every body at rest under that gravity into
- * out_static (torques always). The other fields are not written. hc caches the LU of H (have = 0
- * for a new stage). Returns FSS_OK or FSS_ERR_SINGULAR. */
+ * out_static (torques always). The other fields are not written. Returns FSS_OK or
+ * FSS_ERR_SINGULAR (H of Eq. 29 singular: its pivot ratio above FSS_SAS_SINGULAR_PIVOT_RATIO). */
 #define CABIN_STAGE_FORCES_ARGS                                                                                       \
     const fss_model *m, const cabin_stage *st, const double acc[6], int torques,              \
-        const double *g_static, cabin_hcache *hc, fss_cabin_forces *out, fss_cabin_forces *out_static
+        const double *g_static, fss_cabin_forces *out, fss_cabin_forces *out_static
 int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS);
 /* The same two functions for each instruction set (stage.c, stage_avx2.c): cabin_stage_eval and
  * cabin_stage_forces call the AVX2 pair when cabin_stage_avx2() (built with FSS_HAVE_AVX2 and the

@@ -275,6 +275,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
 
     if (st->c_legs_m != m) legs_const(m, st);
     int axial = st->axial;
+    double(*H)[6] = st->lu.a;
     double mlo = lb->mass_kg, mup = lp->mass_kg, bI = st->bI_kgm2, dI = st->dI_kgm2;
     const double(*Jl)[3] = lb->inertia_kgm2, (*Ju)[3] = lp->inertia_kgm2;
     if (axial) { /* STAGE_W legs at a time, the scalar loop's operations in each lane */
@@ -345,7 +346,13 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
             S12 = acc2(S12, mpL.y * pL.z + mpU.y * pU.z, i), S22 = acc2(S22, mpL.z * pL.z + mpU.z * pU.z, i);
             f2s = acc32(f2s, VW(add)(fL, fU), i);
             n2s = acc32(n2s, VW(add)(VW(add)(VW(cross)(pL, fL), VW(cross)(pU, fU)), Mleg), i);
+            v3w rho = VW(cross)(brp, s); /* H of Eq. (29): columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i */
+            stw(H[0], i, s.x), stw(H[1], i, s.y), stw(H[2], i, s.z);
+            stw(H[3], i, rho.x), stw(H[4], i, rho.y), stw(H[5], i, rho.z);
         }
+        /* its LU here (mat6_lu_factor, inline: this file's instruction set), where the rest of the
+         * stage can overlap its chain of divisions */
+        st->lu.ok = lu6(st->lu.a, st->lu.piv, &st->lu.minpiv, &st->lu.maxpiv) == 0;
         Msum = 6.0 * (mlo + mup);
         c = v3_add(v3x2_lane(c2, 0), v3x2_lane(c2, 1));
         fsum = v3_add(v3x2_lane(f2s, 0), v3x2_lane(f2s, 1));
@@ -420,7 +427,11 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         add_mrr(&S, mup, pU);
         fsum = v3_add(fsum, v3_add(fL, fU));
         nsum = v3_add(nsum, v3_add(v3_add(v3_cross(pL, fL), v3_cross(pU, fU)), Mleg));
+        v3 rho = v3_cross(brp, s);
+        H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
+        H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
     }
+    if (!axial) st->lu.ok = lu6(st->lu.a, st->lu.piv, &st->lu.minpiv, &st->lu.maxpiv) == 0;
 
     /* end effector: e_P = B R_P e_Po (A.24), a = a_Pr + a_P (A.27, A.28), I_P (A.31) */
     v3 eo = m3_mulv(BRP, v3_load(ee->com_m));
@@ -605,8 +616,6 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
         gb = m3_tmulv(RB, v3_load(g_static));
         chain_start(&cs, st, rM, v3_scale(gb, mE), v3_zero(), 1);
     }
-    int fillH = !hc->have;
-    double(*H)[6] = hc->lu.a; /* Eq. (29), when not cached: columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i */
     if (st->axial) { /* STAGE_W legs at a time, as the scalar loop below */
         v3w gb2 = VW(bcast)(gb), aCb2 = VW(bcast)(aCb), eCb2 = VW(bcast)(eCb), rM2 = VW(bcast)(rM);
         fw m_lo = FW(set)(mlo), m_up = FW(set)(mup), cL = FW(set)(st->cL_m), bI2 = FW(set)(st->bI_kgm2);
@@ -624,11 +633,6 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
             if (sta)
                 chain_legs(&cs, i, s, rB, brp, iL, cL, lU, rM2, VW(scale)(gb2, m_lo), VW(scale)(gb2, m_up),
                            VW(bcast)(v3_zero()), 1);
-            if (fillH) {
-                v3w rho = VW(cross)(brp, s);
-                stw(H[0], i, s.x), stw(H[1], i, s.y), stw(H[2], i, s.z);
-                stw(H[3], i, rho.x), stw(H[4], i, rho.y), stw(H[5], i, rho.z);
-            }
         }
     } else
     for (int i = 0; i < 6; i++) {
@@ -641,25 +645,17 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
             chain_leg(&cd, i, s, rL, rU, rB, rp, st->L_m[i], rM, fL, fU, Mleg, torques);
         }
         if (sta) chain_leg(&cs, i, s, rL, rU, rB, rp, st->L_m[i], rM, v3_scale(gb, mlo), v3_scale(gb, mup), v3_zero(), 1);
-        if (fillH) {
-            v3 rho = v3_cross(rp, s);
-            H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
-            H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
-        }
     }
-    if (fillH) { /* mat6_lu_factor of H, inline (this file's instruction set) */
-        hc->lu.ok = lu6(hc->lu.a, hc->lu.piv, &hc->lu.minpiv, &hc->lu.maxpiv) == 0;
-        hc->have = 1;
-    }
-    if (!hc->lu.ok || !(hc->lu.maxpiv / hc->lu.minpiv <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
+    const mat6_lu *lu = &st->lu; /* of H (cabin_stage_eval) */
+    if (!lu->ok || !(lu->maxpiv / lu->minpiv <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
     /* FLeg = H^-1 N (mat6_lu_solve), both sets in the two lanes of one substitution */
     double Fd[6], Fs[6];
     if (dyn) chain_sum(&cd, st->axial, torques), chain_N(&cd, Fd);
     if (sta) chain_sum(&cs, st->axial, 1), chain_N(&cs, Fs);
     if (dyn && sta)
-        lu6_solve2(CM6(hc->lu.a), hc->lu.piv, Fd, Fs);
+        lu6_solve2(CM6(lu->a), lu->piv, Fd, Fs);
     else
-        lu6_solve(CM6(hc->lu.a), hc->lu.piv, dyn ? Fd : Fs);
+        lu6_solve(CM6(lu->a), lu->piv, dyn ? Fd : Fs);
     v3 fj[2], Mj[2];
     if (dyn) {
         if (torques)

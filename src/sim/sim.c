@@ -475,7 +475,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
          * s->m's). */
         int rec = o == &s->ev, torques = rec || s->ab_now[1] != 0 || s->ab_now[4] != 0;
         const double *gs = rec && !s->coupling_gravity ? m->def.gravity_mps2 : NULL;
-        st = cabin_stage_forces(&s->mc, &o->stage, o->acc, torques, gs, &o->hc, &o->cabf, &o->cabs);
+        st = cabin_stage_forces(&s->mc, &o->stage, o->acc, torques, gs, &o->cabf, &o->cabs);
     }
     if (st) return st;
     /* power flows: wind at its point, the SAS actuators, the cable dampers */
