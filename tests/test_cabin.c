@@ -816,7 +816,7 @@ static void test_details(void)
 static void test_stage(void)
 {
     int n = sanitized() ? 10 : 60;
-    double worst[5] = {0}; /* A, w0, F, T, wrench at acc */
+    double worst[6] = {0}; /* A, w0, F, T, wrench at acc, SAS power */
     for (int general = 0; general < 2; general++) {
         fss_model_def d = fss_default_model_def(FSS_PRESET_PAPER);
         if (general) {
@@ -904,14 +904,23 @@ static void test_stage(void)
                 NEAR(ks.Ldot_mps[i], k.Ldot_mps[i], 1e-12 * (fabs(k.Ldot_mps[i]) + 1));
                 NEAR(ks.Lddot_mps2[i], k.Lddot_mps2[i], 1e-11 * (fabs(k.Lddot_mps2[i]) + 1));
             }
+            /* the SAS actuators' power by virtual work against sum F_i Ldot_i of the full cabin
+             * (its own kinematics and forces) and of the stage's forces */
+            double P = cabin_stage_power(&m, &st, acc), Pf = 0, Ps = 0, sP = 0;
+            for (int i = 0; i < 6; i++) {
+                Pf += f.F_N[i] * k.Ldot_mps[i];
+                Ps += fst.F_N[i] * ks.Ldot_mps[i];
+                sP += fabs(f.F_N[i] * k.Ldot_mps[i]);
+            }
+            worst[5] = fmax(worst[5], fmax(fabs(P - Pf), fabs(P - Ps)) / sP);
             worst[3] = fmax(worst[3], (fabs(fst.TA_Nm - f.TA_Nm) + fabs(fst.TB_Nm - f.TB_Nm)) / sT);
             worst[3] = fmax(worst[3], (fabs(fst2.TA_Nm - f.TA_Nm) + fabs(fst2.TB_Nm - f.TB_Nm)) / sT);
             worst[3] = fmax(worst[3], (fabs(gst.TA_Nm - gs.TA_Nm) + fabs(gst.TB_Nm - gs.TB_Nm)) / (fabs(gs.TA_Nm) + fabs(gs.TB_Nm) + 1));
         }
     }
-    for (int i = 0; i < 5; i++) CHECK_MSG(worst[i] < 1e-10, "stage output %d: relative difference %.3g", i, worst[i]);
+    for (int i = 0; i < 6; i++) CHECK_MSG(worst[i] < 1e-10, "stage output %d: relative difference %.3g", i, worst[i]);
     printf("stage evaluation vs the full cabin: relative differences A %.2g, w0 %.2g, leg forces %.2g, torques %.2g, "
-           "wrench %.2g\n", worst[0], worst[1], worst[2], worst[3], worst[4]);
+           "wrench %.2g, SAS power (virtual work) %.2g\n", worst[0], worst[1], worst[2], worst[3], worst[4], worst[5]);
 }
 
 /* ==== 10b. the stage's two instruction-set builds (stage.c, stage_avx2.c) give the same bits ====
@@ -970,8 +979,11 @@ static void test_stage_isa(void)
                 CHECK(cabin_stage_forces_generic(&m, &sg, a, torques, g, &fg[0], &fg[1]) == FSS_OK);
                 CHECK(cabin_stage_forces_avx2(&m, &sv, a, torques, g, &fv[0], &fv[1]) == FSS_OK);
                 CHECK_MSG(memcmp(fg, fv, sizeof fg) == 0, "stage forces differ (variant %d, trial %d)", variant, trial);
+                CHECK_MSG(memcmp(&sg, &sv, sizeof sg) == 0, "H's LU differs (variant %d, trial %d)", variant, trial);
                 compared++;
             }
+            double Pg = cabin_stage_power_generic(&m, &sg, acc), Pv = cabin_stage_power_avx2(&m, &sv, acc);
+            CHECK_MSG(memcmp(&Pg, &Pv, sizeof Pg) == 0, "SAS power differs (variant %d, trial %d)", variant, trial);
         }
     }
     printf("stage AVX2 build vs generic: %d evaluations, the same bits\n", compared);

@@ -67,7 +67,10 @@ typedef struct {
     int axial;                 /* leg parts symmetric about the leg axis, mass centres on it: r_L = cL s, */
     double cL_m, lU_m[6];      /* r_U = lU s (lU = L + cU), inertia bI 1 + dI s s^T (both parts) */
     double bI_kgm2, dI_kgm2;
-    mat6_lu lu;                /* of H of Eq. (29), columns (s_i; B R_P p_i x s_i) */
+    mat6_lu lu;                /* H of Eq. (29), columns (s_i; B R_P p_i x s_i), and its LU once lu_have */
+    int lu_have;
+    double Ld_mps[6];          /* leg rates */
+    double vP_mps[3], wP_radps[3]; /* the end effector's motion relative to {B}: B t_P', B w_P */
     double eo_m[3], rE_m[3];   /* end effector: mass centre from t_P and from O_C */
     double fE_N[3], ME_Nm[3], IE_kgm2[3][3];
     double RB[3][3];           /* G R_B */
@@ -91,7 +94,7 @@ typedef struct {
  * axis), L_m, Ldot_mps, Lddot_mps2 (and,
  * while the rotator turns, its rotator part); nothing else of k is written. st must be zeroed
  * before its first use (its cache of the resting rotator is keyed by the model's address).
- * It also factorises H of Eq. (29) (st->lu) for cabin_stage_forces.
+ * It also fills H of Eq. (29) (st->lu; factorised by cabin_stage_forces on first use).
  * Returns FSS_OK, FSS_ERR_INVALID (non-finite input) or FSS_ERR_SINGULAR (a leg of zero length). */
 int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                      cabin_stage *st);
@@ -103,20 +106,27 @@ int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const doubl
  * out_static (torques always). The other fields are not written. Returns FSS_OK or
  * FSS_ERR_SINGULAR (H of Eq. 29 singular: its pivot ratio above FSS_SAS_SINGULAR_PIVOT_RATIO). */
 #define CABIN_STAGE_FORCES_ARGS                                                                                       \
-    const fss_model *m, const cabin_stage *st, const double acc[6], int torques,              \
+    const fss_model *m, cabin_stage *st, const double acc[6], int torques,              \
         const double *g_static, fss_cabin_forces *out, fss_cabin_forces *out_static
 int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS);
-/* The same two functions for each instruction set (stage.c, stage_avx2.c): cabin_stage_eval and
- * cabin_stage_forces call the AVX2 pair when cabin_stage_avx2() (built with FSS_HAVE_AVX2 and the
- * processor has it), the generic pair otherwise; both give the same bits (tests/test_cabin.c).
- * Without FSS_HAVE_AVX2 the _avx2 pair is the generic one. */
+/* The SAS actuators' power sum F_i Ldot_i (W) at the platform acceleration acc, the leg forces F_i
+ * of cabin_stage_forces, by virtual work: sum FLeg_i Ldot_i = N . u with H FLeg = N (Eq. 29) and
+ * Ldot = H^T u (u the end effector's motion relative to the base); no solve with H. The same
+ * power as from the leg forces up to rounding; no check of H's pivot ratio. */
+double cabin_stage_power(const fss_model *m, const cabin_stage *st, const double acc[6]);
+/* The same functions for each instruction set (stage.c, stage_avx2.c): cabin_stage_eval,
+ * cabin_stage_forces and cabin_stage_power call the AVX2 ones when cabin_stage_avx2() (built with FSS_HAVE_AVX2 and the
+ * processor has it), the generic ones otherwise; both give the same bits (tests/test_cabin.c).
+ * Without FSS_HAVE_AVX2 the _avx2 ones are the generic ones. */
 int cabin_stage_avx2(void);
 int cabin_stage_eval_generic(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                              cabin_stage *st);
 int cabin_stage_forces_generic(CABIN_STAGE_FORCES_ARGS);
+double cabin_stage_power_generic(const fss_model *m, const cabin_stage *st, const double acc[6]);
 int cabin_stage_eval_avx2(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                           cabin_stage *st);
 int cabin_stage_forces_avx2(CABIN_STAGE_FORCES_ARGS);
+double cabin_stage_power_avx2(const fss_model *m, const cabin_stage *st, const double acc[6]);
 /* The cabin's wrench on the platform (force; moment about O_C; global) at the platform
  * acceleration acc: w0 - A acc (the cab_force_N, cab_moment_Nm of fss_cabin_dynamics). */
 void cabin_stage_wrench(const cabin_stage *st, const double acc[6], double w[6]);

@@ -35,6 +35,14 @@ int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS)
     return cabin_stage_forces_generic(m, st, acc, torques, g_static, out, out_static);
 }
 
+double cabin_stage_power(const fss_model *m, const cabin_stage *st, const double acc[6])
+{
+#if FSS_HAVE_AVX2
+    if (__builtin_cpu_supports("avx2")) return cabin_stage_power_avx2(m, st, acc);
+#endif
+    return cabin_stage_power_generic(m, st, acc);
+}
+
 void cabin_stage_wrench(const cabin_stage *st, const double acc[6], double w[6])
 {
     /* exactly affine in the platform acceleration: w0 - A acc */

@@ -259,6 +259,8 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     /* end effector relative to the base (A.25, A.26, A.28), in {B} */
     v3 btP = v3_load(in->tP_m), bvP = v3_load(in->vP_mps), baP = v3_load(in->aP_mps2);
     v3 bwP = v3_load(in->wP_radps), beP = v3_load(in->eP_radps2);
+    v3_store(bvP, st->vP_mps);
+    v3_store(bwP, st->wP_radps);
     v3 wP = v3_add(wB, bwP);
     v3 eP = v3_add(beP, v3_cross(wB, bwP));
     if (!e0) eP = v3_add(eB, eP);
@@ -336,6 +338,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
             stw(st->L_m, i, L);
             stw(k->L_m, i, L);
             stw(k->Ldot_mps, i, Ld);
+            stw(st->Ld_mps, i, Ld);
             stw(k->Lddot_mps2, i, Ldd);
             q00 = acc2(q00, s.x * s.x, i), q01 = acc2(q01, s.x * s.y, i), q02 = acc2(q02, s.x * s.z, i);
             q11 = acc2(q11, s.y * s.y, i), q12 = acc2(q12, s.y * s.z, i), q22 = acc2(q22, s.z * s.z, i);
@@ -350,9 +353,6 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
             stw(H[0], i, s.x), stw(H[1], i, s.y), stw(H[2], i, s.z);
             stw(H[3], i, rho.x), stw(H[4], i, rho.y), stw(H[5], i, rho.z);
         }
-        /* its LU here (mat6_lu_factor, inline: this file's instruction set), where the rest of the
-         * stage can overlap its chain of divisions */
-        st->lu.ok = lu6(st->lu.a, st->lu.piv, &st->lu.minpiv, &st->lu.maxpiv) == 0;
         Msum = 6.0 * (mlo + mup);
         c = v3_add(v3x2_lane(c2, 0), v3x2_lane(c2, 1));
         fsum = v3_add(v3x2_lane(f2s, 0), v3x2_lane(f2s, 1));
@@ -419,6 +419,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         st->L_m[i] = L;
         k->L_m[i] = L;
         k->Ldot_mps[i] = Ld;
+        st->Ld_mps[i] = Ld;
         k->Lddot_mps2[i] = Ldd;
 
         Msum += mlo + mup;
@@ -431,7 +432,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
         H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
     }
-    if (!axial) st->lu.ok = lu6(st->lu.a, st->lu.piv, &st->lu.minpiv, &st->lu.maxpiv) == 0;
+    st->lu_have = 0; /* H's LU: on first use (cabin_stage_forces) */
 
     /* end effector: e_P = B R_P e_Po (A.24), a = a_Pr + a_P (A.27, A.28), I_P (A.31) */
     v3 eo = m3_mulv(BRP, v3_load(ee->com_m));
@@ -593,15 +594,16 @@ static inline void chain_N(const stage_chain *c, double N[6])
     N[0] = c->nf.x, N[1] = c->nf.y, N[2] = c->nf.z, N[3] = c->nm.x, N[4] = c->nm.y, N[5] = c->nm.z;
 }
 
-int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
+/* The chains of Eqs. (26)-(30) for the loads at the platform acceleration acc (cd; acc != NULL)
+ * and at rest under g_static (cs; g_static != NULL), summed; the loads' accelerations in {B}. */
+static inline void stage_chains(const fss_model *m, const cabin_stage *st, const double acc[6], int torques,
+                                const double *g_static, stage_chain *cd, stage_chain *cs, v3 *aCb_, v3 *eCb_, v3 *gb_)
 {
     const fss_sas_def *sd = &m->def.sas;
     const double mlo = sd->leg_base_side.mass_kg, mup = sd->leg_platform_side.mass_kg, mE = sd->end_effector.mass_kg;
-    const double mR[2] = {m->def.cabin.framework.mass_kg, m->def.cabin.sas_base.mass_kg};
     m3 RB = m3_load(CM3(st->RB));
     int dyn = acc != NULL, sta = g_static != NULL;
     v3 rM = v3_load(st->rM_m);
-    stage_chain cd, cs; /* at the platform acceleration acc; at rest under g_static */
     v3 aCb = v3_zero(), eCb = v3_zero(), gb = v3_zero();
 
     /* the loads at the platform acceleration {aC; eC}: f -= m (aC + eC x r), M -= I eC
@@ -610,11 +612,11 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
         aCb = m3_tmulv(RB, v3_load(acc)), eCb = m3_tmulv(RB, v3_load(acc + 3));
         v3 fE = v3_sub(v3_load(st->fE_N), v3_scale(v3_add(aCb, v3_cross(eCb, v3_load(st->rE_m))), mE));
         v3 ME = v3_sub(v3_load(st->ME_Nm), m3_mulv(m3_load(st->IE_kgm2), eCb));
-        chain_start(&cd, st, rM, fE, ME, torques);
+        chain_start(cd, st, rM, fE, ME, torques);
     }
     if (sta) {
         gb = m3_tmulv(RB, v3_load(g_static));
-        chain_start(&cs, st, rM, v3_scale(gb, mE), v3_zero(), 1);
+        chain_start(cs, st, rM, v3_scale(gb, mE), v3_zero(), 1);
     }
     if (st->axial) { /* STAGE_W legs at a time, as the scalar loop below */
         v3w gb2 = VW(bcast)(gb), aCb2 = VW(bcast)(aCb), eCb2 = VW(bcast)(eCb), rM2 = VW(bcast)(rM);
@@ -628,10 +630,10 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
                 v3w fL = VW(sub)(ld3w(CM6(st->fL_N), i), VW(scale)(VW(add)(aCb2, VW(axpy)(cL, es, eB)), m_lo));
                 v3w fU = VW(sub)(ld3w(CM6(st->fU_N), i), VW(scale)(VW(add)(aCb2, VW(axpy)(lU, es, eB)), m_up));
                 v3w Mleg = VW(sub)(ld3w(CM6(st->M_Nm), i), VW(axpy)(dI2 * VW(dot)(s, eCb2), s, VW(scale)(eCb2, bI2)));
-                chain_legs(&cd, i, s, rB, brp, iL, cL, lU, rM2, fL, fU, Mleg, torques);
+                chain_legs(cd, i, s, rB, brp, iL, cL, lU, rM2, fL, fU, Mleg, torques);
             }
             if (sta)
-                chain_legs(&cs, i, s, rB, brp, iL, cL, lU, rM2, VW(scale)(gb2, m_lo), VW(scale)(gb2, m_up),
+                chain_legs(cs, i, s, rB, brp, iL, cL, lU, rM2, VW(scale)(gb2, m_lo), VW(scale)(gb2, m_up),
                            VW(bcast)(v3_zero()), 1);
         }
     } else
@@ -642,16 +644,32 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
             v3 fL = v3_sub(ld3(CM6(st->fL_N), i), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rL))), mlo));
             v3 fU = v3_sub(ld3(CM6(st->fU_N), i), v3_scale(v3_add(aCb, v3_cross(eCb, v3_add(rB, rU))), mup));
             v3 Mleg = v3_sub(ld3(CM6(st->M_Nm), i), m3_mulv(m3_load(st->I_kgm2[i]), eCb));
-            chain_leg(&cd, i, s, rL, rU, rB, rp, st->L_m[i], rM, fL, fU, Mleg, torques);
+            chain_leg(cd, i, s, rL, rU, rB, rp, st->L_m[i], rM, fL, fU, Mleg, torques);
         }
-        if (sta) chain_leg(&cs, i, s, rL, rU, rB, rp, st->L_m[i], rM, v3_scale(gb, mlo), v3_scale(gb, mup), v3_zero(), 1);
+        if (sta) chain_leg(cs, i, s, rL, rU, rB, rp, st->L_m[i], rM, v3_scale(gb, mlo), v3_scale(gb, mup), v3_zero(), 1);
     }
-    const mat6_lu *lu = &st->lu; /* of H (cabin_stage_eval) */
+    if (dyn) chain_sum(cd, st->axial, torques);
+    if (sta) chain_sum(cs, st->axial, 1);
+    *aCb_ = aCb, *eCb_ = eCb, *gb_ = gb;
+}
+
+int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
+{
+    const double mR[2] = {m->def.cabin.framework.mass_kg, m->def.cabin.sas_base.mass_kg};
+    int dyn = acc != NULL, sta = g_static != NULL;
+    v3 rM = v3_load(st->rM_m), aCb, eCb, gb;
+    stage_chain cd, cs; /* at the platform acceleration acc; at rest under g_static */
+    stage_chains(m, st, acc, torques, g_static, &cd, &cs, &aCb, &eCb, &gb);
+    mat6_lu *lu = &st->lu; /* of H (filled by cabin_stage_eval), factorised on first use (mat6_lu_factor, inline) */
+    if (!st->lu_have) {
+        lu->ok = lu6(lu->a, lu->piv, &lu->minpiv, &lu->maxpiv) == 0;
+        st->lu_have = 1;
+    }
     if (!lu->ok || !(lu->maxpiv / lu->minpiv <= FSS_SAS_SINGULAR_PIVOT_RATIO)) return FSS_ERR_SINGULAR;
     /* FLeg = H^-1 N (mat6_lu_solve), both sets in the two lanes of one substitution */
     double Fd[6], Fs[6];
-    if (dyn) chain_sum(&cd, st->axial, torques), chain_N(&cd, Fd);
-    if (sta) chain_sum(&cs, st->axial, 1), chain_N(&cs, Fs);
+    if (dyn) chain_N(&cd, Fd);
+    if (sta) chain_N(&cs, Fs);
     if (dyn && sta)
         lu6_solve2(CM6(lu->a), lu->piv, Fd, Fs);
     else
@@ -671,4 +689,17 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
         chain_out(&cs, Fs, st, 1, rM, fj, Mj, out_static);
     }
     return FSS_OK;
+}
+
+double STAGE_FN(cabin_stage_power)(const fss_model *m, const cabin_stage *st, const double acc[6])
+{
+    /* sum F_i Ldot_i with F_i = -(FLeg_i + s_i . f_U,i) (Eq. 31), H FLeg = N (Eq. 29) and
+     * Ldot = H^T u, u = {B t_P'; B w_P} (A.10: Ldot_i = s_i . (t_P' + w_P x B R_P p_i), the base's
+     * spin w_B x S_i having no component along s_i): sum FLeg_i Ldot_i = N . u */
+    stage_chain cd;
+    v3 aCb, eCb, gb;
+    stage_chains(m, st, acc, 0, NULL, &cd, NULL, &aCb, &eCb, &gb);
+    double P = v3_dot(cd.nf, v3_load(st->vP_mps)) + v3_dot(cd.nm, v3_load(st->wP_radps));
+    for (int i = 0; i < 6; i++) P += cd.sFU[i] * st->Ld_mps[i];
+    return -P;
 }

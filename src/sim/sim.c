@@ -40,7 +40,9 @@ typedef struct {
                                Lddot_mps2 (cabin_stage_eval) */
     cabin_stage stage;      /* the cabin at zero platform acceleration (without the continuous compensation) */
     fss_cabin_forces cab;   /* with the platform acceleration set to zero */
-    fss_cabin_forces cabf;  /* at the solved platform acceleration (leg forces, joint forces, torques) */
+    fss_cabin_forces cabf;  /* at the solved platform acceleration (leg forces, joint forces, torques); without the
+                               continuous compensation only leg forces and torques, and only in the record's
+                               evaluation or while the rotator turns (else TA, TB = 0, no leg forces) */
     fss_cabin_forces cabs;  /* the record's evaluation without the continuous compensation, the coupling without
                                gravity: leg forces and drive torques of the bodies at rest under gravity */
     cabin_hcache hc;        /* H of Eq. (29) for kin */
@@ -405,7 +407,8 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     }
     fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo, o->BRP);
     o->hc.have = 0;
-    int st;
+    int st = 0, vw = 0; /* vw: the SAS actuators' power Psas by virtual work (cabf's leg forces not formed) */
+    double Psas = 0;
     mat6 A;
     if (!s->continuous) {
         /* the reaction inertia and the cabin's wrench at zero platform acceleration (src/cabin/stage.c) */
@@ -469,24 +472,31 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     } else {
         /* the cabin's forces at the solved platform acceleration: the same kinematics with the
          * platform's rigid acceleration field added (the SAS's relative motion is the command).
-         * The drive torques where they are read: the record's evaluation (s->ev) and the A-B
-         * drives' power while the rotator turns (else TA * 0 + TB * 0 adds nothing to the work).
-         * The record's static-gravity part in the same pass over the legs (s->mc's masses are
-         * s->m's). */
-        int rec = o == &s->ev, torques = rec || s->ab_now[1] != 0 || s->ab_now[4] != 0;
-        const double *gs = rec && !s->coupling_gravity ? m->def.gravity_mps2 : NULL;
-        st = cabin_stage_forces(&s->mc, &o->stage, o->acc, torques, gs, &o->cabf, &o->cabs);
+         * Leg forces and drive torques where they are read: the record's evaluation (s->ev), with
+         * the record's static-gravity part in the same pass over the legs (s->mc's masses are
+         * s->m's), and the A-B drives' power while the rotator turns. Otherwise only the SAS
+         * actuators' power is read, sum F_i Ldot_i: by virtual work, without solving for the
+         * forces (and TA * 0 + TB * 0 adds nothing to the drives' work). */
+        int rec = o == &s->ev;
+        if (rec || s->ab_now[1] != 0 || s->ab_now[4] != 0) {
+            const double *gs = rec && !s->coupling_gravity ? m->def.gravity_mps2 : NULL;
+            st = cabin_stage_forces(&s->mc, &o->stage, o->acc, 1, gs, &o->cabf, &o->cabs);
+        } else {
+            Psas = cabin_stage_power(&s->mc, &o->stage, o->acc);
+            o->cabf.TA_Nm = o->cabf.TB_Nm = 0;
+            vw = 1;
+        }
     }
     if (st) return st;
     /* power flows: wind at its point, the SAS actuators, the cable dampers */
     v3 w = v3_load(p.w_radps);
     v3 vpt = v3_add(v3_load(p.v_mps), v3_cross(w, m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m))));
     o->power[0] = v3_dot(v3_load(Fv), vpt);
-    o->power[1] = 0;
+    o->power[1] = vw ? Psas : 0;
     o->power[2] = Ps; /* structural damping, then the cable dampers */
     o->power[3] = o->cabf.TA_Nm * s->ab_now[1] + o->cabf.TB_Nm * s->ab_now[4];
     for (int i = 0; i < 6; i++) {
-        o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
+        if (!vw) o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
         double zeta = m->def.cable.damping_nspm;
         int taut = s->perturbation || o->cable.tension_N[i] > 0;
         double sr = o->cable.rate_mps[i] - (s->tracking ? y[Y_WINCH_RATE + i] : 0.0); /* stretch rate */
