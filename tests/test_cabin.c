@@ -857,22 +857,19 @@ static void test_stage(void)
             double BRPa[3][3];
             m3_store(BRP, BRPa);
             CHECK(cabin_stage_eval(&m, &in0, (const double(*)[3])BRPa, &ks, &st) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &st, acc, 1, NULL, &fst, NULL) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &st, NULL, 0, m.def.gravity_mps2, NULL, &gst) == FSS_OK);
-            /* both sets in one pass: the same bits as one at a time; without torques they are 0 */
+            CHECK(cabin_stage_forces(&m, &st, acc, NULL, &fst, NULL) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, NULL, m.def.gravity_mps2, NULL, &gst) == FSS_OK);
+            /* both sets in one pass: the same bits as one at a time */
             fss_cabin_forces fb, gb;
             memset(&fb, 0, sizeof fb);
             memset(&gb, 0, sizeof gb);
-            CHECK(cabin_stage_forces(&m, &st, acc, trial % 2, m.def.gravity_mps2, &fb, &gb) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, acc, m.def.gravity_mps2, &fb, &gb) == FSS_OK);
             for (int i = 0; i < 6; i++) {
                 CHECK(memcmp(&fb.F_N[i], &fst.F_N[i], sizeof(double)) == 0);
                 CHECK(memcmp(&gb.F_N[i], &gst.F_N[i], sizeof(double)) == 0);
             }
             CHECK(memcmp(&gb.TA_Nm, &gst.TA_Nm, sizeof(double)) == 0 && memcmp(&gb.TB_Nm, &gst.TB_Nm, sizeof(double)) == 0);
-            if (trial % 2)
-                CHECK(memcmp(&fb.TA_Nm, &fst.TA_Nm, sizeof(double)) == 0 && memcmp(&fb.TB_Nm, &fst.TB_Nm, sizeof(double)) == 0);
-            else
-                CHECK(fb.TA_Nm == 0 && fb.TB_Nm == 0);
+            CHECK(memcmp(&fb.TA_Nm, &fst.TA_Nm, sizeof(double)) == 0 && memcmp(&fb.TB_Nm, &fst.TB_Nm, sizeof(double)) == 0);
 
             /* the platform's acceleration given in the motion instead (the stage's general form) */
             cabin_stage st2 = st;
@@ -880,7 +877,7 @@ static void test_stage(void)
             fss_cabin_forces fst2;
             static const double zero6[6] = {0};
             CHECK(cabin_stage_eval(&m, &in, (const double(*)[3])BRPa, &ks2, &st2) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &st2, zero6, 1, NULL, &fst2, NULL) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st2, zero6, NULL, &fst2, NULL) == FSS_OK);
             double wst[6];
             cabin_stage_wrench(&st, acc, wst);
             double sA = fabs(A[5][5]), sF = 0, sT = fabs(f.TA_Nm) + fabs(f.TB_Nm) + 1, sW = 0;
@@ -926,7 +923,7 @@ static void test_stage(void)
 /* ==== 10b. the stage's two instruction-set builds (stage.c, stage_avx2.c) give the same bits ====
  * Random motions as above, both presets' legs and general legs, rotator moving or at rest, the
  * platform acceleration zero (the simulation's case) or not, forces at an acceleration, at rest
- * or both, with or without the torques: every output of the
+ * or both, the SAS power: every output of the
  * generic and the AVX2 pair compared with memcmp. Reports (and passes) when the processor has no
  * AVX2 (the generic pair is then the only one). */
 static void test_stage_isa(void)
@@ -975,9 +972,8 @@ static void test_stage_isa(void)
                 memset(fg, 0, sizeof fg);
                 memset(fv, 0, sizeof fv);
                 const double *a = sets & 1 ? acc : NULL, *g = sets & 2 ? m.def.gravity_mps2 : NULL;
-                int torques = trial % 4 != 1;
-                CHECK(cabin_stage_forces_generic(&m, &sg, a, torques, g, &fg[0], &fg[1]) == FSS_OK);
-                CHECK(cabin_stage_forces_avx2(&m, &sv, a, torques, g, &fv[0], &fv[1]) == FSS_OK);
+                CHECK(cabin_stage_forces_generic(&m, &sg, a, g, &fg[0], &fg[1]) == FSS_OK);
+                CHECK(cabin_stage_forces_avx2(&m, &sv, a, g, &fv[0], &fv[1]) == FSS_OK);
                 CHECK_MSG(memcmp(fg, fv, sizeof fg) == 0, "stage forces differ (variant %d, trial %d)", variant, trial);
                 CHECK_MSG(memcmp(&sg, &sv, sizeof sg) == 0, "H's LU differs (variant %d, trial %d)", variant, trial);
                 compared++;

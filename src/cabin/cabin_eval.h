@@ -100,14 +100,13 @@ int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const doubl
                      cabin_stage *st);
 /* Leg forces (F_N) and drive torques (TA_Nm, TB_Nm) as cabin_dynamics_ex,
  * for up to two sets of loads in one pass over the legs (they share the pose, H and its LU):
- * acc != NULL: at the platform acceleration acc = {a; eps} (global) into out, the torques only
- * with torques != 0 (else 0: the simulation reads them for the record and the A-B drives' power
- * while the rotator turns); g_static != NULL: every body at rest under that gravity into
- * out_static (torques always). The other fields are not written. Returns FSS_OK or
- * FSS_ERR_SINGULAR (H of Eq. 29 singular: its pivot ratio above FSS_SAS_SINGULAR_PIVOT_RATIO). */
-#define CABIN_STAGE_FORCES_ARGS                                                                                       \
-    const fss_model *m, cabin_stage *st, const double acc[6], int torques,              \
-        const double *g_static, fss_cabin_forces *out, fss_cabin_forces *out_static
+ * acc != NULL: at the platform acceleration acc = {a; eps} (global) into out; g_static != NULL:
+ * every body at rest under that gravity into out_static. The other fields are not written.
+ * Returns FSS_OK or FSS_ERR_SINGULAR (H of Eq. 29 singular: its pivot ratio above
+ * FSS_SAS_SINGULAR_PIVOT_RATIO). */
+#define CABIN_STAGE_FORCES_ARGS \
+    const fss_model *m, cabin_stage *st, const double acc[6], const double *g_static, fss_cabin_forces *out, \
+        fss_cabin_forces *out_static
 int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS);
 /* The SAS actuators' power sum F_i Ldot_i (W) at the platform acceleration acc, the leg forces F_i
  * of cabin_stage_forces, by virtual work: sum FLeg_i Ldot_i = N . u with H FLeg = N (Eq. 29) and

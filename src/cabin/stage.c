@@ -30,9 +30,9 @@ int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const doubl
 int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS)
 {
 #if FSS_HAVE_AVX2
-    if (__builtin_cpu_supports("avx2")) return cabin_stage_forces_avx2(m, st, acc, torques, g_static, out, out_static);
+    if (__builtin_cpu_supports("avx2")) return cabin_stage_forces_avx2(m, st, acc, g_static, out, out_static);
 #endif
-    return cabin_stage_forces_generic(m, st, acc, torques, g_static, out, out_static);
+    return cabin_stage_forces_generic(m, st, acc, g_static, out, out_static);
 }
 
 double cabin_stage_power(const fss_model *m, const cabin_stage *st, const double acc[6])

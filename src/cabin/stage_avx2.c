@@ -18,7 +18,7 @@ int cabin_stage_eval_avx2(const fss_model *m, const fss_cabin_motion *in, const 
 }
 int cabin_stage_forces_avx2(CABIN_STAGE_FORCES_ARGS)
 {
-    return cabin_stage_forces_generic(m, st, acc, torques, g_static, out, out_static);
+    return cabin_stage_forces_generic(m, st, acc, g_static, out, out_static);
 }
 double cabin_stage_power_avx2(const fss_model *m, const cabin_stage *st, const double acc[6])
 {

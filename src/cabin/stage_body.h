@@ -556,8 +556,7 @@ static inline void chain_start(stage_chain *c, const cabin_stage *st, v3 rM, v3 
     if (torques) c->MAs = v3_add(v3_cross(v3_sub(v3_load(st->rE_m), rM), fE), ME);
     c->nf2 = c->nm2 = c->MA2 = v3x2_bcast(v3_zero());
 }
-/* the leg forces from the sums (Eqs. 29, 31) and the drive torques (fj, Mj: the SAS base's and
- * the framework's loads) */
+/* the legs' lanes added to the sums */
 static inline void chain_sum(stage_chain *c, int axial, int torques)
 {
     if (axial) {
@@ -568,14 +567,10 @@ static inline void chain_sum(stage_chain *c, int axial, int torques)
 }
 /* the leg forces from FLeg = H^-1 N (Eq. 31) and the drive torques (fj, Mj: the SAS base's and the
  * framework's loads) */
-static inline void chain_out(const stage_chain *c, const double FLeg[6], const cabin_stage *st, int torques, v3 rM,
-                             const v3 fj[2], const v3 Mj[2], fss_cabin_forces *out)
+static inline void chain_out(const stage_chain *c, const double FLeg[6], const cabin_stage *st, v3 rM, const v3 fj[2],
+                             const v3 Mj[2], fss_cabin_forces *out)
 {
     for (int i = 0; i < 6; i++) out->F_N[i] = -(FLeg[i] + c->sFU[i]); /* Eq. (31), extension-positive */
-    if (!torques) {
-        out->TA_Nm = out->TB_Nm = 0;
-        return;
-    }
     /* drive torques from the sums of the loads, in {B}: M_A = -(SAS's and base's loads about M),
      * M_B adds the framework's (Eqs. 33-36 summed) */
     v3 MA = v3_neg(c->MAs);
@@ -659,7 +654,7 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
     int dyn = acc != NULL, sta = g_static != NULL;
     v3 rM = v3_load(st->rM_m), aCb, eCb, gb;
     stage_chain cd, cs; /* at the platform acceleration acc; at rest under g_static */
-    stage_chains(m, st, acc, torques, g_static, &cd, &cs, &aCb, &eCb, &gb);
+    stage_chains(m, st, acc, 1, g_static, &cd, &cs, &aCb, &eCb, &gb);
     mat6_lu *lu = &st->lu; /* of H (filled by cabin_stage_eval), factorised on first use (mat6_lu_factor, inline) */
     if (!st->lu_have) {
         lu->ok = lu6(lu->a, lu->piv, &lu->minpiv, &lu->maxpiv) == 0;
@@ -676,17 +671,16 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
         lu6_solve(CM6(lu->a), lu->piv, dyn ? Fd : Fs);
     v3 fj[2], Mj[2];
     if (dyn) {
-        if (torques)
-            for (int j = 0; j < 2; j++) {
-                v3 r = v3_load(st->rR_m[j]);
-                fj[j] = v3_sub(v3_load(st->fR_N[j]), v3_scale(v3_add(aCb, v3_cross(eCb, r)), mR[j]));
-                Mj[j] = v3_sub(v3_load(st->MR_Nm[j]), m3_mulv(m3_load(CM3(st->IR_kgm2[j])), eCb));
-            }
-        chain_out(&cd, Fd, st, torques, rM, fj, Mj, out);
+        for (int j = 0; j < 2; j++) {
+            v3 r = v3_load(st->rR_m[j]);
+            fj[j] = v3_sub(v3_load(st->fR_N[j]), v3_scale(v3_add(aCb, v3_cross(eCb, r)), mR[j]));
+            Mj[j] = v3_sub(v3_load(st->MR_Nm[j]), m3_mulv(m3_load(CM3(st->IR_kgm2[j])), eCb));
+        }
+        chain_out(&cd, Fd, st, rM, fj, Mj, out);
     }
     if (sta) {
         for (int j = 0; j < 2; j++) fj[j] = v3_scale(gb, mR[j]), Mj[j] = v3_zero();
-        chain_out(&cs, Fs, st, 1, rM, fj, Mj, out_static);
+        chain_out(&cs, Fs, st, rM, fj, Mj, out_static);
     }
     return FSS_OK;
 }

@@ -480,7 +480,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         int rec = o == &s->ev;
         if (rec || s->ab_now[1] != 0 || s->ab_now[4] != 0) {
             const double *gs = rec && !s->coupling_gravity ? m->def.gravity_mps2 : NULL;
-            st = cabin_stage_forces(&s->mc, &o->stage, o->acc, 1, gs, &o->cabf, &o->cabs);
+            st = cabin_stage_forces(&s->mc, &o->stage, o->acc, gs, &o->cabf, &o->cabs);
         } else {
             Psas = cabin_stage_power(&s->mc, &o->stage, o->acc);
             o->cabf.TA_Nm = o->cabf.TB_Nm = 0;
