@@ -58,14 +58,19 @@ typedef struct {
     double A[6][6];            /* the reaction inertia about O_C, global (fss_cabin_kin_reaction_inertia) */
     double w0[6];              /* the cabin's wrench on the platform at zero platform acceleration, global */
     double d_m[3], rM_m[3];    /* O_B and the rotator centre M, in {B} from O_C */
-    double s[6][3], brp_m[6][3], L_m[6]; /* unit leg vectors, B R_P p_i, leg lengths */
-    double rB_m[6][3];         /* B_i in {B} from O_C */
-    double rL_m[6][3], rU_m[6][3]; /* the leg parts' mass centres from B_i (A.19, A.20) */
-    double fL_N[6][3], fU_N[6][3], M_Nm[6][3]; /* their loads m (g - a); both parts' moment -(I A + W x I W) */
+    /* per leg, by component: x[c][leg] */
+    double s[3][6], brp_m[3][6], L_m[6]; /* unit leg vectors, B R_P p_i, leg lengths */
+    double rB_m[3][6];         /* B_i in {B} from O_C */
+    double rL_m[3][6], rU_m[3][6]; /* the leg parts' mass centres from B_i (A.19, A.20) */
+    double fL_N[3][6], fU_N[3][6], M_Nm[3][6]; /* their loads m (g - a); both parts' moment -(I A + W x I W) */
     double I_kgm2[6][3][3];    /* both parts' inertia, {B} axes (not axial only) */
     int axial;                 /* leg parts symmetric about the leg axis, mass centres on it: r_L = cL s, */
     double cL_m, lU_m[6];      /* r_U = lU s (lU = L + cU), inertia bI 1 + dI s s^T (both parts) */
     double bI_kgm2, dI_kgm2;
+    mat6_lu lu;                /* H of Eq. (29), columns (s_i; B R_P p_i x s_i), and its LU once lu_have */
+    int lu_have;
+    double Ld_mps[6];          /* leg rates */
+    double vP_mps[3], wP_radps[3]; /* the end effector's motion relative to {B}: B t_P', B w_P */
     double eo_m[3], rE_m[3];   /* end effector: mass centre from t_P and from O_C */
     double fE_N[3], ME_Nm[3], IE_kgm2[3][3];
     double RB[3][3];           /* G R_B */
@@ -75,6 +80,8 @@ typedef struct {
     double fR_N[2][3], MR_Nm[2][3]; /* their loads, {B} */
     /* with the rotator at rest relative to the platform, what depends on the model and its two
      * angles alone (recomputed when they change; zero the struct before its first use) */
+    const fss_model *c_legs_m; /* the model's base and platform points by component */
+    double c_b[3][6], c_p[3][6];
     const fss_model *c_m;
     double c_thA, c_thB;
     double c_CRB[3][3], c_d[3], c_rR[2][3], c_IR[2][3][3]; /* C R_B; O_B, the bodies in {B} */
@@ -87,15 +94,38 @@ typedef struct {
  * axis), L_m, Ldot_mps, Lddot_mps2 (and,
  * while the rotator turns, its rotator part); nothing else of k is written. st must be zeroed
  * before its first use (its cache of the resting rotator is keyed by the model's address).
+ * It also fills H of Eq. (29) (st->lu; factorised by cabin_stage_forces on first use).
  * Returns FSS_OK, FSS_ERR_INVALID (non-finite input) or FSS_ERR_SINGULAR (a leg of zero length). */
 int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                      cabin_stage *st);
-/* Leg forces (out->F_N, with lengths and rates) and drive torques at the platform acceleration
- * acc = {a; eps} (global), as cabin_dynamics_ex; with g_statics != NULL every body at rest under
- * that gravity instead (acc unused). The other fields of out are not written. hc caches the LU of H (have = 0 for a new
- * stage). Returns FSS_OK or FSS_ERR_SINGULAR. */
-int cabin_stage_forces(const fss_model *m, const fss_cabin_kin *k, const cabin_stage *st, const double acc[6],
-                       const double *g_statics, cabin_hcache *hc, fss_cabin_forces *out);
+/* Leg forces (F_N) and drive torques (TA_Nm, TB_Nm) as cabin_dynamics_ex,
+ * for up to two sets of loads in one pass over the legs (they share the pose, H and its LU):
+ * acc != NULL: at the platform acceleration acc = {a; eps} (global) into out; g_static != NULL:
+ * every body at rest under that gravity into out_static. The other fields are not written.
+ * Returns FSS_OK or FSS_ERR_SINGULAR (H of Eq. 29 singular: its pivot ratio above
+ * FSS_SAS_SINGULAR_PIVOT_RATIO). */
+#define CABIN_STAGE_FORCES_ARGS \
+    const fss_model *m, cabin_stage *st, const double acc[6], const double *g_static, fss_cabin_forces *out, \
+        fss_cabin_forces *out_static
+int cabin_stage_forces(CABIN_STAGE_FORCES_ARGS);
+/* The SAS actuators' power sum F_i Ldot_i (W) at the platform acceleration acc, the leg forces F_i
+ * of cabin_stage_forces, by virtual work: sum FLeg_i Ldot_i = N . u with H FLeg = N (Eq. 29) and
+ * Ldot = H^T u (u the end effector's motion relative to the base); no solve with H. The same
+ * power as from the leg forces up to rounding; no check of H's pivot ratio. */
+double cabin_stage_power(const fss_model *m, const cabin_stage *st, const double acc[6]);
+/* The same functions for each instruction set (stage.c, stage_avx2.c): cabin_stage_eval,
+ * cabin_stage_forces and cabin_stage_power call the AVX2 ones when cabin_stage_avx2() (built with FSS_HAVE_AVX2 and the
+ * processor has it), the generic ones otherwise; both give the same bits (tests/test_cabin.c).
+ * Without FSS_HAVE_AVX2 the _avx2 ones are the generic ones. */
+int cabin_stage_avx2(void);
+int cabin_stage_eval_generic(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
+                             cabin_stage *st);
+int cabin_stage_forces_generic(CABIN_STAGE_FORCES_ARGS);
+double cabin_stage_power_generic(const fss_model *m, const cabin_stage *st, const double acc[6]);
+int cabin_stage_eval_avx2(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
+                          cabin_stage *st);
+int cabin_stage_forces_avx2(CABIN_STAGE_FORCES_ARGS);
+double cabin_stage_power_avx2(const fss_model *m, const cabin_stage *st, const double acc[6]);
 /* The cabin's wrench on the platform (force; moment about O_C; global) at the platform
  * acceleration acc: w0 - A acc (the cab_force_N, cab_moment_Nm of fss_cabin_dynamics). */
 void cabin_stage_wrench(const cabin_stage *st, const double acc[6], double w[6]);
