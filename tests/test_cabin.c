@@ -816,7 +816,7 @@ static void test_details(void)
 static void test_stage(void)
 {
     int n = sanitized() ? 10 : 60;
-    double worst[5] = {0}; /* A, w0, F, T, wrench at acc */
+    double worst[6] = {0}; /* A, w0, F, T, wrench at acc, SAS power */
     for (int general = 0; general < 2; general++) {
         fss_model_def d = fss_default_model_def(FSS_PRESET_PAPER);
         if (general) {
@@ -853,22 +853,31 @@ static void test_stage(void)
             cabin_motion_shift rest = {.statics = 1};
             CHECK(cabin_dynamics_ex(&m, &k0, &rest, NULL, &gs) == FSS_OK);
 
-            cabin_hcache hc = {0};
             m3 BRP = rot_zyx(in.angP_rad[0], in.angP_rad[1], in.angP_rad[2]);
             double BRPa[3][3];
             m3_store(BRP, BRPa);
             CHECK(cabin_stage_eval(&m, &in0, (const double(*)[3])BRPa, &ks, &st) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks, &st, acc, NULL, &hc, &fst) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks, &st, NULL, m.def.gravity_mps2, &hc, &gst) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, acc, NULL, &fst, NULL) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st, NULL, m.def.gravity_mps2, NULL, &gst) == FSS_OK);
+            /* both sets in one pass: the same bits as one at a time */
+            fss_cabin_forces fb, gb;
+            memset(&fb, 0, sizeof fb);
+            memset(&gb, 0, sizeof gb);
+            CHECK(cabin_stage_forces(&m, &st, acc, m.def.gravity_mps2, &fb, &gb) == FSS_OK);
+            for (int i = 0; i < 6; i++) {
+                CHECK(memcmp(&fb.F_N[i], &fst.F_N[i], sizeof(double)) == 0);
+                CHECK(memcmp(&gb.F_N[i], &gst.F_N[i], sizeof(double)) == 0);
+            }
+            CHECK(memcmp(&gb.TA_Nm, &gst.TA_Nm, sizeof(double)) == 0 && memcmp(&gb.TB_Nm, &gst.TB_Nm, sizeof(double)) == 0);
+            CHECK(memcmp(&fb.TA_Nm, &fst.TA_Nm, sizeof(double)) == 0 && memcmp(&fb.TB_Nm, &fst.TB_Nm, sizeof(double)) == 0);
 
             /* the platform's acceleration given in the motion instead (the stage's general form) */
             cabin_stage st2 = st;
-            cabin_hcache hc2 = {0};
             fss_cabin_kin ks2;
             fss_cabin_forces fst2;
             static const double zero6[6] = {0};
             CHECK(cabin_stage_eval(&m, &in, (const double(*)[3])BRPa, &ks2, &st2) == FSS_OK);
-            CHECK(cabin_stage_forces(&m, &ks2, &st2, zero6, NULL, &hc2, &fst2) == FSS_OK);
+            CHECK(cabin_stage_forces(&m, &st2, zero6, NULL, &fst2, NULL) == FSS_OK);
             double wst[6];
             cabin_stage_wrench(&st, acc, wst);
             double sA = fabs(A[5][5]), sF = 0, sT = fabs(f.TA_Nm) + fabs(f.TB_Nm) + 1, sW = 0;
@@ -892,14 +901,88 @@ static void test_stage(void)
                 NEAR(ks.Ldot_mps[i], k.Ldot_mps[i], 1e-12 * (fabs(k.Ldot_mps[i]) + 1));
                 NEAR(ks.Lddot_mps2[i], k.Lddot_mps2[i], 1e-11 * (fabs(k.Lddot_mps2[i]) + 1));
             }
+            /* the SAS actuators' power by virtual work against sum F_i Ldot_i of the full cabin
+             * (its own kinematics and forces) and of the stage's forces */
+            double P = cabin_stage_power(&m, &st, acc), Pf = 0, Ps = 0, sP = 0;
+            for (int i = 0; i < 6; i++) {
+                Pf += f.F_N[i] * k.Ldot_mps[i];
+                Ps += fst.F_N[i] * ks.Ldot_mps[i];
+                sP += fabs(f.F_N[i] * k.Ldot_mps[i]);
+            }
+            worst[5] = fmax(worst[5], fmax(fabs(P - Pf), fabs(P - Ps)) / sP);
             worst[3] = fmax(worst[3], (fabs(fst.TA_Nm - f.TA_Nm) + fabs(fst.TB_Nm - f.TB_Nm)) / sT);
             worst[3] = fmax(worst[3], (fabs(fst2.TA_Nm - f.TA_Nm) + fabs(fst2.TB_Nm - f.TB_Nm)) / sT);
             worst[3] = fmax(worst[3], (fabs(gst.TA_Nm - gs.TA_Nm) + fabs(gst.TB_Nm - gs.TB_Nm)) / (fabs(gs.TA_Nm) + fabs(gs.TB_Nm) + 1));
         }
     }
-    for (int i = 0; i < 5; i++) CHECK_MSG(worst[i] < 1e-10, "stage output %d: relative difference %.3g", i, worst[i]);
+    for (int i = 0; i < 6; i++) CHECK_MSG(worst[i] < 1e-10, "stage output %d: relative difference %.3g", i, worst[i]);
     printf("stage evaluation vs the full cabin: relative differences A %.2g, w0 %.2g, leg forces %.2g, torques %.2g, "
-           "wrench %.2g\n", worst[0], worst[1], worst[2], worst[3], worst[4]);
+           "wrench %.2g, SAS power (virtual work) %.2g\n", worst[0], worst[1], worst[2], worst[3], worst[4], worst[5]);
+}
+
+/* ==== 10b. the stage's two instruction-set builds (stage.c, stage_avx2.c) give the same bits ====
+ * Random motions as above, both presets' legs and general legs, rotator moving or at rest, the
+ * platform acceleration zero (the simulation's case) or not, forces at an acceleration, at rest
+ * or both, the SAS power: every output of the
+ * generic and the AVX2 pair compared with memcmp. Reports (and passes) when the processor has no
+ * AVX2 (the generic pair is then the only one). */
+static void test_stage_isa(void)
+{
+    if (!cabin_stage_avx2()) {
+        printf("stage AVX2 build: not available on this processor/build (generic only)\n");
+        return;
+    }
+    int n = sanitized() ? 20 : 200, compared = 0;
+    for (int variant = 0; variant < 3; variant++) {
+        fss_model_def d = fss_default_model_def(variant == 1 ? FSS_PRESET_PHYSICAL : FSS_PRESET_PAPER);
+        if (variant == 2) {
+            d.sas.leg_base_side.com_m[1] = 0.05, d.sas.leg_base_side.com_m[2] = -0.03;
+            double J[3][3] = {{1830, 40, -25}, {40, 690, 12}, {-25, 12, 650}};
+            memcpy(d.sas.leg_base_side.inertia_kgm2, J, sizeof J);
+        }
+        fss_model m;
+        char err[256];
+        CHECK_MSG(fss_model_init(&m, &d, err, sizeof err) == FSS_OK, "%s", err);
+        cabin_stage sg, sv;
+        memset(&sg, 0, sizeof sg);
+        memset(&sv, 0, sizeof sv);
+        for (int trial = 0; trial < n; trial++) {
+            traj T = traj_rand(&m, 1);
+            fss_cabin_motion in;
+            traj_motion(&m, &T, 10 * urand(), &in);
+            if (trial % 2) in.thA_radps = in.thA_radps2 = in.thB_radps = in.thB_radps2 = 0;
+            if (trial % 3) { /* the simulation's stage: zero platform acceleration */
+                memset(in.aC_mps2, 0, sizeof in.aC_mps2);
+                memset(in.eC_radps2, 0, sizeof in.eC_radps2);
+            }
+            double acc[6];
+            for (int i = 0; i < 6; i++) acc[i] = srand1(0.5);
+            m3 BRP = rot_zyx(in.angP_rad[0], in.angP_rad[1], in.angP_rad[2]);
+            double BRPa[3][3];
+            m3_store(BRP, BRPa);
+            fss_cabin_kin kg, kv;
+            memset(&kg, 0, sizeof kg);
+            memset(&kv, 0, sizeof kv);
+            CHECK(cabin_stage_eval_generic(&m, &in, (const double(*)[3])BRPa, &kg, &sg) == FSS_OK);
+            CHECK(cabin_stage_eval_avx2(&m, &in, (const double(*)[3])BRPa, &kv, &sv) == FSS_OK);
+            CHECK_MSG(memcmp(&sg, &sv, sizeof sg) == 0, "stage state differs (variant %d, trial %d)", variant, trial);
+            CHECK_MSG(memcmp(&kg, &kv, sizeof kg) == 0, "stage kinematics differ (variant %d, trial %d)", variant, trial);
+            for (int sets = 1; sets < 4; sets++) { /* at acc, at rest, both */
+                fss_cabin_forces fg[2], fv[2];
+                memset(fg, 0, sizeof fg);
+                memset(fv, 0, sizeof fv);
+                const double *a = sets & 1 ? acc : NULL, *g = sets & 2 ? m.def.gravity_mps2 : NULL;
+                CHECK(cabin_stage_forces_generic(&m, &sg, a, g, &fg[0], &fg[1]) == FSS_OK);
+                CHECK(cabin_stage_forces_avx2(&m, &sv, a, g, &fv[0], &fv[1]) == FSS_OK);
+                CHECK_MSG(memcmp(fg, fv, sizeof fg) == 0, "stage forces differ (variant %d, trial %d)", variant, trial);
+                CHECK_MSG(memcmp(&sg, &sv, sizeof sg) == 0, "H's LU differs (variant %d, trial %d)", variant, trial);
+                compared++;
+            }
+            double Pg = cabin_stage_power_generic(&m, &sg, acc), Pv = cabin_stage_power_avx2(&m, &sv, acc);
+            CHECK_MSG(memcmp(&Pg, &Pv, sizeof Pg) == 0, "SAS power differs (variant %d, trial %d)", variant, trial);
+        }
+    }
+    printf("stage AVX2 build vs generic: %d evaluations, the same bits\n", compared);
 }
 
 /* ==== 11. the spatial-inertia solve (math/lin6.c) against the general LU ==== */
@@ -941,6 +1024,7 @@ int main(void)
     test_reaction_inertia();
     test_details();
     test_stage();
+    test_stage_isa();
     test_spatial_solve();
     return test_report("test_cabin");
 }
