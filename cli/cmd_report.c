@@ -79,7 +79,8 @@ static int report_main(sweep_mpi *mp, int argc, char **argv)
     const cli_opt opts[] = {
         {"--out", OPT_STRING, &out, NULL, "DIR", "output directory (created) [fss-report]"},
         {"--seeds", OPT_INT, &seeds, NULL, "N", "wind seeds per wind-driven number, 1..1000 [10; 2 with --quick]"},
-        {"--jobs", OPT_INT, &jobs, NULL, "J", "worker threads, 1..256 (0: the number of online CPUs) [0]"},
+        {"--jobs", OPT_INT, &jobs, NULL, "J",
+         "worker threads, 1..256 (0: the number of online CPUs, shared by the MPI ranks on this host) [0]"},
         {"--quick", OPT_FLAG, &quick, NULL, NULL, "shorter durations and coarser grids (a smoke test)"},
         {"--no-svg", OPT_FLAG, &no_svg, NULL, NULL, "write PNG figures only (no SVG beside them)"},
         {"--only", OPT_STRING, &only, NULL, "KEYS",
@@ -98,8 +99,8 @@ static int report_main(sweep_mpi *mp, int argc, char **argv)
         fprintf(stderr, "fss report: --seeds %d: must be 1..1000\n", seeds);
         return 2;
     }
-    if (jobs == 0) {
-        long n = sysconf(_SC_NPROCESSORS_ONLN);
+    if (jobs == 0) { /* every online CPU, shared by the ranks on this host (collective: every rank is here) */
+        long n = sysconf(_SC_NPROCESSORS_ONLN) / sweep_mpi_local_size(mp);
         jobs = n < 1 ? 1 : (n > 256 ? 256 : (int)n);
     }
     if (jobs < 1 || jobs > 256) {

@@ -78,6 +78,23 @@ void sweep_mpi_bcast_from(const sweep_mpi *p, int root, void *buf, size_t n)
 #endif
 }
 
+int sweep_mpi_local_size(const sweep_mpi *p)
+{
+#ifdef FSS_HAVE_MPI
+    if (!p->active || p->size < 2) return 1;
+    MPI_Comm host;
+    int n = 1;
+    if (MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &host) == MPI_SUCCESS) {
+        MPI_Comm_size(host, &n);
+        MPI_Comm_free(&host);
+    }
+    return n > 0 ? n : 1;
+#else
+    (void)p;
+    return 1;
+#endif
+}
+
 int sweep_mpi_max_int(const sweep_mpi *p, int v)
 {
 #ifdef FSS_HAVE_MPI

@@ -20,6 +20,8 @@ int sweep_mpi_bcast_int(const sweep_mpi *p, int v);
 void sweep_mpi_bcast_bytes(const sweep_mpi *p, void *buf, size_t n);
 /* root's n bytes to every rank (fss report's exchanges) */
 void sweep_mpi_bcast_from(const sweep_mpi *p, int root, void *buf, size_t n);
+/* the number of ranks on this host (this one included; 1 without MPI) */
+int sweep_mpi_local_size(const sweep_mpi *p);
 /* the largest v over the ranks, on every rank */
 int sweep_mpi_max_int(const sweep_mpi *p, int v);
 /* stop every rank with status code (MPI_Abort); exit(code) without MPI */
