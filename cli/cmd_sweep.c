@@ -66,7 +66,7 @@ static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
         {"--v10-to", OPT_DOUBLE, &vto, NULL, "M/S", "last mean wind speed, inclusive [--v10-from] (--control none|kinematic|lqg)"},
         {"--v10-step", OPT_DOUBLE, &vstep, NULL, "M/S", "wind speed spacing, > 0 [1] (--control none|kinematic|lqg)"},
         {"--seeds", OPT_INT, &seeds, NULL, "N", "wind seeds per gain: --seed, --seed+1, ... [1]"},
-        {"--jobs", OPT_INT, &jobs, NULL, "J", "threads (results are identical for any J) [number of CPUs]"},
+        {"--jobs", OPT_INT, &jobs, NULL, "J", "threads (results are identical for any J) [0: the number of online CPUs, shared by the MPI ranks on this host]"},
         {"--csv", OPT_STRING, &csv, NULL, "FILE", "write one row per run: gain, gain_rot, seed, summary columns"},
         {"--json", OPT_FLAG, &as_json, NULL, NULL, "print the sweep as JSON"},
         {"--stream", OPT_STRING, &stream, NULL, "FILE", "write one JSON line per finished run to FILE (first line: the sweep), as runs finish"},
@@ -145,8 +145,10 @@ static int sweep_main(const sweep_mpi *mp, int argc, char **argv)
         fprintf(stderr, "fss sweep: --jobs %d: must be in [1, 1024] (0: the number of CPUs)\n", jobs);
         return CLI_EXIT_INPUT;
     }
-    if (jobs == 0) jobs = (int)sysconf(_SC_NPROCESSORS_ONLN);
-    if (jobs < 1) jobs = 1;
+    if (jobs == 0) { /* every online CPU, shared by the ranks on this host (collective: every rank is here) */
+        long n = sysconf(_SC_NPROCESSORS_ONLN) / sweep_mpi_local_size(mp);
+        jobs = n < 1 ? 1 : (n > 1024 ? 1024 : (int)n);
+    }
     /* the grid size in floating point first: a tiny --gain-step must not overflow an int */
     double ngd = floor((to - from) / step + 1e-9) + 1;
     enum { MAX_GAINS = 100000, MAX_RUNS = 1000000 };
