@@ -67,7 +67,7 @@ static inline fw ldw(const double *a, int i)
     } else {
         f2 h;
         memcpy(&h, a + i, sizeof h);
-        for (int j = 0; j < STAGE_W; j++) v[j] = h[j % 2];
+        v = f4_dup2(h);
     }
 #else
     memcpy(&v, a + i, sizeof v);
@@ -81,7 +81,7 @@ static inline void stw(double *a, int i, fw v)
     if (i + STAGE_W <= 6)
         memcpy(a + i, &v, sizeof v);
     else {
-        f2 h = {v[0], v[1]};
+        f2 h = f4_lo(v);
         memcpy(a + i, &h, sizeof h);
     }
 #else

@@ -42,7 +42,12 @@ static inline double jinv_t(double t, double x, double st, double ct) /* (1 - (t
                                 : (1.0 - 0.5 * t * st / (1.0 - ct)) / x;
 }
 
-/* rot_exp(phi) and rot_left_jacobian_inv(phi) together (rot_exp_jlinv). */
+/* rot_exp(phi) and rot_left_jacobian_inv(phi) together (rot_exp_jlinv); always inline (the
+ * simulation calls it on both its platform and its SAS rotation: out of line, its outputs would
+ * go through memory) */
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
 static inline void rot_exp_jlinv_inline(v3 phi, m3 *R, m3 *Jinv)
 {
     /* the formulas of rot_exp and rot_left_jacobian_inv, the trigonometry once */

@@ -19,8 +19,10 @@ typedef struct { f4 x, y, z; } v3x4;
 static inline f4 f4_set(double a) { return (f4){a, a, a, a}; }
 /* the correctly rounded square root of each lane (IEEE 754, as sqrt(); one instruction, no errno) */
 static inline f4 f4_sqrt(f4 a) { return (f4)_mm256_sqrt_pd((__m256d)a); }
-static inline f2 f4_lo(f4 a) { return (f2){a[0], a[1]}; }
-static inline f2 f4_hi(f4 a) { return (f2){a[2], a[3]}; }
+/* the low and high pairs of lanes, and a pair repeated (data movement only: vextractf128, vinsertf128) */
+static inline f2 f4_lo(f4 a) { return (f2)_mm256_castpd256_pd128((__m256d)a); }
+static inline f2 f4_hi(f4 a) { return (f2)_mm256_extractf128_pd((__m256d)a, 1); }
+static inline f4 f4_dup2(f2 a) { return (f4)_mm256_set_m128d((__m128d)a, (__m128d)a); }
 
 static inline v3x4 v3x4_make(f4 x, f4 y, f4 z) { v3x4 r = {x, y, z}; return r; }
 static inline v3x4 v3x4_bcast(v3 a) { return v3x4_make(f4_set(a.x), f4_set(a.y), f4_set(a.z)); }

@@ -46,6 +46,7 @@ typedef struct {
     fss_cable_forces cable;
     fss_cabin_motion mo;    /* angP_rad only with the continuous compensation */
     double BRP[3][3];       /* B R_P of the SAS state */
+    double Jsas[3][3];      /* rot_left_jacobian_inv of the SAS's rotation vector (without the continuous compensation) */
     fss_cabin_kin kin;      /* without the continuous compensation only its rotator part, tP_m, RP, L_m, Ldot_mps,
                                Lddot_mps2 (cabin_stage_eval) */
     cabin_stage stage;      /* the cabin at zero platform acceleration (without the continuous compensation) */
@@ -161,10 +162,12 @@ static void platform_of(const double y[NY], fss_platform_state *p) { fss_platfor
 /* The cabin motion for platform state p (zero platform acceleration), SAS state y[12..23] and
  * the SAS's relative acceleration sas_acc. */
 static void fill_motion(const fss_sim *s, const fss_platform_state *p, const double R[3][3], const double *sy,
-                        const double sas_acc[6], fss_cabin_motion *mo, double BRP[3][3])
+                        const double sas_acc[6], fss_cabin_motion *mo, double BRP[3][3], double Jsas[3][3])
 {
     const fss_model *m = s->m;
-    memset(mo, 0, sizeof *mo);
+    memset(mo->aC_mps2, 0, sizeof mo->aC_mps2); /* zero platform acceleration */
+    memset(mo->eC_radps2, 0, sizeof mo->eC_radps2);
+    memset(mo->angP_rad, 0, sizeof mo->angP_rad); /* unless set below */
     memcpy(mo->tC_m, p->t_m, sizeof mo->tC_m);
     memcpy(mo->vC_mps, p->v_mps, sizeof mo->vC_mps);
     memcpy(mo->RC, R, sizeof mo->RC);
@@ -177,7 +180,10 @@ static void fill_motion(const fss_sim *s, const fss_platform_state *p, const dou
     mo->thB_radps = s->ab_now[4];
     mo->thB_radps2 = s->ab_now[5];
     memcpy(mo->tP_m, sy, 3 * sizeof(double));
-    m3 Rrel = m3_mul(rot_exp(v3_make(sy[3], sy[4], sy[5])), s->comp.RP0);
+    m3 Re, J; /* rot_exp and, for derivative(), rot_left_jacobian_inv of the rotation vector (the same values) */
+    rot_exp_jlinv_inline(v3_make(sy[3], sy[4], sy[5]), &Re, &J);
+    m3_store(J, Jsas);
+    m3 Rrel = m3_mul(Re, s->comp.RP0);
     m3_store(Rrel, BRP);
     if (s->continuous) rot_zyx_angles(Rrel, mo->angP_rad); /* the full inverse dynamics reads the angles */
     memcpy(mo->vP_mps, sy + 6, 3 * sizeof(double));
@@ -426,13 +432,6 @@ static inline void cable_wrench_ex(const fss_model *m, const cable_soa *q, const
     v3_store(N, out->moment_Nm);
 }
 
-/* Every output of fss_cable_wrench (the first RK4 stage, the coupled cabin). */
-static void cable_wrench(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
-                         const double w_radps[3], fss_cable_forces *out)
-{
-    cable_wrench_ex(m, NULL, t_m, R_, v_mps, w_radps, 1, 1, NULL, out);
-}
-
 /* fss_platform_rotation with the nominal rotation kept (the product with an identity nominal
  * rotation is exact, so it is skipped). */
 static void platform_rotation(const fss_sim *s, const double phi[3], double R[3][3])
@@ -531,14 +530,19 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     fss_platform_state p;
     platform_of(y, &p);
     platform_R(s, p.phi_rad, o);
+    double loss[6]; /* straight cables without a track: each cable's damper power, +0 where it does not count */
+    int have_loss = 0;
     if (s->lumped) { /* the chains' forces at their present node state (and their derivative), wind on them */
         if (s->tracking) fss_lumped_set_lengths(s->lumped, y + Y_WINCH); /* the winches rescale the chains */
         fss_lumped_set_wind(s->lumped, t, s->wind_gust);
         fss_lumped_forces(s->lumped, &p, s->yc_stage, s->dyc_stage, &o->cable);
     } else if (s->tracking)
         fss_cable_wrench_winch(m, y + Y_WINCH, y + Y_WINCH_RATE, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
-    else
-        cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
+    else { /* as the locked path: every output in the record's evaluation (lengths and unit vectors
+            * nowhere else), and each cable's damper power (loss) from the lanes */
+        cable_wrench_ex(m, &s->cw_soa, p.t_m, CM33(o->R), p.v_mps, p.w_radps, o == &s->ev, s->perturbation, loss, &o->cable);
+        have_loss = 1;
+    }
     F = wind_force_relative(s, F, &p, CM33(o->R));
     double Ws[6], Ps;
     structural_damping(s, &p, Ws, &Ps);
@@ -561,7 +565,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         memcpy(o->sas_acc, cmd->a_mps2, 3 * sizeof(double));
         memcpy(o->sas_acc + 3, cmd->e_radps2, 3 * sizeof(double));
     }
-    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo, o->BRP);
+    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo, o->BRP, o->Jsas);
     o->hc.have = 0;
     int st = 0, vw = 0; /* vw: the SAS actuators' power Psas by virtual work (cabf's leg forces not formed) */
     double Psas = 0;
@@ -649,15 +653,22 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     v3 vpt = v3_add(v3_load(p.v_mps), v3_cross(w, m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m))));
     o->power[0] = v3_dot(v3_load(Fv), vpt);
     o->power[1] = vw ? Psas : 0;
-    o->power[2] = Ps; /* structural damping, then the cable dampers */
     o->power[3] = o->cabf.TA_Nm * s->ab_now[1] + o->cabf.TB_Nm * s->ab_now[4];
-    for (int i = 0; i < 6; i++) {
-        if (!vw) o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
-        double zeta = m->def.cable.damping_nspm;
-        int taut = s->perturbation || o->cable.tension_N[i] > 0;
-        double sr = o->cable.rate_mps[i] - (s->tracking ? y[Y_WINCH_RATE + i] : 0.0); /* stretch rate */
-        if (taut) o->power[2] += zeta * sr * sr;
-    }
+    if (!vw)
+        for (int i = 0; i < 6; i++) o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
+    /* structural damping, then the cable dampers in cable order (from the lanes: a cable that does
+     * not count adds +0, the same sum, which is never -0) */
+    double p2 = Ps;
+    if (have_loss)
+        for (int i = 0; i < 6; i++) p2 += loss[i];
+    else
+        for (int i = 0; i < 6; i++) {
+            double zeta = m->def.cable.damping_nspm;
+            int taut = s->perturbation || o->cable.tension_N[i] > 0;
+            double sr = o->cable.rate_mps[i] - (s->tracking ? y[Y_WINCH_RATE + i] : 0.0); /* stretch rate */
+            if (taut) p2 += zeta * sr * sr;
+        }
+    o->power[2] = p2;
     return FSS_OK;
 }
 
@@ -685,7 +696,7 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
         memset(dy + 12, 0, 12 * sizeof(double));
         return;
     }
-    m3 Jr = rot_left_jacobian_inv(v3_make(y[15], y[16], y[17]));
+    m3 Jr = m3_load(CM33(o->Jsas)); /* rot_left_jacobian_inv(y[15..17]), from the evaluation at the same y */
     v3 drho = m3_mulv(Jr, v3_make(y[21], y[22], y[23]));
     for (int i = 0; i < 3; i++) {
         dy[12 + i] = y[18 + i];
@@ -745,8 +756,8 @@ static int locked_init(fss_sim *s)
     memset(&p0, 0, sizeof p0);
     double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, zero6[6] = {0};
     fss_cabin_motion rel;
-    double BRP[3][3];
-    fill_motion(s, &p0, CM33(I3), s->y + 12, zero6, &rel, BRP);
+    double BRP[3][3], J[3][3];
+    fill_motion(s, &p0, CM33(I3), s->y + 12, zero6, &rel, BRP, J);
     rot_zyx_angles(m3_load(CM33(BRP)), rel.angP_rad);
     int st = cabin_locked_init(m, &rel, &s->lk);
     if (st) return st;
