@@ -193,8 +193,11 @@ static void fill_motion(const fss_sim *s, const fss_platform_state *p, const dou
 }
 
 /* Platform mass matrix and velocity terms of the cable platform alone (Sect. 4, all terms):
- * fss_platform_mass_matrix's M, from the same rotated inertia as the velocity terms. */
-static void platform_terms(const fss_sim *s, const double R[3][3], const double w[3], double M[6][6], double bias[6])
+ * fss_platform_mass_matrix's M, from the same rotated inertia as the velocity terms, added to the
+ * cabin's reaction inertia Ac: A = Ac + M entry by entry (M's zero entries as + 0.0, the same
+ * sums as adding the whole matrix). */
+static void platform_terms(const fss_sim *s, const double R[3][3], const double w[3], const double Ac[6][6], mat6 *A,
+                           double bias[6])
 {
     m3 Rm = m3_load(R);
     double mp = s->platform.mass_kg;
@@ -203,18 +206,16 @@ static void platform_terms(const fss_sim *s, const double R[3][3], const double 
     m3 Is = m3_scale(m3_add(IO, m3_transpose(IO)), 0.5); /* exactly symmetric (body_global) */
     m3 mc = m3_scale(m3_skew(c), mp);
     int printed = s->m->def.cable.platform_equation == FSS_EQ_PRINTED;
-    memset(M, 0, 36 * sizeof(double));
-    for (int i = 0; i < 3; i++) {
-        M[i][i] = mp;
+    for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) {
-            if (!printed) M[i][3 + j] = -mc.m[i][j]; /* m eps x c = -m [c]x eps */
-            M[3 + i][j] = mc.m[i][j];                /* m c x a */
-            M[3 + i][3 + j] = Is.m[i][j];            /* I_O eps */
+            A->a[i][j] = Ac[i][j] + (i == j ? mp : 0.0);
+            A->a[i][3 + j] = Ac[i][3 + j] + (printed ? 0.0 : -mc.m[i][j]); /* m eps x c = -m [c]x eps */
+            A->a[3 + i][j] = Ac[3 + i][j] + mc.m[i][j];                    /* m c x a */
+            A->a[3 + i][3 + j] = Ac[3 + i][3 + j] + Is.m[i][j];            /* I_O eps */
         }
-    }
     v3 wv = v3_load(w);
     v3 fb = v3_scale(v3_cross(wv, v3_cross(wv, c)), s->platform.mass_kg);
-    if (s->m->def.cable.platform_equation == FSS_EQ_PRINTED) fb = v3_zero();
+    if (printed) fb = v3_zero();
     v3 mb = v3_cross(wv, m3_mulv(IO, wv));
     v3_store(fb, bias);
     v3_store(mb, bias + 3);
@@ -551,8 +552,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
     double wg[6] = {0};
     if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
-    double Mp[6][6], bias[6];
-    platform_terms(s, CM33(o->R), p.w_radps, Mp, bias);
+    double bias[6];
 
     double sy[12], zero6[6] = {0};
     memcpy(sy, y + 12, sizeof sy);
@@ -569,12 +569,13 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     o->hc.have = 0;
     int st = 0, vw = 0; /* vw: the SAS actuators' power Psas by virtual work (cabf's leg forces not formed) */
     double Psas = 0;
-    mat6 A;
+    mat6 A, Ac; /* A: the platform's and the cabin's (Ac, or o->stage.A) */
+    const double(*Acab)[6] = CM66(Ac.a);
     if (!s->continuous) {
         /* the reaction inertia and the cabin's wrench at zero platform acceleration (src/cabin/stage.c) */
         st = cabin_stage_eval(&s->mc, &o->mo, CM33(o->BRP), &o->kin, &o->stage);
         if (st) return st;
-        memcpy(A.a, o->stage.A, sizeof A.a);
+        Acab = CM66(o->stage.A);
         memcpy(o->cab.cab_force_N, o->stage.w0, 3 * sizeof(double));
         memcpy(o->cab.cab_moment_Nm, o->stage.w0 + 3, 3 * sizeof(double));
     } else {
@@ -597,11 +598,12 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
             st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &s->cab2);
             if (st) return st;
             for (int i = 0; i < 3; i++) {
-                A.a[i][k] = o->cab.cab_force_N[i] - s->cab2.cab_force_N[i];
-                A.a[i + 3][k] = o->cab.cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
+                Ac.a[i][k] = o->cab.cab_force_N[i] - s->cab2.cab_force_N[i];
+                Ac.a[i + 3][k] = o->cab.cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
             }
         }
     }
+    platform_terms(s, CM33(o->R), p.w_radps, Acab, &A, bias);
     /* (M_platform + A_cabin) [a; eps] = W_cables + W_wind + W_gravity + W_cabin(0) - bias */
     double rhs[6];
     for (int i = 0; i < 3; i++) {
@@ -609,8 +611,6 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         rhs[i + 3] = o->cable.moment_Nm[i] + o->wind_wrench[i + 3] + wg[i + 3] + o->cab.cab_moment_Nm[i] -
                      s->w_static[i + 3] - bias[i + 3] + Ws[i + 3];
     }
-    for (int i = 0; i < 6; i++)
-        for (int j = 0; j < 6; j++) A.a[i][j] += Mp[i][j];
     /* symmetric positive definite unless the platform's printed equation drops its moment coupling;
      * without the continuous compensation a rigid body's spatial inertia (platform + cabin) */
     int printed = s->m->def.cable.platform_equation == FSS_EQ_PRINTED;
