@@ -871,6 +871,19 @@ static void test_stage(void)
             CHECK(memcmp(&gb.TA_Nm, &gst.TA_Nm, sizeof(double)) == 0 && memcmp(&gb.TB_Nm, &gst.TB_Nm, sizeof(double)) == 0);
             CHECK(memcmp(&fb.TA_Nm, &fst.TA_Nm, sizeof(double)) == 0 && memcmp(&fb.TB_Nm, &fst.TB_Nm, sizeof(double)) == 0);
 
+            { /* lite (RK4 stages 2-4): the same A, w0 and SAS power, no forces */
+                cabin_stage sl = st; /* last evaluated at another motion: nothing stale may be read */
+                fss_cabin_kin kl;
+                fss_cabin_motion other = in0;
+                for (int i = 0; i < 3; i++) other.tP_m[i] += 0.01, other.vP_mps[i] += 0.02, other.wP_radps[i] -= 0.01;
+                CHECK(cabin_stage_eval(&m, &other, (const double(*)[3])BRPa, &kl, &sl) == FSS_OK);
+                sl.lite = 1;
+                CHECK(cabin_stage_eval(&m, &in0, (const double(*)[3])BRPa, &kl, &sl) == FSS_OK);
+                CHECK(memcmp(sl.A, st.A, sizeof st.A) == 0 && memcmp(sl.w0, st.w0, sizeof st.w0) == 0);
+                double Pl = cabin_stage_power(&m, &sl, acc), Pst = cabin_stage_power(&m, &st, acc);
+                CHECK(memcmp(&Pl, &Pst, sizeof Pl) == 0);
+                CHECK(cabin_stage_forces(&m, &sl, acc, NULL, &fb, NULL) == FSS_ERR_INVALID);
+            }
             /* the platform's acceleration given in the motion instead (the stage's general form) */
             cabin_stage st2 = st;
             fss_cabin_kin ks2;
@@ -980,6 +993,29 @@ static void test_stage_isa(void)
             }
             double Pg = cabin_stage_power_generic(&m, &sg, acc), Pv = cabin_stage_power_avx2(&m, &sv, acc);
             CHECK_MSG(memcmp(&Pg, &Pv, sizeof Pg) == 0, "SAS power differs (variant %d, trial %d)", variant, trial);
+            /* lite (the simulation's RK4 stages 2-4): A, w0 and the power the same bits as the full
+             * evaluation's, in both builds; k untouched; no forces */
+            cabin_stage lg = sg, lv = sv; /* last evaluated at another motion: nothing stale may be read */
+            fss_cabin_kin kl;
+            fss_cabin_motion other = in;
+            for (int i = 0; i < 3; i++) other.tP_m[i] += 0.01, other.vP_mps[i] += 0.02, other.wP_radps[i] -= 0.01;
+            CHECK(cabin_stage_eval_generic(&m, &other, (const double(*)[3])BRPa, &kl, &lg) == FSS_OK);
+            CHECK(cabin_stage_eval_avx2(&m, &other, (const double(*)[3])BRPa, &kl, &lv) == FSS_OK);
+            memset(&kl, 0x5a, sizeof kl);
+            lg.lite = lv.lite = 1;
+            CHECK(cabin_stage_eval_generic(&m, &in, (const double(*)[3])BRPa, &kl, &lg) == FSS_OK);
+            CHECK(cabin_stage_eval_avx2(&m, &in, (const double(*)[3])BRPa, &kl, &lv) == FSS_OK);
+            int untouched = 1;
+            for (size_t b = 0; b < sizeof kl; b++) untouched &= ((unsigned char *)&kl)[b] == 0x5a;
+            CHECK_MSG(untouched || (in.thA_radps || in.thA_radps2 || in.thB_radps || in.thB_radps2),
+                      "a lite evaluation with the rotator at rest wrote k (variant %d, trial %d)", variant, trial);
+            CHECK_MSG(memcmp(&lg, &lv, sizeof lg) == 0, "lite stage state differs (variant %d, trial %d)", variant, trial);
+            CHECK(memcmp(lg.A, sg.A, sizeof lg.A) == 0 && memcmp(lg.w0, sg.w0, sizeof lg.w0) == 0);
+            double Plg = cabin_stage_power_generic(&m, &lg, acc), Plv = cabin_stage_power_avx2(&m, &lv, acc);
+            CHECK(memcmp(&Plg, &Pg, sizeof Pg) == 0 && memcmp(&Plv, &Pg, sizeof Pg) == 0);
+            fss_cabin_forces fl;
+            CHECK(cabin_stage_forces_generic(&m, &lg, acc, NULL, &fl, NULL) == FSS_ERR_INVALID);
+            CHECK(cabin_stage_forces_avx2(&m, &lv, acc, NULL, &fl, NULL) == FSS_ERR_INVALID);
         }
     }
     printf("stage AVX2 build vs generic: %d evaluations, the same bits\n", compared);

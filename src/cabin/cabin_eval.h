@@ -61,14 +61,18 @@ typedef struct {
     /* per leg, by component: x[c][leg] */
     double s[3][6], brp_m[3][6], L_m[6]; /* unit leg vectors, B R_P p_i, leg lengths */
     double rB_m[3][6];         /* B_i in {B} from O_C */
-    double rL_m[3][6], rU_m[3][6]; /* the leg parts' mass centres from B_i (A.19, A.20) */
+    double rL_m[3][6], rU_m[3][6]; /* the leg parts' mass centres from B_i (A.19, A.20; not axial only) */
     double fL_N[3][6], fU_N[3][6], M_Nm[3][6]; /* their loads m (g - a); both parts' moment -(I A + W x I W) */
     double I_kgm2[6][3][3];    /* both parts' inertia, {B} axes (not axial only) */
     int axial;                 /* leg parts symmetric about the leg axis, mass centres on it: r_L = cL s, */
     double cL_m, lU_m[6];      /* r_U = lU s (lU = L + cU), inertia bI 1 + dI s s^T (both parts) */
     double bI_kgm2, dI_kgm2;
-    mat6_lu lu;                /* H of Eq. (29), columns (s_i; B R_P p_i x s_i), and its LU once lu_have */
+    mat6_lu lu;                /* H of Eq. (29), columns (s_i; B R_P p_i x s_i), and its LU once lu_have
+                                  (both formed by cabin_stage_forces on first use) */
     int lu_have;
+    int lite;                  /* set by the caller before cabin_stage_eval: 1 = only A, w0 and
+                                  cabin_stage_power are read (k is not written; no cabin_stage_forces) */
+    int full;                  /* the last evaluation was not lite */
     double Ld_mps[6];          /* leg rates */
     double vP_mps[3], wP_radps[3]; /* the end effector's motion relative to {B}: B t_P', B w_P */
     double eo_m[3], rE_m[3];   /* end effector: mass centre from t_P and from O_C */
@@ -94,7 +98,8 @@ typedef struct {
  * axis), L_m, Ldot_mps, Lddot_mps2 (and,
  * while the rotator turns, its rotator part); nothing else of k is written. st must be zeroed
  * before its first use (its cache of the resting rotator is keyed by the model's address).
- * It also fills H of Eq. (29) (st->lu; factorised by cabin_stage_forces on first use).
+ * With st->lite set, only what A, w0 and cabin_stage_power read is formed (k is not written) and
+ * cabin_stage_forces refuses (FSS_ERR_INVALID) until the next evaluation without it.
  * Returns FSS_OK, FSS_ERR_INVALID (non-finite input) or FSS_ERR_SINGULAR (a leg of zero length). */
 int cabin_stage_eval(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k,
                      cabin_stage *st);

@@ -220,6 +220,8 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     if (!finite_all((const double *)in, (int)(sizeof *in / sizeof(double))) || !finite_all(&BRPa[0][0], 9)) return FSS_ERR_INVALID;
     const fss_sas_def *sd = &m->def.sas;
     const fss_body_def *lb = &sd->leg_base_side, *lp = &sd->leg_platform_side, *ee = &sd->end_effector;
+    const int lite = st->lite; /* only A, w0 and the power's inputs */
+    st->full = !lite;
     m3 RC = m3_load(in->RC), BRP = m3_load(BRPa), RB;
     v3 tC = v3_load(in->tC_m), wB, eB, aB, d, g, aO = v3_zero();
     /* the base's motion and gravity in {B}; positions in {B} from O_C; the framework and the SAS
@@ -236,10 +238,12 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         eB = m3_tmulv(RB, v3_load(in->eC_radps2));
         aO = m3_tmulv(RB, v3_load(in->aC_mps2));
         aB = e0 ? v3_cross(wB, v3_cross(wB, d)) : cabin_point_acc(aO, wB, eB, d); /* Eqs. (23), (24) */
-        memcpy(st->rR_m, st->c_rR, sizeof st->rR_m);
-        memcpy(st->IR_kgm2, st->c_IR, sizeof st->IR_kgm2);
-        v3_store(v3_make(1, 0, 0), st->axA);                               /* x of {L_f} = x of {B} */
-        v3_store(v3_make(st->c_CRB[1][0], st->c_CRB[1][1], st->c_CRB[1][2]), st->axB); /* y of {C} */
+        if (!lite) { /* for cabin_stage_forces */
+            memcpy(st->rR_m, st->c_rR, sizeof st->rR_m);
+            memcpy(st->IR_kgm2, st->c_IR, sizeof st->IR_kgm2);
+            v3_store(v3_make(1, 0, 0), st->axA);                               /* x of {L_f} = x of {B} */
+            v3_store(v3_make(st->c_CRB[1][0], st->c_CRB[1][1], st->c_CRB[1][2]), st->axB); /* y of {C} */
+        }
     } else {
         cabin_rotator_kinematics(m, in, k);
         const fss_cabin_kin *kr = k; /* the rotator part, read-only */
@@ -266,9 +270,11 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     if (!e0) eP = v3_add(eB, eP);
     v3 aPb = e0 ? v3_add(aB, v3_cross(wB, v3_cross(wB, btP))) : cabin_point_acc(aB, wB, eB, btP);
     v3 aP = v3_add(aPb, v3_add(baP, v3_scale(v3_cross(wB, bvP), 2.0)));
-    v3_store(v3_add(tC, m3_mulv(RB, v3_add(d, btP))), k->tP_m);
-    v3 zP = m3_mulv(RB, m3_col(BRP, 2)); /* the terminal's axis, G R_P's third column */
-    k->RP[0][2] = zP.x, k->RP[1][2] = zP.y, k->RP[2][2] = zP.z;
+    if (!lite) {
+        v3_store(v3_add(tC, m3_mulv(RB, v3_add(d, btP))), k->tP_m);
+        v3 zP = m3_mulv(RB, m3_col(BRP, 2)); /* the terminal's axis, G R_P's third column */
+        k->RP[0][2] = zP.x, k->RP[1][2] = zP.y, k->RP[2][2] = zP.z;
+    }
 
     /* the {B} part of the reaction inertia and of the wrench at zero platform acceleration */
     double Msum = 0;
@@ -277,7 +283,6 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
 
     if (st->c_legs_m != m) legs_const(m, st);
     int axial = st->axial;
-    double(*H)[6] = st->lu.a;
     double mlo = lb->mass_kg, mup = lp->mass_kg, bI = st->bI_kgm2, dI = st->dI_kgm2;
     const double(*Jl)[3] = lb->inertia_kgm2, (*Ju)[3] = lp->inertia_kgm2;
     if (axial) { /* STAGE_W legs at a time, the scalar loop's operations in each lane */
@@ -328,18 +333,14 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
             v3w pL = VW(add)(rBi, rL), pU = VW(add)(rBi, rU);
             st3w(st->s, i, s);
             st3w(st->brp_m, i, brp);
-            st3w(st->rL_m, i, rL);
-            st3w(st->rU_m, i, rU);
             st3w(st->rB_m, i, rBi);
             st3w(st->fL_N, i, fL);
             st3w(st->fU_N, i, fU);
             st3w(st->M_Nm, i, Mleg);
             stw(st->lU_m, i, lU);
             stw(st->L_m, i, L);
-            stw(k->L_m, i, L);
-            stw(k->Ldot_mps, i, Ld);
             stw(st->Ld_mps, i, Ld);
-            stw(k->Lddot_mps2, i, Ldd);
+            if (!lite) stw(k->L_m, i, L), stw(k->Ldot_mps, i, Ld), stw(k->Lddot_mps2, i, Ldd);
             q00 = acc2(q00, s.x * s.x, i), q01 = acc2(q01, s.x * s.y, i), q02 = acc2(q02, s.x * s.z, i);
             q11 = acc2(q11, s.y * s.y, i), q12 = acc2(q12, s.y * s.z, i), q22 = acc2(q22, s.z * s.z, i);
             v3w mpL = VW(scale)(pL, m_lo), mpU = VW(scale)(pU, m_up);
@@ -349,9 +350,6 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
             S12 = acc2(S12, mpL.y * pL.z + mpU.y * pU.z, i), S22 = acc2(S22, mpL.z * pL.z + mpU.z * pU.z, i);
             f2s = acc32(f2s, VW(add)(fL, fU), i);
             n2s = acc32(n2s, VW(add)(VW(add)(VW(cross)(pL, fL), VW(cross)(pU, fU)), Mleg), i);
-            v3w rho = VW(cross)(brp, s); /* H of Eq. (29): columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i */
-            stw(H[0], i, s.x), stw(H[1], i, s.y), stw(H[2], i, s.z);
-            stw(H[3], i, rho.x), stw(H[4], i, rho.y), stw(H[5], i, rho.z);
         }
         Msum = 6.0 * (mlo + mup);
         c = v3_add(v3x2_lane(c2, 0), v3x2_lane(c2, 1));
@@ -417,10 +415,8 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         st3(st->fU_N, i, fU);
         st3(st->M_Nm, i, Mleg);
         st->L_m[i] = L;
-        k->L_m[i] = L;
-        k->Ldot_mps[i] = Ld;
         st->Ld_mps[i] = Ld;
-        k->Lddot_mps2[i] = Ldd;
+        if (!lite) k->L_m[i] = L, k->Ldot_mps[i] = Ld, k->Lddot_mps2[i] = Ldd;
 
         Msum += mlo + mup;
         c = v3_add(c, v3_add(v3_scale(pL, mlo), v3_scale(pU, mup)));
@@ -428,11 +424,8 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         add_mrr(&S, mup, pU);
         fsum = v3_add(fsum, v3_add(fL, fU));
         nsum = v3_add(nsum, v3_add(v3_add(v3_cross(pL, fL), v3_cross(pU, fU)), Mleg));
-        v3 rho = v3_cross(brp, s);
-        H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
-        H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
     }
-    st->lu_have = 0; /* H's LU: on first use (cabin_stage_forces) */
+    st->lu_have = 0; /* H and its LU: on first use (cabin_stage_forces) */
 
     /* end effector: e_P = B R_P e_Po (A.24), a = a_Pr + a_P (A.27, A.28), I_P (A.31) */
     v3 eo = m3_mulv(BRP, v3_load(ee->com_m));
@@ -455,8 +448,8 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
 
     /* the framework and the SAS base: loads (Eqs. 13-17, 19-25) and their share of the inertia */
     for (int j = 0; j < 2; j++) {
-        v3 r = v3_load(st->rR_m[j]), w, e, a;
-        m3 Ib = m3_load(CM3(st->IR_kgm2[j]));
+        v3 r = v3_load(st->c_rR[j]), w, e, a; /* the resting rotator's (rigid), else below */
+        m3 Ib = m3_load(CM3(st->c_IR[j]));
         double mj = j ? m->def.cabin.sas_base.mass_kg : m->def.cabin.framework.mass_kg;
         if (rigid) {
             w = wB, e = eB;
@@ -478,8 +471,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         v3 fj = v3_scale(v3_sub(g, a), mj);
         v3 wIw = v3_cross(w, m3_mulv(Ib, w));
         v3 Mj = v3_neg(e0 ? wIw : v3_add(m3_mulv(Ib, e), wIw));
-        v3_store(fj, st->fR_N[j]);
-        v3_store(Mj, st->MR_Nm[j]);
+        if (!lite) v3_store(fj, st->fR_N[j]), v3_store(Mj, st->MR_Nm[j]);
         fsum = v3_add(fsum, fj);
         nsum = v3_add(nsum, v3_add(v3_cross(r, fj), Mj));
     }
@@ -655,8 +647,15 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
     v3 rM = v3_load(st->rM_m), aCb, eCb, gb;
     stage_chain cd, cs; /* at the platform acceleration acc; at rest under g_static */
     stage_chains(m, st, acc, 1, g_static, &cd, &cs, &aCb, &eCb, &gb);
-    mat6_lu *lu = &st->lu; /* of H (filled by cabin_stage_eval), factorised on first use (mat6_lu_factor, inline) */
+    if (!st->full) return FSS_ERR_INVALID; /* a lite evaluation did not form the forces' inputs */
+    mat6_lu *lu = &st->lu; /* H, formed and factorised on first use (mat6_lu_factor, inline) */
     if (!st->lu_have) {
+        double(*H)[6] = lu->a; /* Eq. (29): columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i */
+        for (int i = 0; i < 6; i++) {
+            v3 s = ld3(CM6(st->s), i), rho = v3_cross(ld3(CM6(st->brp_m), i), s);
+            H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
+            H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
+        }
         lu->ok = lu6(lu->a, lu->piv, &lu->minpiv, &lu->maxpiv) == 0;
         st->lu_have = 1;
     }

@@ -147,6 +147,7 @@ struct fss_sim {
     int stopped, diverged, diverged_reason;
     double diverged_at;
     int detail; /* 1: compute the feedback force for every record */
+    int eval_full; /* evaluate(): every output of the cabin (fss_sim_plant_eval_ reads its kinematics) */
     double ext_wrench[6]; /* an external wrench added to the wind's (linear analysis, sim_internal.h) */
     /* lumped cables (cable.model = lumped; physics in src/cable/lumped.c): the chains' node state yc,
      * advanced by the same RK4 stages as y. An evaluation reads the cable state yc_stage and writes
@@ -567,12 +568,16 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     }
     fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo, o->BRP, o->Jsas);
     o->hc.have = 0;
+    /* leg forces and drive torques where they are read: the record's evaluation (s->ev) and while the
+     * rotator turns (its drives' power); otherwise only the SAS actuators' power (by virtual work) */
+    const int rec = o == &s->ev, forces = rec || s->ab_now[1] != 0 || s->ab_now[4] != 0;
     int st = 0, vw = 0; /* vw: the SAS actuators' power Psas by virtual work (cabf's leg forces not formed) */
     double Psas = 0;
     mat6 A, Ac; /* A: the platform's and the cabin's (Ac, or o->stage.A) */
     const double(*Acab)[6] = CM66(Ac.a);
     if (!s->continuous) {
         /* the reaction inertia and the cabin's wrench at zero platform acceleration (src/cabin/stage.c) */
+        o->stage.lite = !forces && !s->eval_full; /* then o->kin is not written */
         st = cabin_stage_eval(&s->mc, &o->mo, CM33(o->BRP), &o->kin, &o->stage);
         if (st) return st;
         Acab = CM66(o->stage.A);
@@ -637,8 +642,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
          * s->m's), and the A-B drives' power while the rotator turns. Otherwise only the SAS
          * actuators' power is read, sum F_i Ldot_i: by virtual work, without solving for the
          * forces (and TA * 0 + TB * 0 adds nothing to the drives' work). */
-        int rec = o == &s->ev;
-        if (rec || s->ab_now[1] != 0 || s->ab_now[4] != 0) {
+        if (forces) {
             const double *gs = rec && !s->coupling_gravity ? m->def.gravity_mps2 : NULL;
             st = cabin_stage_forces(&s->mc, &o->stage, o->acc, gs, &o->cabf, &o->cabs);
         } else {
@@ -1778,7 +1782,9 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
     double keep[6];
     memcpy(keep, s->ext_wrench, sizeof keep);
     memcpy(s->ext_wrench, W, sizeof keep);
+    s->eval_full = 1; /* its kinematics are read below */
     int st = evaluate(s, fss_sim_time(s), yy, &c, 0.0, &s->ev2);
+    s->eval_full = 0;
     memcpy(s->ext_wrench, keep, sizeof keep);
     if (!st) derivative(s, yy, &s->ev2, d); /* still unlocked: the SAS rows are integrated too */
     s->locked = locked;
