@@ -583,7 +583,8 @@ static inline void chain_N(const stage_chain *c, double N[6])
 
 /* The chains of Eqs. (26)-(30) for the loads at the platform acceleration acc (cd; acc != NULL)
  * and at rest under g_static (cs; g_static != NULL), summed; the loads' accelerations in {B}. */
-static inline void stage_chains(const fss_model *m, const cabin_stage *st, const double acc[6], int torques,
+/* always inline: each caller's constant flags select its parts (power: one set, no torques) */
+__attribute__((always_inline)) static inline void stage_chains(const fss_model *m, const cabin_stage *st, const double acc[6], int torques,
                                 const double *g_static, stage_chain *cd, stage_chain *cs, v3 *aCb_, v3 *eCb_, v3 *gb_)
 {
     const fss_sas_def *sd = &m->def.sas;
