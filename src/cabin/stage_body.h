@@ -235,8 +235,11 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         RB = m3_mul(RC, m3_load(CM3(st->c_CRB)));
         d = v3_load(st->c_d);
         wB = m3_tmulv(RB, v3_load(in->wC_radps));
-        eB = m3_tmulv(RB, v3_load(in->eC_radps2));
-        aO = m3_tmulv(RB, v3_load(in->aC_mps2));
+        if (!e0) { /* with e0 no term reads eps_B or the platform's acceleration */
+            eB = m3_tmulv(RB, v3_load(in->eC_radps2));
+            aO = m3_tmulv(RB, v3_load(in->aC_mps2));
+        } else
+            eB = v3_zero();
         aB = e0 ? v3_cross(wB, v3_cross(wB, d)) : cabin_point_acc(aO, wB, eB, d); /* Eqs. (23), (24) */
         if (!lite) { /* for cabin_stage_forces */
             memcpy(st->rR_m, st->c_rR, sizeof st->rR_m);
