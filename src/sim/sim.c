@@ -548,11 +548,15 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         cable_wrench_ex(m, &s->cw_soa, p.t_m, CM33(o->R), p.v_mps, p.w_radps, o == &s->ev, s->perturbation, loss, &o->cable);
         have_loss = 1;
     }
-    F = wind_force_relative(s, F, &p, CM33(o->R));
-    double Ws[6], Ps;
-    structural_damping(s, &p, Ws, &Ps);
+    double Ws[6] = {0}, Ps = 0; /* structural damping: zero without C_s (structural_damping's values) */
+    if (m->def.wind.relative_velocity || s->has_cs) {
+        F = wind_force_relative(s, F, &p, CM33(o->R));
+        structural_damping(s, &p, Ws, &Ps);
+    }
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
-    fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
+    v3 pw = m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
+    v3_store(v3_load(Fv), o->wind_wrench);
+    v3_store(v3_cross(pw, v3_load(Fv)), o->wind_wrench + 3);
     for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
     double wg[6] = {0};
     if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
@@ -656,8 +660,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     }
     if (st) return st;
     /* power flows: wind at its point, the SAS actuators, the cable dampers */
-    v3 w = v3_load(p.w_radps);
-    v3 vpt = v3_add(v3_load(p.v_mps), v3_cross(w, m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m))));
+    v3 vpt = v3_add(v3_load(p.v_mps), v3_cross(v3_load(p.w_radps), pw));
     o->power[0] = v3_dot(v3_load(Fv), vpt);
     o->power[1] = vw ? Psas : 0;
     o->power[3] = o->cabf.TA_Nm * s->ab_now[1] + o->cabf.TB_Nm * s->ab_now[4];
