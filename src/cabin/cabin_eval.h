@@ -89,6 +89,7 @@ typedef struct {
     const fss_model *c_m;
     double c_thA, c_thB;
     double c_CRB[3][3], c_d[3], c_rR[2][3], c_IR[2][3][3]; /* C R_B; O_B, the bodies in {B} */
+    double c_rR2[3][2], c_IR2[3][3][2]; /* the same by body in the last index (the two lanes) */
     double c_M, c_c[3], c_I[3][3]; /* framework + SAS base: mass, first moment, inertia about O_C, {B} */
 } cabin_stage;
 

@@ -35,6 +35,13 @@
 
 #define CM3(a) ((const double(*)[3])(a))
 #define CM6(a) ((const double(*)[6])(a))
+#define CM32(a) ((const double(*)[3][2])(a))
+static inline f2 f2_load(const double *a)
+{
+    f2 v;
+    memcpy(&v, a, sizeof v);
+    return v;
+}
 
 /* The legs in lanes: STAGE_W = 2 (three iterations of legs (0, 1), (2, 3), (4, 5)) or 4 (legs
  * (0..3), then (4, 5) with lanes 2, 3 repeating them, never stored). Per-leg quantities are kept
@@ -205,6 +212,10 @@ static void rotator_const(const fss_model *m, double thA, double thB, cabin_stag
     for (int j = 0; j < 2; j++) {
         v3_store(r[j], st->c_rR[j]);
         m3_store(I[j], st->c_IR[j]);
+        for (int a = 0; a < 3; a++) { /* the same by lane (j) */
+            st->c_rR2[a][j] = v3_get(r[j], a);
+            for (int b = 0; b < 3; b++) st->c_IR2[a][b][j] = I[j].m[a][b];
+        }
         st->c_M += mass[j];
         c = v3_axpy(mass[j], r[j], c);
         J = m3_add(J, m3_add(I[j], m3_parallel_axis(mass[j], r[j])));
@@ -450,6 +461,24 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     nsum = v3_add(nsum, v3_add(v3_cross(pE, fE), ME));
 
     /* the framework and the SAS base: loads (Eqs. 13-17, 19-25) and their share of the inertia */
+    if (rigid && e0) { /* the simulation's stage: both bodies in the two lanes, the loop's operations */
+        v3x2 r = v3x2_make(f2_load(st->c_rR2[0]), f2_load(st->c_rR2[1]), f2_load(st->c_rR2[2]));
+        v3x2 w = v3x2_bcast(wB), Iw;
+        f2 mj = {m->def.cabin.framework.mass_kg, m->def.cabin.sas_base.mass_kg};
+        v3x2 a = v3x2_cross(w, v3x2_cross(w, r));
+        v3x2 fj = v3x2_scale(v3x2_sub(v3x2_bcast(g), a), mj);
+        const double(*I2)[3][2] = CM32(st->c_IR2); /* m3_mulv(Ib, w) in each lane */
+        Iw.x = f2_load(I2[0][0]) * w.x + f2_load(I2[0][1]) * w.y + f2_load(I2[0][2]) * w.z;
+        Iw.y = f2_load(I2[1][0]) * w.x + f2_load(I2[1][1]) * w.y + f2_load(I2[1][2]) * w.z;
+        Iw.z = f2_load(I2[2][0]) * w.x + f2_load(I2[2][1]) * w.y + f2_load(I2[2][2]) * w.z;
+        v3x2 Mj = v3x2_neg(v3x2_cross(w, Iw));
+        v3x2 nj = v3x2_add(v3x2_cross(r, fj), Mj);
+        for (int j = 0; j < 2; j++) {
+            if (!lite) v3_store(v3x2_lane(fj, j), st->fR_N[j]), v3_store(v3x2_lane(Mj, j), st->MR_Nm[j]);
+            fsum = v3_add(fsum, v3x2_lane(fj, j));
+            nsum = v3_add(nsum, v3x2_lane(nj, j));
+        }
+    } else
     for (int j = 0; j < 2; j++) {
         v3 r = v3_load(st->c_rR[j]), w, e, a; /* the resting rotator's (rigid), else below */
         m3 Ib = m3_load(CM3(st->c_IR[j]));
