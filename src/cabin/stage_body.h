@@ -174,13 +174,26 @@ static int finite_all(const double *a, int n)
 }
 
 /* R I R^T for a symmetric I: the upper triangle as m3_rotate_tensor forms it, the lower mirrored
- * (exactly symmetric). */
+ * (exactly symmetric). Two entries at a time in the lanes of f2, each as the scalar sum
+ * (a0 b0 + a1 b1) + a2 b2: T = R I by rows (columns 0, 1 paired), then the pairs (00, 01),
+ * (02, 11), (12, 22) of T R^T. */
 static inline m3 rotate_sym(m3 R, m3 I)
 {
-    m3 T = m3_mul(R, I), r;
-    for (int i = 0; i < 3; i++)
-        for (int j = i; j < 3; j++)
-            r.m[i][j] = r.m[j][i] = T.m[i][0] * R.m[j][0] + T.m[i][1] * R.m[j][1] + T.m[i][2] * R.m[j][2];
+    double T[3][3];
+    f2 I0 = {I.m[0][0], I.m[0][1]}, I1 = {I.m[1][0], I.m[1][1]}, I2 = {I.m[2][0], I.m[2][1]};
+    for (int i = 0; i < 3; i++) {
+        f2 t = f2_set(R.m[i][0]) * I0 + f2_set(R.m[i][1]) * I1 + f2_set(R.m[i][2]) * I2;
+        T[i][0] = t[0], T[i][1] = t[1];
+        T[i][2] = R.m[i][0] * I.m[0][2] + R.m[i][1] * I.m[1][2] + R.m[i][2] * I.m[2][2];
+    }
+    f2 p[3];
+    const int a[3][2] = {{0, 0}, {0, 1}, {1, 2}}, b[3][2] = {{0, 1}, {2, 1}, {2, 2}}; /* rows of T, of R */
+    for (int q = 0; q < 3; q++) {
+        const int i0 = a[q][0], i1 = a[q][1], j0 = b[q][0], j1 = b[q][1];
+        p[q] = (f2){T[i0][0], T[i1][0]} * (f2){R.m[j0][0], R.m[j1][0]} + (f2){T[i0][1], T[i1][1]} * (f2){R.m[j0][1], R.m[j1][1]} +
+               (f2){T[i0][2], T[i1][2]} * (f2){R.m[j0][2], R.m[j1][2]};
+    }
+    m3 r = {{{p[0][0], p[0][1], p[1][0]}, {p[0][1], p[1][1], p[2][0]}, {p[1][0], p[2][0], p[2][1]}}};
     return r;
 }
 
