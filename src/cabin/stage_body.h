@@ -459,7 +459,14 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     m3 IE = rotate_sym(BRP, m3_load(ee->inertia_kgm2));
     v3 aE = cabin_point_acc(aP, wP, eP, eo);
     v3 fE = v3_scale(v3_sub(g, aE), ee->mass_kg);
-    v3 ME = v3_neg(v3_add(m3_mulv(IE, eP), v3_cross(wP, m3_mulv(IE, wP))));
+    v3 ME; /* -(I e + w x I w), I e and I w in the two lanes of one m3_mulv */
+    {
+        v3x2 ew = v3x2_make((f2){eP.x, wP.x}, (f2){eP.y, wP.y}, (f2){eP.z, wP.z}), Iv;
+        Iv.x = f2_set(IE.m[0][0]) * ew.x + f2_set(IE.m[0][1]) * ew.y + f2_set(IE.m[0][2]) * ew.z;
+        Iv.y = f2_set(IE.m[1][0]) * ew.x + f2_set(IE.m[1][1]) * ew.y + f2_set(IE.m[1][2]) * ew.z;
+        Iv.z = f2_set(IE.m[2][0]) * ew.x + f2_set(IE.m[2][1]) * ew.y + f2_set(IE.m[2][2]) * ew.z;
+        ME = v3_neg(v3_add(v3x2_lane(Iv, 0), v3_cross(wP, v3x2_lane(Iv, 1))));
+    }
     v3 pE = v3_add(d, v3_add(btP, eo));
     v3_store(eo, st->eo_m);
     v3_store(pE, st->rE_m);
