@@ -322,6 +322,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         v3x2 c2 = zero2, f2s = zero2, n2s = zero2;
         f2 S00 = f2_set(0), S01 = S00, S02 = S00, S11 = S00, S12 = S00, S22 = S00;
         f2 q00 = S00, q01 = S00, q02 = S00, q11 = S00, q12 = S00, q22 = S00; /* sum of s s^T */
+#pragma GCC unroll 3
         for (int i = 0; i < 6; i += STAGE_W) {
             v3w bi = ld3w(CM6(st->c_b), i);
             v3w brp = VW(m3mulv)(BRP, ld3w(CM6(st->c_p), i));             /* B R_P p_i */
@@ -662,6 +663,7 @@ __attribute__((always_inline)) static inline void stage_chains(const fss_model *
         v3w gb2 = VW(bcast)(gb), aCb2 = VW(bcast)(aCb), eCb2 = VW(bcast)(eCb), rM2 = VW(bcast)(rM);
         fw m_lo = FW(set)(mlo), m_up = FW(set)(mup), cL = FW(set)(st->cL_m), bI2 = FW(set)(st->bI_kgm2);
         fw dI2 = FW(set)(st->dI_kgm2), one = FW(set)(1.0);
+#pragma GCC unroll 3
         for (int i = 0; i < 6; i += STAGE_W) {
             v3w s = ld3w(CM6(st->s), i), rB = ld3w(CM6(st->rB_m), i), brp = ld3w(CM6(st->brp_m), i);
             fw lU = ldw(st->lU_m, i), iL = one / ldw(st->L_m, i);
@@ -698,7 +700,7 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
     const double mR[2] = {m->def.cabin.framework.mass_kg, m->def.cabin.sas_base.mass_kg};
     int dyn = acc != NULL, sta = g_static != NULL;
     v3 rM = v3_load(st->rM_m), aCb, eCb, gb;
-    stage_chain cd, cs; /* at the platform acceleration acc; at rest under g_static */
+    stage_chain cd = {0}, cs = {0}; /* (zeroed for the compiler: a set not asked for is not read) at the platform acceleration acc; at rest under g_static */
     stage_chains(m, st, acc, 1, g_static, &cd, &cs, &aCb, &eCb, &gb);
     if (!st->full) return FSS_ERR_INVALID; /* a lite evaluation did not form the forces' inputs */
     mat6_lu *lu = &st->lu; /* H, formed and factorised on first use (mat6_lu_factor, inline) */
@@ -743,6 +745,7 @@ double STAGE_FN(cabin_stage_power)(const fss_model *m, const cabin_stage *st, co
      * Ldot = H^T u, u = {B t_P'; B w_P} (A.10: Ldot_i = s_i . (t_P' + w_P x B R_P p_i), the base's
      * spin w_B x S_i having no component along s_i): sum FLeg_i Ldot_i = N . u */
     stage_chain cd;
+    if (!acc) return 0.0; /* (acc is required; this tells the compiler the chain is formed) */
     v3 aCb, eCb, gb;
     stage_chains(m, st, acc, 0, NULL, &cd, NULL, &aCb, &eCb, &gb);
     double P = v3_dot(cd.nf, v3_load(st->vP_mps)) + v3_dot(cd.nm, v3_load(st->wP_radps));
