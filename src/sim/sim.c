@@ -184,10 +184,14 @@ static void fill_motion(const fss_sim *s, const fss_platform_state *p, const dou
     m3 Re, J; /* rot_exp and, for derivative(), rot_left_jacobian_inv of the rotation vector (the same values) */
     rot_exp_jlinv_inline(v3_make(sy[3], sy[4], sy[5]), &Re, &J);
     m3_store(J, Jsas);
-    /* exp(rho) RP0; with RP0 the identity (the presets' nominal SAS) the product is exp(rho)
-     * itself, bit for bit (exp(rho) has no -0 entry: 1 + ... on the diagonal, +0 + ... off it) */
-    static const m3 I3 = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
-    m3 Rrel = memcmp(&s->comp.RP0, &I3, sizeof I3) ? m3_mul(Re, s->comp.RP0) : Re;
+    /* exp(rho) RP0; with RP0 the identity (the presets' nominal SAS; a zero of either sign) the
+     * product is exp(rho) itself, bit for bit (each entry x + (+-0) + (+-0) = x, as exp(rho) has no
+     * -0 entry: 1 + ... on the diagonal, +0 + ... off it) */
+    const double(*P0)[3] = s->comp.RP0.m;
+    int id = 1;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) id &= P0[i][j] == (i == j ? 1.0 : 0.0);
+    m3 Rrel = id ? Re : m3_mul(Re, s->comp.RP0);
     m3_store(Rrel, BRP);
     if (s->continuous) rot_zyx_angles(Rrel, mo->angP_rad); /* the full inverse dynamics reads the angles */
     memcpy(mo->vP_mps, sy + 6, 3 * sizeof(double));
