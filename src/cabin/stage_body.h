@@ -35,6 +35,13 @@
 
 #define CM3(a) ((const double(*)[3])(a))
 #define CM6(a) ((const double(*)[6])(a))
+#define CM32(a) ((const double(*)[3][2])(a))
+static inline f2 f2_load(const double *a)
+{
+    f2 v;
+    memcpy(&v, a, sizeof v);
+    return v;
+}
 
 /* The legs in lanes: STAGE_W = 2 (three iterations of legs (0, 1), (2, 3), (4, 5)) or 4 (legs
  * (0..3), then (4, 5) with lanes 2, 3 repeating them, never stored). Per-leg quantities are kept
@@ -67,7 +74,7 @@ static inline fw ldw(const double *a, int i)
     } else {
         f2 h;
         memcpy(&h, a + i, sizeof h);
-        for (int j = 0; j < STAGE_W; j++) v[j] = h[j % 2];
+        v = f4_dup2(h);
     }
 #else
     memcpy(&v, a + i, sizeof v);
@@ -81,7 +88,7 @@ static inline void stw(double *a, int i, fw v)
     if (i + STAGE_W <= 6)
         memcpy(a + i, &v, sizeof v);
     else {
-        f2 h = {v[0], v[1]};
+        f2 h = f4_lo(v);
         memcpy(a + i, &h, sizeof h);
     }
 #else
@@ -167,13 +174,26 @@ static int finite_all(const double *a, int n)
 }
 
 /* R I R^T for a symmetric I: the upper triangle as m3_rotate_tensor forms it, the lower mirrored
- * (exactly symmetric). */
+ * (exactly symmetric). Two entries at a time in the lanes of f2, each as the scalar sum
+ * (a0 b0 + a1 b1) + a2 b2: T = R I by rows (columns 0, 1 paired), then the pairs (00, 01),
+ * (02, 11), (12, 22) of T R^T. */
 static inline m3 rotate_sym(m3 R, m3 I)
 {
-    m3 T = m3_mul(R, I), r;
-    for (int i = 0; i < 3; i++)
-        for (int j = i; j < 3; j++)
-            r.m[i][j] = r.m[j][i] = T.m[i][0] * R.m[j][0] + T.m[i][1] * R.m[j][1] + T.m[i][2] * R.m[j][2];
+    double T[3][3];
+    f2 I0 = {I.m[0][0], I.m[0][1]}, I1 = {I.m[1][0], I.m[1][1]}, I2 = {I.m[2][0], I.m[2][1]};
+    for (int i = 0; i < 3; i++) {
+        f2 t = f2_set(R.m[i][0]) * I0 + f2_set(R.m[i][1]) * I1 + f2_set(R.m[i][2]) * I2;
+        T[i][0] = t[0], T[i][1] = t[1];
+        T[i][2] = R.m[i][0] * I.m[0][2] + R.m[i][1] * I.m[1][2] + R.m[i][2] * I.m[2][2];
+    }
+    f2 p[3];
+    const int a[3][2] = {{0, 0}, {0, 1}, {1, 2}}, b[3][2] = {{0, 1}, {2, 1}, {2, 2}}; /* rows of T, of R */
+    for (int q = 0; q < 3; q++) {
+        const int i0 = a[q][0], i1 = a[q][1], j0 = b[q][0], j1 = b[q][1];
+        p[q] = (f2){T[i0][0], T[i1][0]} * (f2){R.m[j0][0], R.m[j1][0]} + (f2){T[i0][1], T[i1][1]} * (f2){R.m[j0][1], R.m[j1][1]} +
+               (f2){T[i0][2], T[i1][2]} * (f2){R.m[j0][2], R.m[j1][2]};
+    }
+    m3 r = {{{p[0][0], p[0][1], p[1][0]}, {p[0][1], p[1][1], p[2][0]}, {p[1][0], p[2][0], p[2][1]}}};
     return r;
 }
 
@@ -205,6 +225,10 @@ static void rotator_const(const fss_model *m, double thA, double thB, cabin_stag
     for (int j = 0; j < 2; j++) {
         v3_store(r[j], st->c_rR[j]);
         m3_store(I[j], st->c_IR[j]);
+        for (int a = 0; a < 3; a++) { /* the same by lane (j) */
+            st->c_rR2[a][j] = v3_get(r[j], a);
+            for (int b = 0; b < 3; b++) st->c_IR2[a][b][j] = I[j].m[a][b];
+        }
         st->c_M += mass[j];
         c = v3_axpy(mass[j], r[j], c);
         J = m3_add(J, m3_add(I[j], m3_parallel_axis(mass[j], r[j])));
@@ -220,6 +244,8 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     if (!finite_all((const double *)in, (int)(sizeof *in / sizeof(double))) || !finite_all(&BRPa[0][0], 9)) return FSS_ERR_INVALID;
     const fss_sas_def *sd = &m->def.sas;
     const fss_body_def *lb = &sd->leg_base_side, *lp = &sd->leg_platform_side, *ee = &sd->end_effector;
+    const int lite = st->lite; /* only A, w0 and the power's inputs */
+    st->full = !lite;
     m3 RC = m3_load(in->RC), BRP = m3_load(BRPa), RB;
     v3 tC = v3_load(in->tC_m), wB, eB, aB, d, g, aO = v3_zero();
     /* the base's motion and gravity in {B}; positions in {B} from O_C; the framework and the SAS
@@ -233,13 +259,18 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         RB = m3_mul(RC, m3_load(CM3(st->c_CRB)));
         d = v3_load(st->c_d);
         wB = m3_tmulv(RB, v3_load(in->wC_radps));
-        eB = m3_tmulv(RB, v3_load(in->eC_radps2));
-        aO = m3_tmulv(RB, v3_load(in->aC_mps2));
+        if (!e0) { /* with e0 no term reads eps_B or the platform's acceleration */
+            eB = m3_tmulv(RB, v3_load(in->eC_radps2));
+            aO = m3_tmulv(RB, v3_load(in->aC_mps2));
+        } else
+            eB = v3_zero();
         aB = e0 ? v3_cross(wB, v3_cross(wB, d)) : cabin_point_acc(aO, wB, eB, d); /* Eqs. (23), (24) */
-        memcpy(st->rR_m, st->c_rR, sizeof st->rR_m);
-        memcpy(st->IR_kgm2, st->c_IR, sizeof st->IR_kgm2);
-        v3_store(v3_make(1, 0, 0), st->axA);                               /* x of {L_f} = x of {B} */
-        v3_store(v3_make(st->c_CRB[1][0], st->c_CRB[1][1], st->c_CRB[1][2]), st->axB); /* y of {C} */
+        if (!lite) { /* for cabin_stage_forces */
+            memcpy(st->rR_m, st->c_rR, sizeof st->rR_m);
+            memcpy(st->IR_kgm2, st->c_IR, sizeof st->IR_kgm2);
+            v3_store(v3_make(1, 0, 0), st->axA);                               /* x of {L_f} = x of {B} */
+            v3_store(v3_make(st->c_CRB[1][0], st->c_CRB[1][1], st->c_CRB[1][2]), st->axB); /* y of {C} */
+        }
     } else {
         cabin_rotator_kinematics(m, in, k);
         const fss_cabin_kin *kr = k; /* the rotator part, read-only */
@@ -266,9 +297,11 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     if (!e0) eP = v3_add(eB, eP);
     v3 aPb = e0 ? v3_add(aB, v3_cross(wB, v3_cross(wB, btP))) : cabin_point_acc(aB, wB, eB, btP);
     v3 aP = v3_add(aPb, v3_add(baP, v3_scale(v3_cross(wB, bvP), 2.0)));
-    v3_store(v3_add(tC, m3_mulv(RB, v3_add(d, btP))), k->tP_m);
-    v3 zP = m3_mulv(RB, m3_col(BRP, 2)); /* the terminal's axis, G R_P's third column */
-    k->RP[0][2] = zP.x, k->RP[1][2] = zP.y, k->RP[2][2] = zP.z;
+    if (!lite) {
+        v3_store(v3_add(tC, m3_mulv(RB, v3_add(d, btP))), k->tP_m);
+        v3 zP = m3_mulv(RB, m3_col(BRP, 2)); /* the terminal's axis, G R_P's third column */
+        k->RP[0][2] = zP.x, k->RP[1][2] = zP.y, k->RP[2][2] = zP.z;
+    }
 
     /* the {B} part of the reaction inertia and of the wrench at zero platform acceleration */
     double Msum = 0;
@@ -277,7 +310,6 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
 
     if (st->c_legs_m != m) legs_const(m, st);
     int axial = st->axial;
-    double(*H)[6] = st->lu.a;
     double mlo = lb->mass_kg, mup = lp->mass_kg, bI = st->bI_kgm2, dI = st->dI_kgm2;
     const double(*Jl)[3] = lb->inertia_kgm2, (*Ju)[3] = lp->inertia_kgm2;
     if (axial) { /* STAGE_W legs at a time, the scalar loop's operations in each lane */
@@ -290,6 +322,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         v3x2 c2 = zero2, f2s = zero2, n2s = zero2;
         f2 S00 = f2_set(0), S01 = S00, S02 = S00, S11 = S00, S12 = S00, S22 = S00;
         f2 q00 = S00, q01 = S00, q02 = S00, q11 = S00, q12 = S00, q22 = S00; /* sum of s s^T */
+#pragma GCC unroll 3
         for (int i = 0; i < 6; i += STAGE_W) {
             v3w bi = ld3w(CM6(st->c_b), i);
             v3w brp = VW(m3mulv)(BRP, ld3w(CM6(st->c_p), i));             /* B R_P p_i */
@@ -328,18 +361,14 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
             v3w pL = VW(add)(rBi, rL), pU = VW(add)(rBi, rU);
             st3w(st->s, i, s);
             st3w(st->brp_m, i, brp);
-            st3w(st->rL_m, i, rL);
-            st3w(st->rU_m, i, rU);
             st3w(st->rB_m, i, rBi);
             st3w(st->fL_N, i, fL);
             st3w(st->fU_N, i, fU);
             st3w(st->M_Nm, i, Mleg);
             stw(st->lU_m, i, lU);
             stw(st->L_m, i, L);
-            stw(k->L_m, i, L);
-            stw(k->Ldot_mps, i, Ld);
             stw(st->Ld_mps, i, Ld);
-            stw(k->Lddot_mps2, i, Ldd);
+            if (!lite) stw(k->L_m, i, L), stw(k->Ldot_mps, i, Ld), stw(k->Lddot_mps2, i, Ldd);
             q00 = acc2(q00, s.x * s.x, i), q01 = acc2(q01, s.x * s.y, i), q02 = acc2(q02, s.x * s.z, i);
             q11 = acc2(q11, s.y * s.y, i), q12 = acc2(q12, s.y * s.z, i), q22 = acc2(q22, s.z * s.z, i);
             v3w mpL = VW(scale)(pL, m_lo), mpU = VW(scale)(pU, m_up);
@@ -349,9 +378,6 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
             S12 = acc2(S12, mpL.y * pL.z + mpU.y * pU.z, i), S22 = acc2(S22, mpL.z * pL.z + mpU.z * pU.z, i);
             f2s = acc32(f2s, VW(add)(fL, fU), i);
             n2s = acc32(n2s, VW(add)(VW(add)(VW(cross)(pL, fL), VW(cross)(pU, fU)), Mleg), i);
-            v3w rho = VW(cross)(brp, s); /* H of Eq. (29): columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i */
-            stw(H[0], i, s.x), stw(H[1], i, s.y), stw(H[2], i, s.z);
-            stw(H[3], i, rho.x), stw(H[4], i, rho.y), stw(H[5], i, rho.z);
         }
         Msum = 6.0 * (mlo + mup);
         c = v3_add(v3x2_lane(c2, 0), v3x2_lane(c2, 1));
@@ -417,10 +443,8 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         st3(st->fU_N, i, fU);
         st3(st->M_Nm, i, Mleg);
         st->L_m[i] = L;
-        k->L_m[i] = L;
-        k->Ldot_mps[i] = Ld;
         st->Ld_mps[i] = Ld;
-        k->Lddot_mps2[i] = Ldd;
+        if (!lite) k->L_m[i] = L, k->Ldot_mps[i] = Ld, k->Lddot_mps2[i] = Ldd;
 
         Msum += mlo + mup;
         c = v3_add(c, v3_add(v3_scale(pL, mlo), v3_scale(pU, mup)));
@@ -428,18 +452,22 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         add_mrr(&S, mup, pU);
         fsum = v3_add(fsum, v3_add(fL, fU));
         nsum = v3_add(nsum, v3_add(v3_add(v3_cross(pL, fL), v3_cross(pU, fU)), Mleg));
-        v3 rho = v3_cross(brp, s);
-        H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
-        H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
     }
-    st->lu_have = 0; /* H's LU: on first use (cabin_stage_forces) */
+    st->lu_have = 0; /* H and its LU: on first use (cabin_stage_forces) */
 
     /* end effector: e_P = B R_P e_Po (A.24), a = a_Pr + a_P (A.27, A.28), I_P (A.31) */
     v3 eo = m3_mulv(BRP, v3_load(ee->com_m));
     m3 IE = rotate_sym(BRP, m3_load(ee->inertia_kgm2));
     v3 aE = cabin_point_acc(aP, wP, eP, eo);
     v3 fE = v3_scale(v3_sub(g, aE), ee->mass_kg);
-    v3 ME = v3_neg(v3_add(m3_mulv(IE, eP), v3_cross(wP, m3_mulv(IE, wP))));
+    v3 ME; /* -(I e + w x I w), I e and I w in the two lanes of one m3_mulv */
+    {
+        v3x2 ew = v3x2_make((f2){eP.x, wP.x}, (f2){eP.y, wP.y}, (f2){eP.z, wP.z}), Iv;
+        Iv.x = f2_set(IE.m[0][0]) * ew.x + f2_set(IE.m[0][1]) * ew.y + f2_set(IE.m[0][2]) * ew.z;
+        Iv.y = f2_set(IE.m[1][0]) * ew.x + f2_set(IE.m[1][1]) * ew.y + f2_set(IE.m[1][2]) * ew.z;
+        Iv.z = f2_set(IE.m[2][0]) * ew.x + f2_set(IE.m[2][1]) * ew.y + f2_set(IE.m[2][2]) * ew.z;
+        ME = v3_neg(v3_add(v3x2_lane(Iv, 0), v3_cross(wP, v3x2_lane(Iv, 1))));
+    }
     v3 pE = v3_add(d, v3_add(btP, eo));
     v3_store(eo, st->eo_m);
     v3_store(pE, st->rE_m);
@@ -454,9 +482,27 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
     nsum = v3_add(nsum, v3_add(v3_cross(pE, fE), ME));
 
     /* the framework and the SAS base: loads (Eqs. 13-17, 19-25) and their share of the inertia */
+    if (rigid && e0) { /* the simulation's stage: both bodies in the two lanes, the loop's operations */
+        v3x2 r = v3x2_make(f2_load(st->c_rR2[0]), f2_load(st->c_rR2[1]), f2_load(st->c_rR2[2]));
+        v3x2 w = v3x2_bcast(wB), Iw;
+        f2 mj = {m->def.cabin.framework.mass_kg, m->def.cabin.sas_base.mass_kg};
+        v3x2 a = v3x2_cross(w, v3x2_cross(w, r));
+        v3x2 fj = v3x2_scale(v3x2_sub(v3x2_bcast(g), a), mj);
+        const double(*I2)[3][2] = CM32(st->c_IR2); /* m3_mulv(Ib, w) in each lane */
+        Iw.x = f2_load(I2[0][0]) * w.x + f2_load(I2[0][1]) * w.y + f2_load(I2[0][2]) * w.z;
+        Iw.y = f2_load(I2[1][0]) * w.x + f2_load(I2[1][1]) * w.y + f2_load(I2[1][2]) * w.z;
+        Iw.z = f2_load(I2[2][0]) * w.x + f2_load(I2[2][1]) * w.y + f2_load(I2[2][2]) * w.z;
+        v3x2 Mj = v3x2_neg(v3x2_cross(w, Iw));
+        v3x2 nj = v3x2_add(v3x2_cross(r, fj), Mj);
+        for (int j = 0; j < 2; j++) {
+            if (!lite) v3_store(v3x2_lane(fj, j), st->fR_N[j]), v3_store(v3x2_lane(Mj, j), st->MR_Nm[j]);
+            fsum = v3_add(fsum, v3x2_lane(fj, j));
+            nsum = v3_add(nsum, v3x2_lane(nj, j));
+        }
+    } else
     for (int j = 0; j < 2; j++) {
-        v3 r = v3_load(st->rR_m[j]), w, e, a;
-        m3 Ib = m3_load(CM3(st->IR_kgm2[j]));
+        v3 r = v3_load(st->c_rR[j]), w, e, a; /* the resting rotator's (rigid), else below */
+        m3 Ib = m3_load(CM3(st->c_IR[j]));
         double mj = j ? m->def.cabin.sas_base.mass_kg : m->def.cabin.framework.mass_kg;
         if (rigid) {
             w = wB, e = eB;
@@ -478,8 +524,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         v3 fj = v3_scale(v3_sub(g, a), mj);
         v3 wIw = v3_cross(w, m3_mulv(Ib, w));
         v3 Mj = v3_neg(e0 ? wIw : v3_add(m3_mulv(Ib, e), wIw));
-        v3_store(fj, st->fR_N[j]);
-        v3_store(Mj, st->MR_Nm[j]);
+        if (!lite) v3_store(fj, st->fR_N[j]), v3_store(Mj, st->MR_Nm[j]);
         fsum = v3_add(fsum, fj);
         nsum = v3_add(nsum, v3_add(v3_cross(r, fj), Mj));
     }
@@ -591,7 +636,8 @@ static inline void chain_N(const stage_chain *c, double N[6])
 
 /* The chains of Eqs. (26)-(30) for the loads at the platform acceleration acc (cd; acc != NULL)
  * and at rest under g_static (cs; g_static != NULL), summed; the loads' accelerations in {B}. */
-static inline void stage_chains(const fss_model *m, const cabin_stage *st, const double acc[6], int torques,
+/* always inline: each caller's constant flags select its parts (power: one set, no torques) */
+__attribute__((always_inline)) static inline void stage_chains(const fss_model *m, const cabin_stage *st, const double acc[6], int torques,
                                 const double *g_static, stage_chain *cd, stage_chain *cs, v3 *aCb_, v3 *eCb_, v3 *gb_)
 {
     const fss_sas_def *sd = &m->def.sas;
@@ -617,6 +663,7 @@ static inline void stage_chains(const fss_model *m, const cabin_stage *st, const
         v3w gb2 = VW(bcast)(gb), aCb2 = VW(bcast)(aCb), eCb2 = VW(bcast)(eCb), rM2 = VW(bcast)(rM);
         fw m_lo = FW(set)(mlo), m_up = FW(set)(mup), cL = FW(set)(st->cL_m), bI2 = FW(set)(st->bI_kgm2);
         fw dI2 = FW(set)(st->dI_kgm2), one = FW(set)(1.0);
+#pragma GCC unroll 3
         for (int i = 0; i < 6; i += STAGE_W) {
             v3w s = ld3w(CM6(st->s), i), rB = ld3w(CM6(st->rB_m), i), brp = ld3w(CM6(st->brp_m), i);
             fw lU = ldw(st->lU_m, i), iL = one / ldw(st->L_m, i);
@@ -653,10 +700,17 @@ int STAGE_FN(cabin_stage_forces)(CABIN_STAGE_FORCES_ARGS)
     const double mR[2] = {m->def.cabin.framework.mass_kg, m->def.cabin.sas_base.mass_kg};
     int dyn = acc != NULL, sta = g_static != NULL;
     v3 rM = v3_load(st->rM_m), aCb, eCb, gb;
-    stage_chain cd, cs; /* at the platform acceleration acc; at rest under g_static */
+    stage_chain cd = {0}, cs = {0}; /* (zeroed for the compiler: a set not asked for is not read) at the platform acceleration acc; at rest under g_static */
     stage_chains(m, st, acc, 1, g_static, &cd, &cs, &aCb, &eCb, &gb);
-    mat6_lu *lu = &st->lu; /* of H (filled by cabin_stage_eval), factorised on first use (mat6_lu_factor, inline) */
+    if (!st->full) return FSS_ERR_INVALID; /* a lite evaluation did not form the forces' inputs */
+    mat6_lu *lu = &st->lu; /* H, formed and factorised on first use (mat6_lu_factor, inline) */
     if (!st->lu_have) {
+        double(*H)[6] = lu->a; /* Eq. (29): columns (s_i; rho_i), rho_i = (B R_P p_i) x s_i */
+        for (int i = 0; i < 6; i++) {
+            v3 s = ld3(CM6(st->s), i), rho = v3_cross(ld3(CM6(st->brp_m), i), s);
+            H[0][i] = s.x, H[1][i] = s.y, H[2][i] = s.z;
+            H[3][i] = rho.x, H[4][i] = rho.y, H[5][i] = rho.z;
+        }
         lu->ok = lu6(lu->a, lu->piv, &lu->minpiv, &lu->maxpiv) == 0;
         st->lu_have = 1;
     }
@@ -691,6 +745,7 @@ double STAGE_FN(cabin_stage_power)(const fss_model *m, const cabin_stage *st, co
      * Ldot = H^T u, u = {B t_P'; B w_P} (A.10: Ldot_i = s_i . (t_P' + w_P x B R_P p_i), the base's
      * spin w_B x S_i having no component along s_i): sum FLeg_i Ldot_i = N . u */
     stage_chain cd;
+    if (!acc) return 0.0; /* (acc is required; this tells the compiler the chain is formed) */
     v3 aCb, eCb, gb;
     stage_chains(m, st, acc, 0, NULL, &cd, NULL, &aCb, &eCb, &gb);
     double P = v3_dot(cd.nf, v3_load(st->vP_mps)) + v3_dot(cd.nm, v3_load(st->wP_radps));

@@ -46,6 +46,7 @@ typedef struct {
     fss_cable_forces cable;
     fss_cabin_motion mo;    /* angP_rad only with the continuous compensation */
     double BRP[3][3];       /* B R_P of the SAS state */
+    double Jsas[3][3];      /* rot_left_jacobian_inv of the SAS's rotation vector (without the continuous compensation) */
     fss_cabin_kin kin;      /* without the continuous compensation only its rotator part, tP_m, RP, L_m, Ldot_mps,
                                Lddot_mps2 (cabin_stage_eval) */
     cabin_stage stage;      /* the cabin at zero platform acceleration (without the continuous compensation) */
@@ -146,6 +147,7 @@ struct fss_sim {
     int stopped, diverged, diverged_reason;
     double diverged_at;
     int detail; /* 1: compute the feedback force for every record */
+    int eval_full; /* evaluate(): every output of the cabin (fss_sim_plant_eval_ reads its kinematics) */
     double ext_wrench[6]; /* an external wrench added to the wind's (linear analysis, sim_internal.h) */
     /* lumped cables (cable.model = lumped; physics in src/cable/lumped.c): the chains' node state yc,
      * advanced by the same RK4 stages as y. An evaluation reads the cable state yc_stage and writes
@@ -161,10 +163,12 @@ static void platform_of(const double y[NY], fss_platform_state *p) { fss_platfor
 /* The cabin motion for platform state p (zero platform acceleration), SAS state y[12..23] and
  * the SAS's relative acceleration sas_acc. */
 static void fill_motion(const fss_sim *s, const fss_platform_state *p, const double R[3][3], const double *sy,
-                        const double sas_acc[6], fss_cabin_motion *mo, double BRP[3][3])
+                        const double sas_acc[6], fss_cabin_motion *mo, double BRP[3][3], double Jsas[3][3])
 {
     const fss_model *m = s->m;
-    memset(mo, 0, sizeof *mo);
+    memset(mo->aC_mps2, 0, sizeof mo->aC_mps2); /* zero platform acceleration */
+    memset(mo->eC_radps2, 0, sizeof mo->eC_radps2);
+    memset(mo->angP_rad, 0, sizeof mo->angP_rad); /* unless set below */
     memcpy(mo->tC_m, p->t_m, sizeof mo->tC_m);
     memcpy(mo->vC_mps, p->v_mps, sizeof mo->vC_mps);
     memcpy(mo->RC, R, sizeof mo->RC);
@@ -177,7 +181,17 @@ static void fill_motion(const fss_sim *s, const fss_platform_state *p, const dou
     mo->thB_radps = s->ab_now[4];
     mo->thB_radps2 = s->ab_now[5];
     memcpy(mo->tP_m, sy, 3 * sizeof(double));
-    m3 Rrel = m3_mul(rot_exp(v3_make(sy[3], sy[4], sy[5])), s->comp.RP0);
+    m3 Re, J; /* rot_exp and, for derivative(), rot_left_jacobian_inv of the rotation vector (the same values) */
+    rot_exp_jlinv_inline(v3_make(sy[3], sy[4], sy[5]), &Re, &J);
+    m3_store(J, Jsas);
+    /* exp(rho) RP0; with RP0 the identity (the presets' nominal SAS; a zero of either sign) the
+     * product is exp(rho) itself, bit for bit (each entry x + (+-0) + (+-0) = x, as exp(rho) has no
+     * -0 entry: 1 + ... on the diagonal, +0 + ... off it) */
+    const double(*P0)[3] = s->comp.RP0.m;
+    int id = 1;
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) id &= P0[i][j] == (i == j ? 1.0 : 0.0);
+    m3 Rrel = id ? Re : m3_mul(Re, s->comp.RP0);
     m3_store(Rrel, BRP);
     if (s->continuous) rot_zyx_angles(Rrel, mo->angP_rad); /* the full inverse dynamics reads the angles */
     memcpy(mo->vP_mps, sy + 6, 3 * sizeof(double));
@@ -187,8 +201,11 @@ static void fill_motion(const fss_sim *s, const fss_platform_state *p, const dou
 }
 
 /* Platform mass matrix and velocity terms of the cable platform alone (Sect. 4, all terms):
- * fss_platform_mass_matrix's M, from the same rotated inertia as the velocity terms. */
-static void platform_terms(const fss_sim *s, const double R[3][3], const double w[3], double M[6][6], double bias[6])
+ * fss_platform_mass_matrix's M, from the same rotated inertia as the velocity terms, added to the
+ * cabin's reaction inertia Ac: A = Ac + M entry by entry (M's zero entries as + 0.0, the same
+ * sums as adding the whole matrix). */
+static void platform_terms(const fss_sim *s, const double R[3][3], const double w[3], const double Ac[6][6], mat6 *A,
+                           double bias[6])
 {
     m3 Rm = m3_load(R);
     double mp = s->platform.mass_kg;
@@ -197,18 +214,16 @@ static void platform_terms(const fss_sim *s, const double R[3][3], const double 
     m3 Is = m3_scale(m3_add(IO, m3_transpose(IO)), 0.5); /* exactly symmetric (body_global) */
     m3 mc = m3_scale(m3_skew(c), mp);
     int printed = s->m->def.cable.platform_equation == FSS_EQ_PRINTED;
-    memset(M, 0, 36 * sizeof(double));
-    for (int i = 0; i < 3; i++) {
-        M[i][i] = mp;
+    for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) {
-            if (!printed) M[i][3 + j] = -mc.m[i][j]; /* m eps x c = -m [c]x eps */
-            M[3 + i][j] = mc.m[i][j];                /* m c x a */
-            M[3 + i][3 + j] = Is.m[i][j];            /* I_O eps */
+            A->a[i][j] = Ac[i][j] + (i == j ? mp : 0.0);
+            A->a[i][3 + j] = Ac[i][3 + j] + (printed ? 0.0 : -mc.m[i][j]); /* m eps x c = -m [c]x eps */
+            A->a[3 + i][j] = Ac[3 + i][j] + mc.m[i][j];                    /* m c x a */
+            A->a[3 + i][3 + j] = Ac[3 + i][3 + j] + Is.m[i][j];            /* I_O eps */
         }
-    }
     v3 wv = v3_load(w);
     v3 fb = v3_scale(v3_cross(wv, v3_cross(wv, c)), s->platform.mass_kg);
-    if (s->m->def.cable.platform_equation == FSS_EQ_PRINTED) fb = v3_zero();
+    if (printed) fb = v3_zero();
     v3 mb = v3_cross(wv, m3_mulv(IO, wv));
     v3_store(fb, bias);
     v3_store(mb, bias + 3);
@@ -426,13 +441,6 @@ static inline void cable_wrench_ex(const fss_model *m, const cable_soa *q, const
     v3_store(N, out->moment_Nm);
 }
 
-/* Every output of fss_cable_wrench (the first RK4 stage, the coupled cabin). */
-static void cable_wrench(const fss_model *m, const double t_m[3], const double R_[3][3], const double v_mps[3],
-                         const double w_radps[3], fss_cable_forces *out)
-{
-    cable_wrench_ex(m, NULL, t_m, R_, v_mps, w_radps, 1, 1, NULL, out);
-}
-
 /* fss_platform_rotation with the nominal rotation kept (the product with an identity nominal
  * rotation is exact, so it is skipped). */
 static void platform_rotation(const fss_sim *s, const double phi[3], double R[3][3])
@@ -531,24 +539,32 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     fss_platform_state p;
     platform_of(y, &p);
     platform_R(s, p.phi_rad, o);
+    double loss[6]; /* straight cables without a track: each cable's damper power, +0 where it does not count */
+    int have_loss = 0;
     if (s->lumped) { /* the chains' forces at their present node state (and their derivative), wind on them */
         if (s->tracking) fss_lumped_set_lengths(s->lumped, y + Y_WINCH); /* the winches rescale the chains */
         fss_lumped_set_wind(s->lumped, t, s->wind_gust);
         fss_lumped_forces(s->lumped, &p, s->yc_stage, s->dyc_stage, &o->cable);
     } else if (s->tracking)
         fss_cable_wrench_winch(m, y + Y_WINCH, y + Y_WINCH_RATE, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
-    else
-        cable_wrench(m, p.t_m, CM33(o->R), p.v_mps, p.w_radps, &o->cable);
-    F = wind_force_relative(s, F, &p, CM33(o->R));
-    double Ws[6], Ps;
-    structural_damping(s, &p, Ws, &Ps);
+    else { /* as the locked path: every output in the record's evaluation (lengths and unit vectors
+            * nowhere else), and each cable's damper power (loss) from the lanes */
+        cable_wrench_ex(m, &s->cw_soa, p.t_m, CM33(o->R), p.v_mps, p.w_radps, o == &s->ev, s->perturbation, loss, &o->cable);
+        have_loss = 1;
+    }
+    double Ws[6] = {0}, Ps = 0; /* structural damping: zero without C_s (structural_damping's values) */
+    if (m->def.wind.relative_velocity || s->has_cs) {
+        F = wind_force_relative(s, F, &p, CM33(o->R));
+        structural_damping(s, &p, Ws, &Ps);
+    }
     double Fv[3] = {F * m->wind.direction[0], F * m->wind.direction[1], F * m->wind.direction[2]};
-    fss_wrench_at_point(CM33(o->R), m->def.wind.application_point_m, Fv, o->wind_wrench);
+    v3 pw = m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m)); /* fss_wrench_at_point */
+    v3_store(v3_load(Fv), o->wind_wrench);
+    v3_store(v3_cross(pw, v3_load(Fv)), o->wind_wrench + 3);
     for (int i = 0; i < 6; i++) o->wind_wrench[i] += s->ext_wrench[i]; /* linear analysis only (0 otherwise) */
     double wg[6] = {0};
     if (s->platform_gravity) fss_platform_gravity_wrench(m, &s->platform, CM33(o->R), wg);
-    double Mp[6][6], bias[6];
-    platform_terms(s, CM33(o->R), p.w_radps, Mp, bias);
+    double bias[6];
 
     double sy[12], zero6[6] = {0};
     memcpy(sy, y + 12, sizeof sy);
@@ -561,16 +577,21 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         memcpy(o->sas_acc, cmd->a_mps2, 3 * sizeof(double));
         memcpy(o->sas_acc + 3, cmd->e_radps2, 3 * sizeof(double));
     }
-    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo, o->BRP);
+    fill_motion(s, &p, CM33(o->R), sy, o->sas_acc, &o->mo, o->BRP, o->Jsas);
     o->hc.have = 0;
+    /* leg forces and drive torques where they are read: the record's evaluation (s->ev) and while the
+     * rotator turns (its drives' power); otherwise only the SAS actuators' power (by virtual work) */
+    const int rec = o == &s->ev, forces = rec || s->ab_now[1] != 0 || s->ab_now[4] != 0;
     int st = 0, vw = 0; /* vw: the SAS actuators' power Psas by virtual work (cabf's leg forces not formed) */
     double Psas = 0;
-    mat6 A;
+    mat6 A, Ac; /* A: the platform's and the cabin's (Ac, or o->stage.A) */
+    const double(*Acab)[6] = CM66(Ac.a);
     if (!s->continuous) {
         /* the reaction inertia and the cabin's wrench at zero platform acceleration (src/cabin/stage.c) */
+        o->stage.lite = !forces && !s->eval_full; /* then o->kin is not written */
         st = cabin_stage_eval(&s->mc, &o->mo, CM33(o->BRP), &o->kin, &o->stage);
         if (st) return st;
-        memcpy(A.a, o->stage.A, sizeof A.a);
+        Acab = CM66(o->stage.A);
         memcpy(o->cab.cab_force_N, o->stage.w0, 3 * sizeof(double));
         memcpy(o->cab.cab_moment_Nm, o->stage.w0 + 3, 3 * sizeof(double));
     } else {
@@ -593,11 +614,12 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
             st = fss_cabin_inverse_dynamics(&s->mc, &s->mo2, &s->cab2);
             if (st) return st;
             for (int i = 0; i < 3; i++) {
-                A.a[i][k] = o->cab.cab_force_N[i] - s->cab2.cab_force_N[i];
-                A.a[i + 3][k] = o->cab.cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
+                Ac.a[i][k] = o->cab.cab_force_N[i] - s->cab2.cab_force_N[i];
+                Ac.a[i + 3][k] = o->cab.cab_moment_Nm[i] - s->cab2.cab_moment_Nm[i];
             }
         }
     }
+    platform_terms(s, CM33(o->R), p.w_radps, Acab, &A, bias);
     /* (M_platform + A_cabin) [a; eps] = W_cables + W_wind + W_gravity + W_cabin(0) - bias */
     double rhs[6];
     for (int i = 0; i < 3; i++) {
@@ -605,8 +627,6 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
         rhs[i + 3] = o->cable.moment_Nm[i] + o->wind_wrench[i + 3] + wg[i + 3] + o->cab.cab_moment_Nm[i] -
                      s->w_static[i + 3] - bias[i + 3] + Ws[i + 3];
     }
-    for (int i = 0; i < 6; i++)
-        for (int j = 0; j < 6; j++) A.a[i][j] += Mp[i][j];
     /* symmetric positive definite unless the platform's printed equation drops its moment coupling;
      * without the continuous compensation a rigid body's spatial inertia (platform + cabin) */
     int printed = s->m->def.cable.platform_equation == FSS_EQ_PRINTED;
@@ -633,8 +653,7 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
          * s->m's), and the A-B drives' power while the rotator turns. Otherwise only the SAS
          * actuators' power is read, sum F_i Ldot_i: by virtual work, without solving for the
          * forces (and TA * 0 + TB * 0 adds nothing to the drives' work). */
-        int rec = o == &s->ev;
-        if (rec || s->ab_now[1] != 0 || s->ab_now[4] != 0) {
+        if (forces) {
             const double *gs = rec && !s->coupling_gravity ? m->def.gravity_mps2 : NULL;
             st = cabin_stage_forces(&s->mc, &o->stage, o->acc, gs, &o->cabf, &o->cabs);
         } else {
@@ -645,19 +664,25 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     }
     if (st) return st;
     /* power flows: wind at its point, the SAS actuators, the cable dampers */
-    v3 w = v3_load(p.w_radps);
-    v3 vpt = v3_add(v3_load(p.v_mps), v3_cross(w, m3_mulv(m3_load(CM33(o->R)), v3_load(m->def.wind.application_point_m))));
+    v3 vpt = v3_add(v3_load(p.v_mps), v3_cross(v3_load(p.w_radps), pw));
     o->power[0] = v3_dot(v3_load(Fv), vpt);
     o->power[1] = vw ? Psas : 0;
-    o->power[2] = Ps; /* structural damping, then the cable dampers */
     o->power[3] = o->cabf.TA_Nm * s->ab_now[1] + o->cabf.TB_Nm * s->ab_now[4];
-    for (int i = 0; i < 6; i++) {
-        if (!vw) o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
-        double zeta = m->def.cable.damping_nspm;
-        int taut = s->perturbation || o->cable.tension_N[i] > 0;
-        double sr = o->cable.rate_mps[i] - (s->tracking ? y[Y_WINCH_RATE + i] : 0.0); /* stretch rate */
-        if (taut) o->power[2] += zeta * sr * sr;
-    }
+    if (!vw)
+        for (int i = 0; i < 6; i++) o->power[1] += o->cabf.F_N[i] * o->kin.Ldot_mps[i];
+    /* structural damping, then the cable dampers in cable order (from the lanes: a cable that does
+     * not count adds +0, the same sum, which is never -0) */
+    double p2 = Ps;
+    if (have_loss)
+        for (int i = 0; i < 6; i++) p2 += loss[i];
+    else
+        for (int i = 0; i < 6; i++) {
+            double zeta = m->def.cable.damping_nspm;
+            int taut = s->perturbation || o->cable.tension_N[i] > 0;
+            double sr = o->cable.rate_mps[i] - (s->tracking ? y[Y_WINCH_RATE + i] : 0.0); /* stretch rate */
+            if (taut) p2 += zeta * sr * sr;
+        }
+    o->power[2] = p2;
     return FSS_OK;
 }
 
@@ -685,7 +710,7 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
         memset(dy + 12, 0, 12 * sizeof(double));
         return;
     }
-    m3 Jr = rot_left_jacobian_inv(v3_make(y[15], y[16], y[17]));
+    m3 Jr = m3_load(CM33(o->Jsas)); /* rot_left_jacobian_inv(y[15..17]), from the evaluation at the same y */
     v3 drho = m3_mulv(Jr, v3_make(y[21], y[22], y[23]));
     for (int i = 0; i < 3; i++) {
         dy[12 + i] = y[18 + i];
@@ -745,8 +770,8 @@ static int locked_init(fss_sim *s)
     memset(&p0, 0, sizeof p0);
     double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, zero6[6] = {0};
     fss_cabin_motion rel;
-    double BRP[3][3];
-    fill_motion(s, &p0, CM33(I3), s->y + 12, zero6, &rel, BRP);
+    double BRP[3][3], J[3][3];
+    fill_motion(s, &p0, CM33(I3), s->y + 12, zero6, &rel, BRP, J);
     rot_zyx_angles(m3_load(CM33(BRP)), rel.angP_rad);
     int st = cabin_locked_init(m, &rel, &s->lk);
     if (st) return st;
@@ -1767,7 +1792,9 @@ int fss_sim_plant_eval_(fss_sim *s, const double y[FSS_SIM_NPLANT], const double
     double keep[6];
     memcpy(keep, s->ext_wrench, sizeof keep);
     memcpy(s->ext_wrench, W, sizeof keep);
+    s->eval_full = 1; /* its kinematics are read below */
     int st = evaluate(s, fss_sim_time(s), yy, &c, 0.0, &s->ev2);
+    s->eval_full = 0;
     memcpy(s->ext_wrench, keep, sizeof keep);
     if (!st) derivative(s, yy, &s->ev2, d); /* still unlocked: the SAS rows are integrated too */
     s->locked = locked;
