@@ -469,8 +469,8 @@ int report_run(const report_options *o)
                  "; rank 0: %.1f s in its share of the parallel loops, %.1f s waiting for the other ranks' results "
                  "(%llu exchanges)",
                  ctx->loop_s, ctx->wait_s, ctx->xseq);
-    report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker threads%s)%s",
-                       now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs,
+    report_setting_add(ctx, "run time", "%.1f s wall, %.1f s CPU for the experiments (%d worker thread%s%s)%s",
+                       now_s() - t_all, (double)(clock() - cpu0) / CLOCKS_PER_SEC, o->jobs, o->jobs == 1 ? "" : "s",
                        ctx->nranks > 1 ? " on rank 0" : "", split);
     if (ctx->rank != 0) { /* rank 0 writes the report; the others take its exit status */
         rc = failed ? 1 : 0;
