@@ -16,3 +16,17 @@ cli_test_done() { # print the counts; the exit status of the test
   echo "$1: $pass passed, $fail failed"
   [ "$fail" -eq 0 ]
 }
+strip_split_json() { # strip_split_json FILE: the JSON without the fields naming the split or the time
+  # (names containing wall, elapsed, jobs, ranks, host), as canonical text
+  python3 - "$1" <<'PY'
+import json, sys
+skip = ("wall", "elapsed", "jobs", "ranks", "host")
+def clean(v):
+    if isinstance(v, dict):
+        return {k: clean(x) for k, x in v.items() if not any(s in k for s in skip)}
+    if isinstance(v, list):
+        return [clean(x) for x in v]
+    return v
+print(json.dumps(clean(json.load(open(sys.argv[1]))), indent=1))
+PY
+}

@@ -27,20 +27,6 @@ only=fig08,fig14,fig20,stability
 base=(report --quick --seeds 2 --no-svg)
 args=("${base[@]}" --only "$only" --jobs 1)
 
-# summary.json without the fields that may differ, canonical text
-strip_json() {
-  python3 - "$1" <<'PY'
-import json, sys
-skip = ("wall", "elapsed", "jobs", "ranks", "host")
-def clean(v):
-    if isinstance(v, dict):
-        return {k: clean(x) for k, x in v.items() if not any(s in k for s in skip)}
-    if isinstance(v, list):
-        return [clean(x) for x in v]
-    return v
-print(json.dumps(clean(json.load(open(sys.argv[1]))), indent=1))
-PY
-}
 # report.html without the lines of times, threads and ranks
 strip_html() { grep -v -e 'Computed in' -e 'run time' -e 'worker threads' -e 'MPI ranks' "$1"; }
 
@@ -54,8 +40,8 @@ compare() {
     cmp -s "$f" "$b/${f##*/}" || bad "$what: ${f##*/} differs"
   done
   [ "$n" -ge 4 ] && ok || bad "$what: only $n figures"
-  cmp -s <(strip_json "$a/summary.json") <(strip_json "$b/summary.json") && ok ||
-    bad "$what: summary.json differs: $(diff <(strip_json "$a/summary.json") <(strip_json "$b/summary.json") | head -5)"
+  cmp -s <(strip_split_json "$a/summary.json") <(strip_split_json "$b/summary.json") && ok ||
+    bad "$what: summary.json differs: $(diff <(strip_split_json "$a/summary.json") <(strip_split_json "$b/summary.json") | head -5)"
   cmp -s <(strip_html "$a/report.html") <(strip_html "$b/report.html") && ok ||
     bad "$what: report.html differs: $(diff <(strip_html "$a/report.html") <(strip_html "$b/report.html") | head -5)"
 }

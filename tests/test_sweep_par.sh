@@ -6,24 +6,10 @@ set -uo pipefail
 source "$(dirname "$0")/cli_test_lib.sh"
 
 args=(sweep --duration 8 --gain-from 1.5 --gain-to 3.5 --gain-step 1 --seeds 2 --json)
-# JSON without the fields that may differ, canonical text
-strip() {
-  python3 - "$1" <<'PY'
-import json, sys
-skip = ("wall", "elapsed", "jobs", "ranks", "host")
-def clean(v):
-    if isinstance(v, dict):
-        return {k: clean(x) for k, x in v.items() if not any(s in k for s in skip)}
-    if isinstance(v, list):
-        return [clean(x) for x in v]
-    return v
-print(json.dumps(clean(json.load(open(sys.argv[1]))), indent=1))
-PY
-}
 
 "$FSS_BIN" "${args[@]}" --jobs 1 --csv "$tmp/j1.csv" >"$tmp/j1.json" && ok || bad "sweep --jobs 1"
 "$FSS_BIN" "${args[@]}" --jobs 2 --csv "$tmp/j2.csv" --stream "$tmp/s2.jsonl" >"$tmp/j2.json" && ok || bad "sweep --jobs 2"
-strip "$tmp/j1.json" >"$tmp/j1.txt" && strip "$tmp/j2.json" >"$tmp/j2.txt" && ok || bad "outputs are JSON"
+strip_split_json "$tmp/j1.json" >"$tmp/j1.txt" && strip_split_json "$tmp/j2.json" >"$tmp/j2.txt" && ok || bad "outputs are JSON"
 cmp -s "$tmp/j1.txt" "$tmp/j2.txt" && ok || bad "1 and 2 threads differ: $(diff "$tmp/j1.txt" "$tmp/j2.txt" | head -5)"
 cmp -s "$tmp/j1.csv" "$tmp/j2.csv" && ok || bad "1 and 2 threads: CSV differs"
 grep -q '"jobs": 2' "$tmp/j2.json" && ok || bad "the JSON names the threads"
@@ -41,7 +27,7 @@ head -3 "$tmp/s2.jsonl" >"$tmp/r.jsonl"
 sed -n 4p "$tmp/s2.jsonl" | head -c 60 >>"$tmp/r.jsonl"
 "$FSS_BIN" "${args[@]}" --jobs 2 --resume "$tmp/r.jsonl" --csv "$tmp/r.csv" >"$tmp/r.json" 2>"$tmp/r.err" && ok || bad "--resume"
 grep -q "2 of 6 runs finished before" "$tmp/r.err" && ok || bad "--resume counts the finished runs: $(cat "$tmp/r.err")"
-strip "$tmp/r.json" >"$tmp/r.txt"
+strip_split_json "$tmp/r.json" >"$tmp/r.txt"
 cmp -s "$tmp/j1.txt" "$tmp/r.txt" && ok || bad "resumed sweep differs: $(diff "$tmp/j1.txt" "$tmp/r.txt" | head -5)"
 cmp -s "$tmp/j1.csv" "$tmp/r.csv" && ok || bad "resumed sweep: CSV differs"
 python3 - "$tmp/r.jsonl" <<'PY' && ok || bad "resumed stream: every run once"
@@ -58,7 +44,7 @@ if [ "${FSS_MPI:-0}" = 1 ] && [ -x "${FSS_MPIEXEC:-}" ]; then
   # (under AddressSanitizer OpenMPI's own allocations at exit are not this program's leaks)
   ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0" "$FSS_MPIEXEC" -np 2 --oversubscribe "$FSS_BIN" "${args[@]}" --jobs 1 --csv "$tmp/m.csv" --stream "$tmp/m.jsonl" \
     >"$tmp/m.json" 2>"$tmp/m.err" && ok || bad "mpirun -np 2: $(cat "$tmp/m.err")"
-  strip "$tmp/m.json" >"$tmp/m.txt"
+  strip_split_json "$tmp/m.json" >"$tmp/m.txt"
   cmp -s "$tmp/j1.txt" "$tmp/m.txt" && ok || bad "1 thread and 2 MPI ranks differ: $(diff "$tmp/j1.txt" "$tmp/m.txt" | head -5)"
   cmp -s "$tmp/j1.csv" "$tmp/m.csv" && ok || bad "2 MPI ranks: CSV differs"
   grep -q '"ranks": 2' "$tmp/m.json" && ok || bad "the JSON names the ranks"

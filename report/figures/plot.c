@@ -613,41 +613,6 @@ int rp_device_available(const char *device)
     return 0;
 }
 
-/* cairo names an SVG's drawing <g id="surfaceN"> after the surfaces the process created before
- * it: rename it surface1, so that a figure's SVG does not depend on what else the process drew
- * (--only, or the MPI rank that drew it). 0, or -1 when the file cannot be rewritten. */
-static int svg_fix_surface_id(const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp) return -1;
-    char *buf = NULL;
-    long n = -1;
-    if (!fseek(fp, 0, SEEK_END) && (n = ftell(fp)) >= 0 && !fseek(fp, 0, SEEK_SET) && (buf = malloc((size_t)n + 1)) &&
-        fread(buf, 1, (size_t)n, fp) == (size_t)n)
-        buf[n] = 0;
-    else
-        n = -1;
-    fclose(fp);
-    if (n < 0) {
-        free(buf);
-        return -1;
-    }
-    static const char key[] = "<g id=\"surface";
-    char *p = strstr(buf, key), *q = p ? p + sizeof key - 1 : NULL, *e = q;
-    while (e && *e >= '0' && *e <= '9') e++;
-    int st = 0;
-    if (p && e > q && *e == '"' && !(e - q == 1 && *q == '1')) {
-        fp = fopen(path, "wb");
-        st = fp && fwrite(buf, 1, (size_t)(q - buf), fp) == (size_t)(q - buf) && fputc('1', fp) != EOF &&
-                     fwrite(e, 1, (size_t)(buf + n - e), fp) == (size_t)(buf + n - e)
-                 ? 0
-                 : -1;
-        if (fp && fclose(fp)) st = -1;
-    }
-    free(buf);
-    return st;
-}
-
 int rp_write(const rp_figure *f, const char *device, const char *path, char *err, size_t errlen)
 {
     (void)f;

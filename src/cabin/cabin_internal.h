@@ -2,6 +2,8 @@
 #ifndef FSS_CABIN_INTERNAL_H
 #define FSS_CABIN_INTERNAL_H
 
+#include <math.h>
+
 #include "fss/model.h"
 #include "math/vec3.h"
 
@@ -43,6 +45,20 @@ static inline v3 cabin_point_vel(v3 v, v3 w, v3 r) { return v3_add(v, v3_cross(w
 static inline v3 cabin_point_acc(v3 a, v3 w, v3 e, v3 r)
 {
     return v3_add(a, v3_add(v3_cross(e, r), v3_cross(w, v3_cross(w, r))));
+}
+
+/* (A.18): the leg frame T_i = [s_i, y_i, s_i x y_i] with y_i = s_i x b_i / |s_i x b_i|; if the
+ * leg is parallel to b_i (frame undefined in the paper) any unit vector normal to s_i is used.
+ * Equivariant: the same columns in any axes (src/cabin/stage_body.h uses it in {B}). */
+static inline m3 cabin_leg_frame(v3 s, v3 bi)
+{
+    v3 y = v3_cross(s, bi);
+    if (!(v3_norm(y) > 1e-12 * (v3_norm(bi) + 1.0))) {
+        v3 e = fabs(s.x) < 0.9 ? v3_make(1, 0, 0) : v3_make(0, 1, 0);
+        y = v3_cross(s, e);
+    }
+    y = v3_unit(y);
+    return m3_cols(s, y, v3_cross(s, y));
 }
 
 /* A-B rotator: M, framework, SAS base (src/cabin/rotator.c). */

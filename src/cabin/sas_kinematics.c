@@ -8,19 +8,6 @@
 #include "cabin/cabin_internal.h"
 #include "math/rotation.h"
 
-/* (A.18): y_i = s_i x b_i / |s_i x b_i|; if the leg is parallel to b_i (frame undefined in
- * the paper) any unit vector normal to s_i is used. */
-static m3 leg_frame(v3 s, v3 bi)
-{
-    v3 y = v3_cross(s, bi);
-    if (!(v3_norm(y) > 1e-12 * (v3_norm(bi) + 1.0))) {
-        v3 e = fabs(s.x) < 0.9 ? v3_make(1, 0, 0) : v3_make(0, 1, 0);
-        y = v3_cross(s, e);
-    }
-    y = v3_unit(y);
-    return m3_cols(s, y, v3_cross(s, y));
-}
-
 int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, m3 BRP, fss_cabin_kin *k)
 {
     const fss_sas_def *sd = &m->def.sas;
@@ -77,7 +64,7 @@ int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, m3 BRP,
         v3 A = v3_scale(v3_sub(v3_cross(s, Sdd), v3_scale(Wp, 2.0 * Ld)), 1.0 / L);
         A = v3_add(A, v3_add(v3_scale(s, v3_dot(eB, s) + v3_dot(wB, sdot)), v3_scale(sdot, spin)));
 
-        m3 T = leg_frame(s, bi);                                  /* (A.18) */
+        m3 T = cabin_leg_frame(s, bi);                            /* (A.18) */
         m3 Ilb = cabin_axial_inertia(T, m3_load(lb->inertia_kgm2)); /* (A.29), (A.30) */
         m3 Ilp = cabin_axial_inertia(T, m3_load(lp->inertia_kgm2));
         v3 vBi = cabin_point_vel(vB, wB, bi);

@@ -146,18 +146,6 @@ static void legs_const(const fss_model *m, cabin_stage *st)
     st->c_legs_m = m;
 }
 
-/* (A.18) as in sas_kinematics.c (the frame is equivariant: the same columns in any axes). */
-static m3 leg_frame_b(v3 s, v3 bi)
-{
-    v3 y = v3_cross(s, bi);
-    if (!(v3_norm(y) > 1e-12 * (v3_norm(bi) + 1.0))) {
-        v3 e = fabs(s.x) < 0.9 ? v3_make(1, 0, 0) : v3_make(0, 1, 0);
-        y = v3_cross(s, e);
-    }
-    y = v3_unit(y);
-    return m3_cols(s, y, v3_cross(s, y));
-}
-
 static int finite_all(const double *a, int n)
 {
     fw z = FW(set)(0.0); /* x - x is 0 for a finite x, NaN otherwise (in any order) */
@@ -422,7 +410,7 @@ int STAGE_FN(cabin_stage_eval)(const fss_model *m, const fss_cabin_motion *in, c
         v3 rL, rU, aL, aU, Mleg;
         v3 cor = v3_add(v3_scale(s, Ldd), v3_scale(sdot, 2.0 * Ld)); /* sliding: L'' s + 2 L' W x s */
         {
-            m3 T = leg_frame_b(s, bi);
+            m3 T = cabin_leg_frame(s, bi);
             rL = m3_mulv(T, v3_load(lb->com_m));
             rU = v3_add(bS, m3_mulv(T, v3_load(lp->com_m)));
             m3 I = m3_add(m3_rotate_tensor(T, m3_load(Jl)), m3_rotate_tensor(T, m3_load(Ju)));

@@ -686,8 +686,9 @@ static int evaluate(fss_sim *s, double t, const double y[NY], const fss_sas_comm
     return FSS_OK;
 }
 
-/* dy/dt from an evaluation. */
-static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, double dy[NY])
+/* The rows of dy/dt every cabin has: platform (0..11) and work (24..27); all that RK4 advances
+ * for the locked cabin. */
+static inline void derivative_platform(const double y[NY], const eval_out *o, double dy[NY])
 {
     m3 Jp = m3_load(CM33(o->Jinv)); /* from the evaluation at the same y */
     v3 dphi = m3_mulv(Jp, v3_make(y[9], y[10], y[11]));
@@ -698,15 +699,18 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
     }
     v3_store(dphi, dy + 3);
     for (int i = 0; i < 4; i++) dy[24 + i] = o->power[i];
+}
+
+/* dy/dt from an evaluation. */
+static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, double dy[NY])
+{
+    derivative_platform(y, o, dy);
     for (int i = 0; i < 6; i++) { /* the winches: constant acceleration over the step (zero without a track) */
         dy[Y_WINCH + i] = y[Y_WINCH_RATE + i];
         dy[Y_WINCH_RATE + i] = s->winch_a[i];
     }
-    if (s->continuous) { /* the SAS pose follows the platform: not integrated */
-        memset(dy + 12, 0, 12 * sizeof(double));
-        return;
-    }
-    if (s->locked) { /* the SAS rests at its initial pose */
+    /* the SAS pose follows the platform (continuous) or rests at its initial pose (locked): not integrated */
+    if (s->continuous || s->locked) {
         memset(dy + 12, 0, 12 * sizeof(double));
         return;
     }
@@ -718,20 +722,6 @@ static void derivative(const fss_sim *s, const double y[NY], const eval_out *o, 
         dy[21 + i] = o->sas_acc[3 + i];
     }
     v3_store(drho, dy + 15);
-}
-
-/* derivative() of the locked cabin, only the rows RK4 advances: platform (0..11) and work (24..27). */
-static inline void derivative_locked(const double y[NY], const eval_out *o, double dy[NY])
-{
-    m3 Jp = m3_load(CM33(o->Jinv)); /* from the evaluation at the same y */
-    v3 dphi = m3_mulv(Jp, v3_make(y[9], y[10], y[11]));
-    for (int i = 0; i < 3; i++) {
-        dy[i] = y[6 + i];
-        dy[6 + i] = o->acc[i];
-        dy[9 + i] = o->acc[3 + i];
-    }
-    v3_store(dphi, dy + 3);
-    for (int i = 0; i < 4; i++) dy[24 + i] = o->power[i];
 }
 
 static double wind_at(fss_sim *s, double t)
@@ -1592,16 +1582,16 @@ int fss_sim_step(fss_sim *s)
     } while (0)
     int st = 0;
     if (s->locked) { /* no lumped cables, no track: the platform's and the work's rows (mid = 24, end = 28) */
-        derivative_locked(s->y, &s->ev, k1);
+        derivative_platform(s->y, &s->ev, k1);
         RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k1[i]);
         evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
-        derivative_locked(yt, &s->ev2, k2);
+        derivative_platform(yt, &s->ev2, k2);
         RK_ROWS(yt[i] = s->y[i] + 0.5 * h * k2[i]);
         evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
-        derivative_locked(yt, &s->ev2, k3);
+        derivative_platform(yt, &s->ev2, k3);
         RK_ROWS(yt[i] = s->y[i] + h * k3[i]);
         evaluate_locked_ex(s, yt, s->wind_force, 0, 0, &s->ev2);
-        derivative_locked(yt, &s->ev2, k4);
+        derivative_platform(yt, &s->ev2, k4);
     } else {
         derivative(s, s->y, &s->ev, k1);
         memcpy(yt + 12, s->y + 12, 12 * sizeof(double));
