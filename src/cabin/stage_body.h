@@ -36,12 +36,6 @@
 #define CM3(a) ((const double(*)[3])(a))
 #define CM6(a) ((const double(*)[6])(a))
 #define CM32(a) ((const double(*)[3][2])(a))
-static inline f2 f2_load(const double *a)
-{
-    f2 v;
-    memcpy(&v, a, sizeof v);
-    return v;
-}
 
 /* The legs in lanes: STAGE_W = 2 (three iterations of legs (0, 1), (2, 3), (4, 5)) or 4 (legs
  * (0..3), then (4, 5) with lanes 2, 3 repeating them, never stored). Per-leg quantities are kept

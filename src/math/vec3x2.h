@@ -5,6 +5,7 @@
 #define FSS_MATH_VEC3X2_H
 
 #include <math.h>
+#include <string.h>
 
 #include "math/vec3.h"
 
@@ -14,6 +15,14 @@ typedef struct { f2 x, y, z; } v3x2;
 static inline f2 f2_set(double a) { return (f2){a, a}; }
 static inline f2 f2_make(double a, double b) { return (f2){a, b}; }
 static inline f2 f2_sqrt(f2 a) { return (f2){sqrt(a[0]), sqrt(a[1])}; }
+/* two consecutive doubles as one lane pair (unaligned 16-byte load and store) */
+static inline f2 f2_load(const double *a)
+{
+    f2 v;
+    memcpy(&v, a, sizeof v);
+    return v;
+}
+static inline void f2_store(double *a, f2 v) { memcpy(a, &v, sizeof v); }
 
 static inline v3x2 v3x2_make(f2 x, f2 y, f2 z) { v3x2 r = {x, y, z}; return r; }
 /* both lanes a */

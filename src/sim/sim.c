@@ -26,14 +26,6 @@
 
 #define CM66(a) ((const double(*)[6])(a))
 
-/* two consecutive doubles as one lane pair (unaligned 16-byte load and store) */
-static inline f2 f2_load(const double *a)
-{
-    f2 r;
-    memcpy(&r, a, sizeof r);
-    return r;
-}
-static inline void f2_store(double *a, f2 v) { memcpy(a, &v, sizeof v); }
 
 /* platform t, phi, v, w; SAS tP, rho, vP, wP; work of wind, SAS, cable damping, A-B drives; winches (tracking):
  * unstretched lengths and their rates */
