@@ -29,7 +29,7 @@ static int apply(fss_model_def *d, const char *kv, char *err, size_t n)
 
 static void usage(void)
 {
-    fprintf(stderr, "usage: bench_truth [--preset paper|physical] [--control none|kinematic|dynamic|lqg] [--seeds N] "
+    fprintf(stderr, "usage: bench_truth [--preset paper|physical] [--control none|kinematic|dynamic|lqg|robust] [--seeds N] "
                     "[--seed S] [--duration S] [--design-set PATH=VALUE]... [--set PATH=VALUE]...\n"
                     "  the controller designed on the preset with the --design-set changes, run on the preset with "
                     "the --set changes\n");

@@ -187,7 +187,7 @@ int cmd_simulate(int argc, char **argv)
      * from the truth it analyses this controller, before the run starts it (its memory is then reset) */
     char serr[512];
     fss_stability stab;
-    int do_stab = want_stab || dm->def.control.kind != FSS_CONTROL_LQG, have_stab = 0;
+    int do_stab = want_stab || !fss_control_model_based(dm->def.control.kind), have_stab = 0;
     if (!st && do_stab) {
         have_stab = (dm == m ? fss_closed_loop_stability(m, &stab, serr, sizeof serr)
                              : fss_loop_stability(m, &ctrl, &stab, serr, sizeof serr)) == 0;
@@ -294,8 +294,9 @@ int cmd_simulate(int argc, char **argv)
                 sum.diverged_at_s, diverged_text(&sum, m));
     if (sum.pose_estimator && sum.poses_dropped)
         fprintf(stderr, "fss simulate: warning: the estimator dropped %ld of %ld poses delivered (older than its history of "
-                        "sensors.pose_latency_s + control.lqg.latency_margin_s = %g s)\n",
-                sum.poses_dropped, sum.poses_delivered, m->def.sensors.pose_latency_s + m->def.control.lqg.latency_margin_s);
+                        "sensors.pose_latency_s + control.%s.latency_margin_s = %g s)\n",
+                sum.poses_dropped, sum.poses_delivered, dm->def.control.kind == FSS_CONTROL_ROBUST ? "robust" : "lqg",
+                dm->def.sensors.pose_latency_s + (dm->def.control.kind == FSS_CONTROL_ROBUST ? dm->def.control.robust.latency_margin_s : dm->def.control.lqg.latency_margin_s));
     if (sum.pose_estimator && sum.pose_fusion_lost_s > 0)
         fprintf(stderr, "fss simulate: warning: the estimator ran %.2f s in all without an expected pose (longest %.2f s "
                         "since the newest pose it fused was taken)\n", sum.pose_fusion_lost_s, sum.pose_fusion_gap_max_s);

@@ -317,7 +317,7 @@ static int sweep_main(sweep_mpi *mp, int argc, char **argv)
                            MM("terminal_error_max_m"), NUMV("pointing_error_rms_arcmin_mean"),
                            NUMV("pointing_error_rms_arcmin_worst"), MM("sas_displacement_max_m"));
                 printf("  diverged %lld/%d  requirements met %lld/%d", nd, seeds, json_integer_value(AT("requirements_met")), seeds);
-                if (m->def.control.kind == FSS_CONTROL_LQG)
+                if (fss_control_model_based(m->def.control.kind))
                     printf("  commands saturated %lld steps (sum over the %d seeds)", json_integer_value(AT("command_saturated_steps")), seeds);
                 printf("  linearised loop %s\n",
                        json_is_boolean(stab) ? (json_is_true(stab) ? "stable" : "NOT STABLE") : "not analysed");

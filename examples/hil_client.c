@@ -64,7 +64,7 @@ int main(int argc, char **argv)
     if (!hold && fss_model_controller(m, &k, err, sizeof err)) {
         fprintf(stderr, "hil_client: the served model's controller: %s%s\n", err,
                 kind == FSS_CONTROL_USER ? " (control.kind=user names none: use --hold, or serve with --control "
-                                           "none|kinematic|dynamic|lqg)"
+                                           "none|kinematic|dynamic|lqg|robust)"
                                          : "");
         fss_model_free(m);
         fss_hil_close(c);

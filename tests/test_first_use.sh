@@ -37,14 +37,14 @@ grep -q "commands saturated [0-9]* steps (sum over the 2 seeds)" "$tmp/l.out" &&
 
 # --- one list of valid values: help texts, messages and the field table agree ---
 fields=$("$FSS_BIN" params --json | py 'import json,sys; print(json.load(sys.stdin)["control"]["kind"])')
-want="none|kinematic|dynamic|lqg" # the field table's names less "user" (the C API's)
+want="none|kinematic|dynamic|lqg|robust" # the field table's names less "user" (the C API's)
 "$FSS_BIN" simulate --help | grep -q -- "--control NAME .*: $want \[model control.kind" && ok || bad "simulate --help lists $want"
 "$FSS_BIN" stability --help | grep -q -- "--control NAME .*: $want \[model control.kind" && ok || bad "stability --help lists $want"
 expect_fail "must be one of $want" "$FSS_BIN" simulate --control lqr
 expect_fail "must be one of $want" "$FSS_BIN" sweep --control lqr
 expect_fail "must be one of $want (the model field control.kind) (user: a controller of your own" "$FSS_BIN" simulate --control user
 expect_fail "the command line takes $want" "$FSS_BIN" simulate --set control.kind=user
-"$FSS_BIN" sweep --help | grep -q -- "--control NAME .*none|kinematic|lqg: a sweep over the mean wind .*\[dynamic, whatever the model's control.kind\]$" && ok || bad "sweep --help: $("$FSS_BIN" sweep --help | grep -- --control)"
+"$FSS_BIN" sweep --help | grep -q -- "--control NAME .*none|kinematic|lqg|robust: a sweep over the mean wind .*\[dynamic, whatever the model's control.kind\]$" && ok || bad "sweep --help: $("$FSS_BIN" sweep --help | grep -- --control)"
 ! "$FSS_BIN" sweep --help | grep -- "--control NAME" | grep -q "paper default" && ok || bad "sweep --control shows a model default it does not use"
 [ "$fields" = "none" ] && ok || bad "params control.kind: $fields"
 expect_fail "must be one of perturbation|pretensioned" "$FSS_BIN" modes --convention taut

@@ -41,7 +41,7 @@ printf 't_s,thetaA_rad,thetaB_rad\n0,0,0\n10,0.01,0.02\n' >"$tmp/ab.csv"
 printf 't_s,thetaA_rad\n0,0\n' >"$tmp/ab2.csv"; expect_fail "thetaB_rad" "$FSS_BIN" simulate --duration 5 --ab "$tmp/ab2.csv"
 
 # bad options; no half-written CSV
-expect_fail "--control 'magic': must be one of none|kinematic|dynamic|lqg (the model field control.kind)" "$FSS_BIN" simulate --control magic
+expect_fail "--control 'magic': must be one of none|kinematic|dynamic|lqg|robust (the model field control.kind)" "$FSS_BIN" simulate --control magic
 expect_fail "--gain-rot 'x'" "$FSS_BIN" sweep --gain-rot x
 expect_fail "--every 0" "$FSS_BIN" simulate --every 0 --duration 1
 expect_fail "cannot open" "$FSS_BIN" simulate --duration 1 --wind "$tmp/none.csv" --csv "$tmp/none_out.csv"

@@ -48,7 +48,10 @@ typedef enum { FSS_CABLE_PERTURBATION = 0, FSS_CABLE_PRETENSIONED } fss_cable_co
 typedef enum { FSS_EQ_COMPLETE = 0, FSS_EQ_PRINTED } fss_platform_equation;
 typedef enum { FSS_CABLE_STRAIGHT = 0, FSS_CABLE_CATENARY, FSS_CABLE_LUMPED } fss_cable_kind;
 typedef enum { FSS_START_REST = 0, FSS_START_EQUILIBRIUM } fss_start_kind;
-typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER, FSS_CONTROL_LQG } fss_control_kind;
+typedef enum { FSS_CONTROL_NONE = 0, FSS_CONTROL_KINEMATIC, FSS_CONTROL_DYNAMIC, FSS_CONTROL_USER, FSS_CONTROL_LQG,
+               FSS_CONTROL_ROBUST } fss_control_kind;
+/* lqg and robust: the model-based controllers (one runtime, fss/lqg.h; their weights control.lqg, control.robust) */
+static inline int fss_control_model_based(int kind) { return kind == FSS_CONTROL_LQG || kind == FSS_CONTROL_ROBUST; }
 typedef enum { FSS_KIN_CYCLE = 0, FSS_KIN_CONTINUOUS, FSS_KIN_REST } fss_kinematic_mode;
 typedef enum { FSS_ACCEL_AVERAGE = 0, FSS_ACCEL_INSTANT } fss_accel_sampling;
 typedef enum { FSS_FRAME_MEASURED = 0, FSS_FRAME_NOMINAL } fss_control_frame;
@@ -253,6 +256,15 @@ typedef struct {
     double command_radps2;           /* commanded SAS angular acceleration scale, 0.2 rad/s^2 */
     double wind_force_walk_n_per_rts; /* estimator: wind force random walk, std of its change over 1 s, 300 N */
     double wind_force_tau_s;         /* wind force correlation time (first-order Gauss-Markov), 100 s */
+    double wind_force_walk_vertical; /* the vertical wind force's walk as a fraction of the horizontal's: 1 (lqg) */
+    double model_accel_noise_mps2_per_rthz[3];   /* the estimator's model error on the platform's acceleration
+                                                    (white, density, global x y z): how far it trusts its own
+                                                    dynamics, 1e-4 each */
+    double model_angular_accel_noise_radps2_per_rthz[3]; /* the same on its angular acceleration, 1e-5 each */
+    double integral_time_s;          /* integral action on the measured terminal position (the pose and the SAS's
+                                        encoders): the LQR weighs its integral with the scale terminal_m x this; 0: none */
+    double design_delay_s;           /* the computation delay the design assumes (a pessimistic design model for delay
+                                        robustness); 0, or below control.delay_s: control.delay_s */
     int track_design;                /* fss_lqg_track_design: tracking (fss_model_controller_track) designs about
                                         the planned pose every track_interval_s (scheduled), once about the plan's
                                         middle pose (plan-mid), or keeps the nominal design (nominal) */
@@ -286,6 +298,9 @@ typedef struct {
     double delay_s;      /* digital computation delay: a command acts this long after the measurements it was
                             computed from (rounded to steps); 0 (the paper) */
     fss_lqg_def lqg;     /* control.kind = lqg: weights and estimator model */
+    fss_lqg_def robust;  /* control.kind = robust: the same controller with its own weights (docs/lqg.md, "The robust
+                            controller"): integral action, a 40 ms design delay, an estimator that trusts the
+                            accelerometer over the model horizontally */
 } fss_control_def;
 
 /* Simulation settings. */

@@ -554,7 +554,7 @@ def stability(model, control=None, gain=None, gain_rot=None, overrides=None, des
     `fss stability --json` (every eigenvalue of the one-period map as growth rate and frequency).
     control, gain (sets gain_rot too), gain_rot, overrides and design_model as in fss.simulate."""
     if control is not None and not isinstance(control, str):
-        raise ValueError("stability: control must be none|kinematic|dynamic|lqg (a Python controller has no state callbacks)")
+        raise ValueError("stability: control must be none|kinematic|dynamic|lqg|robust (a Python controller has no state callbacks)")
     return _loop_document("stability", _c.fss_stability_design_json, model, control, gain, gain_rot, overrides, design_model)
 
 
@@ -576,7 +576,7 @@ def margins(model, control=None, gain=None, gain_rot=None, overrides=None, desig
     gain_high, phase_deg, alpha with mu's bounds). null / None: no loss of stability in that direction.
     control, gain, gain_rot, overrides and design_model as in fss.simulate."""
     if control is not None and not isinstance(control, str):
-        raise ValueError("margins: control must be none|kinematic|dynamic|lqg")
+        raise ValueError("margins: control must be none|kinematic|dynamic|lqg|robust")
     return _loop_document("margins", _c.fss_margins_json, model, control, gain, gain_rot, overrides, design_model)
 
 

@@ -163,7 +163,7 @@ int loop_map_open(const fss_model *m0, const fss_controller *c, int tap, loop_ma
         return FSS_ERR_NOMEM;
     }
     fss_model_def d = m0->def;
-    if (c || d.control.kind != FSS_CONTROL_LQG) {
+    if (c || !fss_control_model_based(d.control.kind)) {
         /* (the model's own lqg keeps them: its Kalman filter is designed from the sensor noise on this
          * model; the draws are the same in both copies of a central difference and cancel) */
         d.sensors.pose_noise_m = d.sensors.pose_noise_rad = 0;

@@ -131,8 +131,8 @@ static void kinematic_update(void *ctx, const fss_model *sim_model, const fss_me
 
 const char *fss_control_name(int kind)
 {
-    static const char *const names[] = {"none", "kinematic", "dynamic", "user", "lqg"};
-    return kind >= 0 && kind < 5 ? names[kind] : "unknown";
+    static const char *const names[] = {"none", "kinematic", "dynamic", "user", "lqg", "robust"};
+    return kind >= 0 && kind < 6 ? names[kind] : "unknown";
 }
 
 /* The law's memory for the loop analyses (fss/control.h): the previous accelerometer sample of the

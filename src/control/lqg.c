@@ -115,6 +115,8 @@ int fss_lqg_transfer(fss_lqg *dst, const fss_lqg *src)
     memcpy(dst->P, src->P, sizeof dst->P);
     memcpy(dst->e_prev, src->e_prev, sizeof dst->e_prev);
     memcpy(dst->cbuf, src->cbuf, sizeof dst->cbuf);
+    memcpy(dst->xi, src->xi, sizeof dst->xi);
+    memcpy(dst->yp_held, src->yp_held, sizeof dst->yp_held);
     memcpy(dst->hist, src->hist, sizeof(kf_slot) * (size_t)(src->Lb + 1));
     return FSS_OK;
 }
@@ -142,18 +144,25 @@ void fss_lqg_pose_stats_get(const fss_lqg *c, fss_lqg_pose_stats *out)
     out->fusion_gap_max_s = (double)c->age_max * c->T;
 }
 
-int fss_lqg_state_size(const fss_lqg *c) { return NE + NU + NU * c->nd + (c->L + 1) * (NE + NKNOWN + 6); }
+int fss_lqg_state_size(const fss_lqg *c)
+{
+    return NE + NU + NU * c->nd + (c->ni ? 3 + 6 : 0) + (c->L + 1) * (NE + NKNOWN + 6);
+}
 
 void fss_lqg_state_io(fss_lqg *c, double *x, int set)
 {
     struct {
         double *p;
         int n;
-    } part[2 + MAX_DELAY_STEPS];
+    } part[4 + MAX_DELAY_STEPS];
     int np = 0;
     part[np].p = c->xh, part[np++].n = NE;
     part[np].p = c->e_prev, part[np++].n = NU;
     for (int k = 0; k < c->nd; k++) part[np].p = c->cbuf[k], part[np++].n = NU;
+    if (c->ni) {
+        part[np].p = c->xi, part[np++].n = 3;
+        part[np].p = c->yp_held, part[np++].n = 6;
+    }
     for (int k = 0; k < np; k++) {
         if (set)
             memcpy(part[k].p, x, sizeof(double) * (size_t)part[k].n);
@@ -253,6 +262,8 @@ void lqg_precondition(fss_lqg *c)
     memset(c->xh, 0, sizeof c->xh);
     memset(c->e_prev, 0, sizeof c->e_prev);
     memset(c->cbuf, 0, sizeof c->cbuf);
+    memset(c->xi, 0, sizeof c->xi);
+    memset(c->yp_held, 0, sizeof c->yp_held);
     for (int k = 0; k < Sb; k++) {
         memset(c->hist[k].xh, 0, sizeof c->hist[k].xh);
         memset(c->hist[k].known, 0, sizeof c->hist[k].known);
@@ -274,6 +285,8 @@ static void lqg_init(void *ctx, const fss_model *m)
     memset(c->xh, 0, sizeof c->xh);
     memset(c->e_prev, 0, sizeof c->e_prev);
     memset(c->cbuf, 0, sizeof c->cbuf);
+    memset(c->xi, 0, sizeof c->xi);
+    memset(c->yp_held, 0, sizeof c->yp_held);
     memcpy(c->P, c->P0, sizeof c->P);
     memcpy(c->hist, c->hist0, sizeof(kf_slot) * (size_t)(c->Lb + 1));
 }
@@ -312,7 +325,7 @@ static void lqg_track_frame(const fss_model *m, const fss_measurement *in, fss_m
  * time t_resp first. Lowers u's component along nh to that; returns 1 when it did. */
 static int brake_along(const fss_lqg *c, const double p[3], const double v[3], const double nh[3], double rl, double u[NU])
 {
-    double amax = c->m->def.control.lqg.accel_max_mps2, tr = c->t_resp;
+    double amax = c->w->accel_max_mps2, tr = c->t_resp;
     double ur = 0, vr = 0, ap = 0, b = 0, q = 0;
     for (int i = 0; i < 3; i++) {
         ur += u[i] * nh[i];
@@ -346,7 +359,7 @@ static int brake_along(const fss_lqg *c, const double p[3], const double v[3], c
 static int saturate(const fss_lqg *c, const fss_measurement *meas, double u[NU])
 {
     const fss_model_def *d = &c->m->def;
-    const fss_lqg_def *w = &d->control.lqg;
+    const fss_lqg_def *w = c->w;
     double rl = w->workspace_fraction * d->sas.workspace_radius_m, p[3], v[3], r = 0, vn = 0, nh[3];
     for (int i = 0; i < 3; i++) {
         p[i] = meas->sas_t_m[i] - d->sas.nominal_position_m[i];
@@ -433,12 +446,14 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
     if (fuse) {
         c->n_fused++;
         if (n - s > c->L) c->n_late++;
-        if (s > c->s_fused) c->s_fused = s;
+        int newest = s > c->s_fused;
+        if (newest) c->s_fused = s;
         kf_slot *ms = &c->hist[s % S];
         double x[NE];
         memcpy(ms->yp, meas->pose_t_m, sizeof meas->pose_t_m);
         memcpy(ms->yp + 3, meas->pose_phi_rad, sizeof meas->pose_phi_rad);
         ms->pose_in = 1;
+        if (newest) memcpy(c->yp_held, ms->yp, sizeof c->yp_held); /* the newest pose: the integral's */
         memcpy(x, ms->xh, sizeof x);
         if (!c->frozen) memcpy(c->P, ms->P, sizeof c->P);
         pose_update(c, x, ms->yp, c->frozen ? c->Kp : NULL, c->recording ? c->Kp : NULL);
@@ -466,9 +481,9 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
     long age = n - (c->s_fused > 0 ? c->s_fused : 0);
     if (age >= c->Lb + c->pose_steps) c->lost_steps++;
     if (age > c->age_max) c->age_max = age;
-    /* LQR on z = [platform 12, SAS 12 (encoders), executed command, delayed commands, wind force] */
+    /* LQR on z = [platform 12, SAS 12 (encoders), executed command, delayed commands, wind force, integral] */
     int nz = c->nz, nd = c->nd;
-    double z[FSS_LIN_NX + NU + NU * MAX_DELAY_STEPS + 3];
+    double z[FSS_LIN_NX + NU + NU * MAX_DELAY_STEPS + 3 + 3];
     memcpy(z, c->xh, 12 * sizeof(double));
     for (int i = 0; i < 3; i++) {
         z[FSS_LIN_X_SAS_T + i] = meas->sas_t_m[i] - m->def.sas.nominal_position_m[i];
@@ -479,6 +494,17 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
     memcpy(z + NX, c->e_prev, sizeof c->e_prev);
     for (int s2 = 0; s2 < nd; s2++) memcpy(z + NX + NU + NU * s2, c->cbuf[s2], sizeof c->cbuf[s2]);
     memcpy(z + NX + NU + NU * nd, c->xh + E_F, 3 * sizeof(double));
+    /* integral action (docs/lqg.md, "Integral action"): the terminal position as measured, the newest pose and the
+     * encoders (not the estimate, whose mean a wrong design model biases) */
+    double yt[3] = {0, 0, 0};
+    if (c->ni) {
+        memcpy(z + NX + NU + NU * nd + 3, c->xi, sizeof c->xi);
+        for (int k = 0; k < 3; k++) {
+            double a = 0;
+            for (int j = 0; j < 6; j++) a += c->Ct[k][j] * c->yp_held[j] + c->Ct[k][12 + j] * z[12 + j];
+            yt[k] = a;
+        }
+    }
     double u[NU];
     for (int k = 0; k < NU; k++) {
         double a = 0;
@@ -487,7 +513,12 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
     }
     /* the limits; the filter and the delay/servo model below get the command as applied (the
      * observer-based anti-windup: no estimate or model state winds up on commands never executed) */
-    if (saturate(c, meas, u)) c->saturated++;
+    int sat = saturate(c, meas, u);
+    if (sat) c->saturated++;
+    /* the integral advances with this step's reading (x_{n+1} = x_n + T y_n), held while the command is limited
+     * (conditional integration: no wind-up on commands never executed) */
+    if (c->ni && !sat && age < c->Lb + c->pose_steps) /* (and while poses come: a lost pose's reading is stale) */
+        for (int k = 0; k < 3; k++) c->xi[k] += c->T * yt[k];
     /* what the SAS will execute over this step (the sim's delay and servo, see actuate()) */
     double cd[NU], e[NU];
     memcpy(cd, nd > 0 ? c->cbuf[nd - 1] : u, sizeof cd);
@@ -521,6 +552,6 @@ static void pub_set_state(void *ctx, const double *x) { fss_lqg_state_io(ctx, (d
 
 fss_controller fss_lqg_controller(fss_lqg *c)
 {
-    fss_controller k = {"lqg", ctrl_object_init, lqg_update, c, pub_state_size, pub_get_state, pub_set_state};
+    fss_controller k = {fss_control_name(c->m->def.control.kind), ctrl_object_init, lqg_update, c, pub_state_size, pub_get_state, pub_set_state};
     return k;
 }

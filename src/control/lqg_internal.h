@@ -5,6 +5,8 @@
 #ifndef FSS_CONTROL_LQG_INTERNAL_H
 #define FSS_CONTROL_LQG_INTERNAL_H
 
+#include <math.h>
+
 #include "control/ctrl_ops.h"
 #include "fss/linear.h"
 #include "fss/lqg.h"
@@ -26,12 +28,16 @@ typedef struct {
 struct fss_lqg {
     const ctrl_ops *ops; /* first: a library controller (ctrl_ops.h) */
     const fss_model *m;
+    const fss_lqg_def *w; /* its weights: control.lqg (kind lqg) or control.robust (kind robust) */
     double T;          /* sim.dt_s: the design and filter period */
     int nd;            /* computation delay in steps */
     double alpha;      /* servo lag per step: e <- e + alpha (c - e) */
     int L;             /* pose latency in steps (the design's) */
     int Lb;            /* the history's length in steps: the latency and control.lqg.latency_margin_s */
-    int nz;            /* LQR state: plant 24, executed command 6, delayed commands 6 nd, wind force 3 */
+    int nz;            /* LQR state: plant 24, executed command 6, delayed commands 6 nd, wind force 3, and with
+                          integral action (ni = 3) the integral of the measured terminal position 3 */
+    int ni;            /* integral states: 3 (w->integral_time_s > 0) or 0 */
+    double Ct[3][NX];  /* the terminal position's rows of the linear model (over the platform and SAS poses) */
     double *K, *Phi, *Gam, *PhiCl; /* LQR gain (6 x nz), design model, closed loop */
     /* estimator model */
     double F[NE * NE], G[NE * NKNOWN], Q[NE * NE];
@@ -44,6 +50,8 @@ struct fss_lqg {
     long n;
     double xh[NE], P[NE * NE];
     double e_prev[NU], cbuf[MAX_DELAY_STEPS][NU];
+    double xi[3];      /* the integral of the measured terminal position (m s) */
+    double yp_held[6]; /* the newest pose fused (its value until the next: the integral's reading) */
     kf_slot *hist; /* Lb + 1 slots (a ring; the sampled-loop analysis sees the newest L + 1, the only ones
                       on-time poses reach) */
     kf_slot *hist0; /* the preconditioned history (covariances) a run starts from */
@@ -59,6 +67,18 @@ struct fss_lqg {
     double *Kf, *Kp, *Kr;
     double tmp[NE * NE];
 };
+
+/* The weights of the model's model-based controller: control.robust (kind robust) or control.lqg. */
+static inline const fss_lqg_def *lqg_weights_of(const fss_model_def *d)
+{
+    return d->control.kind == FSS_CONTROL_ROBUST ? &d->control.robust : &d->control.lqg;
+}
+/* The computation delay its design assumes, in steps: control.delay_s's, or the longer w->design_delay_s. */
+static inline int lqg_design_delay_steps(const fss_model *m, const fss_lqg_def *w)
+{
+    int n = (int)floor(w->design_delay_s / m->def.sim.dt_s + 0.5);
+    return n > m->timing.delay_steps ? n : m->timing.delay_steps;
+}
 
 /* Run the filter's covariance to its periodic steady state (the last step of the design): the
  * update on zero data with the sampling pattern of the run, for a whole number of pose periods and

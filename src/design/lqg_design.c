@@ -52,8 +52,8 @@ static int sample_zoh(int n, int p, const double *A, const double *B, double T, 
 
 static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, const double *Bd, char *err, size_t errlen)
 {
-    const fss_lqg_def *w = &c->m->def.control.lqg;
-    int nz = c->nz, nd = c->nd, ie = NX, ic = NX + NU, id = NX + NU + NU * nd;
+    const fss_lqg_def *w = c->w;
+    int nz = c->nz, nd = c->nd, ie = NX, ic = NX + NU, id = NX + NU + NU * nd, ii = id + 3;
     double *Phi = c->Phi, *Gam = c->Gam;
     double rho = exp(-c->T / w->wind_force_tau_s), a = c->alpha;
     memset(Phi, 0, sizeof(double) * (size_t)nz * nz);
@@ -81,6 +81,12 @@ static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, con
         for (int s = 1; s < nd; s++) Phi[(ic + NU * s + k) * nz + ic + NU * (s - 1) + k] = 1;
     }
     for (int k = 0; k < 3; k++) Phi[(id + k) * nz + id + k] = rho;
+    /* integral action: i_{n+1} = i_n + T y_n, y the terminal position (rows Ct of the linear model) */
+    for (int k = 0; k < 3 && c->ni; k++) {
+        for (int j = 0; j < NX; j++) c->Ct[k][j] = lin->C[FSS_LIN_Y_TERMINAL + k][j];
+        Phi[(ii + k) * nz + ii + k] = 1;
+        for (int j = 0; j < NX; j++) Phi[(ii + k) * nz + j] = c->T * c->Ct[k][j];
+    }
     /* weights: terminal error and pointing (outputs 0..5 of the linear model), SAS pose, command */
     double *Qz = calloc((size_t)nz * nz, sizeof(double)), R[NU * NU] = {0};
     if (!Qz) return FSS_ERR_NOMEM;
@@ -100,6 +106,10 @@ static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, con
         Qz[(FSS_LIN_X_SAS_RHO + k) * nz + FSS_LIN_X_SAS_RHO + k] += 1.0 / (w->sas_rad * w->sas_rad);
         R[k * NU + k] = 1.0 / (w->command_mps2 * w->command_mps2);
         R[(3 + k) * NU + 3 + k] = 1.0 / (w->command_radps2 * w->command_radps2);
+        if (c->ni) {
+            double si = w->terminal_m * w->integral_time_s;
+            Qz[(ii + k) * nz + ii + k] = 1.0 / (si * si);
+        }
     }
     int info = 0;
     int st = fss_dare(nz, NU, Phi, Gam, Qz, R, NULL, c->K, &info);
@@ -124,7 +134,7 @@ static void estimator_model(fss_lqg *c, const double *Ad, const double *Bd)
 {
     const fss_model *m = c->m;
     const fss_sensor_def *sd = &m->def.sensors;
-    const fss_lqg_def *w = &m->def.control.lqg;
+    const fss_lqg_def *w = c->w;
     double T = c->T, rho = exp(-T / w->wind_force_tau_s);
     memset(c->F, 0, sizeof c->F);
     memset(c->G, 0, sizeof c->G);
@@ -144,13 +154,15 @@ static void estimator_model(fss_lqg *c, const double *Ad, const double *Bd)
     /* process noise: the wind force's walk, the biases' walks (floors keep them observable-but-slow),
      * and a small model error on the platform's accelerations (linearisation, cabin flexibility) */
     double qf = w->wind_force_walk_n_per_rts, qa = fmax(sd->accel_bias_walk_mps2_per_rts, 1e-7),
-           qg = fmax(sd->gyro_bias_walk_radps_per_rts, 1e-9), qv = 1e-4, qw = 1e-5;
+           qg = fmax(sd->gyro_bias_walk_radps_per_rts, 1e-9);
+    const double *qv = w->model_accel_noise_mps2_per_rthz, *qw = w->model_angular_accel_noise_radps2_per_rthz;
     for (int k = 0; k < 3; k++) {
-        c->Q[(E_F + k) * NE + E_F + k] = qf * qf * T;
+        double qfk = k == 2 ? qf * w->wind_force_walk_vertical : qf; /* (z: the vertical) */
+        c->Q[(E_F + k) * NE + E_F + k] = qfk * qfk * T;
         c->Q[(E_BA + k) * NE + E_BA + k] = qa * qa * T;
         c->Q[(E_BG + k) * NE + E_BG + k] = qg * qg * T;
-        c->Q[(E_V + k) * NE + E_V + k] = qv * qv * T;
-        c->Q[(E_W + k) * NE + E_W + k] = qw * qw * T;
+        c->Q[(E_V + k) * NE + E_V + k] = qv[k] * qv[k] * T;
+        c->Q[(E_W + k) * NE + E_W + k] = qw[k] * qw[k] * T;
     }
     /* what the instruments sense before their anti-alias filter (rows over the core states): the
      * accelerometer (average sampling) (v_n - v_{n-1}) / T + [phi x g], the gyro w */
@@ -254,10 +266,10 @@ int lqg_design_check(const fss_model *m, char *err, size_t errlen)
 {
     const fss_model_def *d = &m->def;
     double T = d->sim.dt_s;
-    if (m->timing.delay_steps > MAX_DELAY_STEPS) {
+    if (lqg_design_delay_steps(m, lqg_weights_of(d)) > MAX_DELAY_STEPS) {
         if (err)
-            snprintf(err, errlen, "control.delay_s=%g: control.kind=lqg models at most %d steps of delay (sim.dt_s=%g)",
-                     d->control.delay_s, MAX_DELAY_STEPS, T);
+            snprintf(err, errlen, "control.delay_s=%g, control.lqg.design_delay_s=%g: control.kind=lqg models at most %d "
+                     "steps of delay (sim.dt_s=%g)", d->control.delay_s, lqg_weights_of(d)->design_delay_s, MAX_DELAY_STEPS, T);
         return FSS_ERR_INVALID;
     }
     if (fabs(d->sensors.accel_rate_hz * T - 1.0) > 1e-9 || d->sensors.accel_sampling != FSS_ACCEL_AVERAGE) {
@@ -274,22 +286,25 @@ int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
     *out = NULL;
     const fss_model_def *d = &m->def;
     double T = d->sim.dt_s;
-    int nd = m->timing.delay_steps;
+    const fss_lqg_def *w = lqg_weights_of(d);
+    int nd = lqg_design_delay_steps(m, w);
     int st0 = lqg_design_check(m, err, errlen);
     if (st0) return st0;
     fss_lqg *c = calloc(1, sizeof *c);
     if (!c) return FSS_ERR_NOMEM;
     c->ops = &lqg_ctrl_ops;
     c->m = m;
+    c->w = w;
     c->T = T;
     c->nd = nd;
     c->alpha = m->timing.servo_alpha;
     c->t_resp = T * (1 + nd) + (d->sas.servo_bandwidth_hz > 0 ? 1.0 / (2.0 * M_PI * d->sas.servo_bandwidth_hz) : 0.0);
     c->L = m->timing.pose_latency_steps;
     /* the history: the latency and the margin for late poses (control.lqg.latency_margin_s) */
-    c->Lb = (int)floor((d->sensors.pose_latency_s + d->control.lqg.latency_margin_s) / T + 0.5);
+    c->Lb = (int)floor((d->sensors.pose_latency_s + w->latency_margin_s) / T + 0.5);
     if (c->Lb < c->L) c->Lb = c->L;
-    c->nz = NX + NU + NU * nd + 3;
+    c->ni = w->integral_time_s > 0 ? 3 : 0;
+    c->nz = NX + NU + NU * nd + 3 + c->ni;
     size_t nz = (size_t)c->nz;
     c->K = malloc(sizeof(double) * NU * nz);
     c->Phi = malloc(sizeof(double) * nz * nz);

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "control/ctrl_ops.h"
+#include "control/lqg_internal.h"
 #include "design/design_internal.h"
 #include "fss/design.h"
 #include "fss/lqg.h"
@@ -15,7 +16,8 @@ int fss_model_controller(const fss_model *design, fss_controller *out, char *err
 {
     memset(out, 0, sizeof *out);
     switch (design->def.control.kind) {
-    case FSS_CONTROL_LQG: {
+    case FSS_CONTROL_LQG:
+    case FSS_CONTROL_ROBUST: {
         fss_lqg *c = NULL;
         int st = fss_lqg_create(design, &c, err, errlen);
         if (st) return st;
@@ -39,7 +41,7 @@ int fss_model_controller(const fss_model *design, fss_controller *out, char *err
 int fss_model_controller_track(const fss_model *design, int n, const fss_track_point *p, fss_controller *out,
                                char *err, size_t errlen)
 {
-    if (design->def.control.kind == FSS_CONTROL_LQG && design->def.control.lqg.track_design != FSS_LQG_TRACK_NOMINAL)
+    if (fss_control_model_based(design->def.control.kind) && lqg_weights_of(&design->def)->track_design != FSS_LQG_TRACK_NOMINAL)
         return lqg_schedule_create(design, n, p, out, err, errlen);
     return fss_model_controller(design, out, err, errlen);
 }

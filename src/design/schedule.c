@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "control/ctrl_ops.h"
+#include "control/lqg_internal.h"
 #include "design/design_internal.h"
 #include "fss/lqg.h"
 #include "math/rotation.h"
@@ -116,12 +117,13 @@ int lqg_schedule_create(const fss_model *design, int n, const fss_track_point *p
     static const double dL0[6] = {0};
     fss_series trk = {0};
     if ((st = fss_track_from_points(n, p, dL0, &trk, err, errlen))) return st;
-    double span = trk.t[n - 1], dtk = m->def.control.lqg.track_interval_s;
-    int K = m->def.control.lqg.track_design == FSS_LQG_TRACK_PLAN_MID ? 1 : (int)ceil(span / dtk - 1e-9);
+    const fss_lqg_def *w = lqg_weights_of(&m->def);
+    double span = trk.t[n - 1], dtk = w->track_interval_s;
+    int K = w->track_design == FSS_LQG_TRACK_PLAN_MID ? 1 : (int)ceil(span / dtk - 1e-9);
     if (K < 1) K = 1;
     if (K > MAX_DESIGNS) {
-        if (err) snprintf(err, errlen, "track: control.lqg.track_interval_s=%g s: %d designs over the plan's %g s (at most %d)",
-                          dtk, K, span, MAX_DESIGNS);
+        if (err) snprintf(err, errlen, "track: control.%s.track_interval_s=%g s: %d designs over the plan's %g s (at most %d)",
+                          fss_control_name(m->def.control.kind), dtk, K, span, MAX_DESIGNS);
         fss_series_free(&trk);
         return FSS_ERR_INVALID;
     }
@@ -154,7 +156,7 @@ int lqg_schedule_create(const fss_model *design, int n, const fss_track_point *p
         sched_free(S);
         return st;
     }
-    out->name = "lqg";
+    out->name = fss_control_name(m->def.control.kind);
     out->init = ctrl_object_init;
     out->update = sched_update;
     out->ctx = S;

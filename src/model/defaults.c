@@ -219,6 +219,11 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.control.lqg.command_radps2 = 0.2;
     d.control.lqg.wind_force_walk_n_per_rts = 300.0;
     d.control.lqg.wind_force_tau_s = 100.0;
+    d.control.lqg.wind_force_walk_vertical = 1.0; /* the same walk on every axis */
+    set3(d.control.lqg.model_accel_noise_mps2_per_rthz, 1e-4, 1e-4, 1e-4); /* linearisation, cabin flexibility */
+    set3(d.control.lqg.model_angular_accel_noise_radps2_per_rthz, 1e-5, 1e-5, 1e-5);
+    d.control.lqg.integral_time_s = 0.0;          /* no integral action */
+    d.control.lqg.design_delay_s = 0.0;           /* the model's control.delay_s */
     d.control.lqg.track_design = FSS_LQG_TRACK_SCHEDULED; /* tracking: re-designed along the plan (docs/tracking.md) */
     d.control.lqg.track_interval_s = 600.0;
     /* command limits: 10 m/s^2 on the 3.7 t end effector is ~37 kN, what one leg's margin
@@ -231,6 +236,13 @@ fss_model_def fss_default_model_def(fss_preset preset)
     /* assumed: a pose up to one 10 Hz measurement cycle later than the design latency is still fused at its
      * time (docs/lqg.md, "Late and lost poses") */
     d.control.lqg.latency_margin_s = 0.1;
+    /* robust (docs/lqg.md, "The robust controller"): lqg's structure, designed for a plant it does not know exactly */
+    d.control.robust = d.control.lqg;
+    d.control.robust.integral_time_s = 10.0; /* the offset of a wrong model's statics, removed within ~a minute */
+    d.control.robust.design_delay_s = 0.04;  /* a delay margin above 50 ms */
+    d.control.robust.command_mps2 = 0.2;     /* with it, the input disk margin the longer delay costs */
+    set3(d.control.robust.model_accel_noise_mps2_per_rthz, 1e-2, 1e-2, 1e-4); /* horizontal: cable modes */
+    set3(d.control.robust.model_angular_accel_noise_radps2_per_rthz, 1e-4, 1e-4, 1e-4);
     /* assumed: the rotation of the dynamic law at the nominal state; the measured rotation adds a
      * rectified second-order term that walks the SAS out of its workspace (docs/sim.md) */
     d.control.frame = FSS_FRAME_NOMINAL;

@@ -71,9 +71,10 @@ static int cross_checks(const fss_model_def *d, char *err, size_t errlen)
     const struct {
         const char *name;
         double s;
-    } extra[2] = {{"sensors.pose_latency_jitter_s", d->sensors.pose_latency_jitter_s},
-                  {"control.lqg.latency_margin_s", d->control.lqg.latency_margin_s}};
-    for (int k = 0; k < 2; k++)
+    } extra[3] = {{"sensors.pose_latency_jitter_s", d->sensors.pose_latency_jitter_s},
+                  {"control.lqg.latency_margin_s", d->control.lqg.latency_margin_s},
+                  {"control.robust.latency_margin_s", d->control.robust.latency_margin_s}};
+    for (int k = 0; k < 3; k++)
         if ((d->sensors.pose_latency_s + extra[k].s) / d->sim.dt_s > FSS_MAX_HISTORY) {
             if (err)
                 snprintf(err, errlen, "%s=%g with sensors.pose_latency_s=%g and sim.dt_s=%g: a history of %.3g steps, more than "

@@ -47,7 +47,7 @@ static const char *const damping_modes_names[] = {"platform", "system", NULL};
 static const char *const convention_names[] = {"perturbation", "pretensioned", NULL};
 static const char *const equation_names[] = {"complete", "printed", NULL};
 static const char *const start_names[] = {"rest", "equilibrium", NULL};
-static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", "lqg", NULL};
+static const char *const control_names[] = {"none", "kinematic", "dynamic", "user", "lqg", "robust", NULL};
 static const char *const kinmode_names[] = {"cycle", "continuous", "rest", NULL};
 static const char *const accel_sampling_names[] = {"average", "instant", NULL};
 static const char *const frame_names[] = {"measured", "nominal", NULL};
@@ -231,6 +231,16 @@ const model_field model_fields[] = {
     NUM("control.lqg.wind_force_walk_n_per_rts", control.lqg.wind_force_walk_n_per_rts, POS_TO, 0, 1e9, "N/sqrt(s)",
         "assumed: Kalman filter wind-force random walk"),
     NUM("control.lqg.wind_force_tau_s", control.lqg.wind_force_tau_s, POS_TO, 0, 1e6, "s", "assumed: wind-force correlation time"),
+    NUM("control.lqg.wind_force_walk_vertical", control.lqg.wind_force_walk_vertical, BOUNDED, 0, 1e3, "1",
+        "assumed: the vertical wind force's walk / the horizontal's (1: the same on every axis)"),
+    VEC("control.lqg.model_accel_noise_mps2_per_rthz", control.lqg.model_accel_noise_mps2_per_rthz, BOUNDED, 0, 1e3,
+        "m/s^2/sqrt(Hz)", "assumed: the estimator's model error on the platform's acceleration (1e-4: linearisation)"),
+    VEC("control.lqg.model_angular_accel_noise_radps2_per_rthz", control.lqg.model_angular_accel_noise_radps2_per_rthz,
+        BOUNDED, 0, 1e3, "rad/s^2/sqrt(Hz)", "assumed: the same on the platform's angular acceleration (1e-5)"),
+    NUM("control.lqg.integral_time_s", control.lqg.integral_time_s, BOUNDED, 0, 1e6, "s",
+        "assumed: integral action on the measured terminal position, its LQR scale terminal_m x this (0: none)"),
+    NUM("control.lqg.design_delay_s", control.lqg.design_delay_s, BOUNDED, 0, 0.1, "s",
+        "assumed: the computation delay the design assumes (0, or below control.delay_s: control.delay_s)"),
     ENUM("control.lqg.track_design", control.lqg.track_design, track_design_names,
          "assumed: scheduled (tracking: a design about the planned pose every track_interval_s; docs/tracking.md)"),
     NUM("control.lqg.track_interval_s", control.lqg.track_interval_s, BOUNDED, 10, 1e5, "s",
@@ -242,6 +252,37 @@ const model_field model_fields[] = {
     NUM("control.lqg.workspace_fraction", control.lqg.workspace_fraction, POS_TO, 0, 100, "1",
         "assumed: the commanded SAS brakes to stay within this fraction of sas.workspace_radius_m (0.9)"),
     NUM("control.lqg.latency_margin_s", control.lqg.latency_margin_s, BOUNDED, 0, 10, "s",
+        "assumed: 0.1 s, the estimator's history beyond sensors.pose_latency_s (a later pose is fused; older: dropped)"),
+    NUM("control.robust.terminal_m", control.robust.terminal_m, POS_TO, 0, 100, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),
+    NUM("control.robust.pointing_rad", control.robust.pointing_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR pointing error scale, 1 arcmin"),
+    NUM("control.robust.sas_m", control.robust.sas_m, POS_TO, 0, 100, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),
+    NUM("control.robust.sas_rad", control.robust.sas_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR SAS rotation scale"),
+    NUM("control.robust.command_mps2", control.robust.command_mps2, POS_TO, 0, 1e4, "m/s^2", "assumed: 0.2 (robust: a cheaper command than lqg's 1, for the input disk and delay margins; docs/lqg.md)"),
+    NUM("control.robust.command_radps2", control.robust.command_radps2, POS_TO, 0, 1e4, "rad/s^2", "assumed: LQR angular command scale"),
+    NUM("control.robust.wind_force_walk_n_per_rts", control.robust.wind_force_walk_n_per_rts, POS_TO, 0, 1e9, "N/sqrt(s)",
+        "assumed: Kalman filter wind-force random walk"),
+    NUM("control.robust.wind_force_tau_s", control.robust.wind_force_tau_s, POS_TO, 0, 1e6, "s", "assumed: wind-force correlation time"),
+    NUM("control.robust.wind_force_walk_vertical", control.robust.wind_force_walk_vertical, BOUNDED, 0, 1e3, "1",
+        "assumed: the vertical wind force's walk / the horizontal's (1: the same on every axis)"),
+    VEC("control.robust.model_accel_noise_mps2_per_rthz", control.robust.model_accel_noise_mps2_per_rthz, BOUNDED, 0, 1e3,
+        "m/s^2/sqrt(Hz)", "assumed: [1e-2, 1e-2, 1e-4] (robust: the horizontal accelerations from the accelerometer, not the model: cable modes; docs/lqg.md)"),
+    VEC("control.robust.model_angular_accel_noise_radps2_per_rthz", control.robust.model_angular_accel_noise_radps2_per_rthz,
+        BOUNDED, 0, 1e3, "rad/s^2/sqrt(Hz)", "assumed: 1e-4 each (robust: as the translations, 10x lqg's; docs/lqg.md)"),
+    NUM("control.robust.integral_time_s", control.robust.integral_time_s, BOUNDED, 0, 1e6, "s",
+        "assumed: 10 s (robust: integral action on the measured terminal position against a wrong model's offset; docs/lqg.md)"),
+    NUM("control.robust.design_delay_s", control.robust.design_delay_s, BOUNDED, 0, 0.1, "s",
+        "assumed: 0.04 s (robust: designed for 40 ms of delay, a delay margin above 50 ms; docs/lqg.md)"),
+    ENUM("control.robust.track_design", control.robust.track_design, track_design_names,
+         "assumed: scheduled (tracking: a design about the planned pose every track_interval_s; docs/tracking.md)"),
+    NUM("control.robust.track_interval_s", control.robust.track_interval_s, BOUNDED, 10, 1e5, "s",
+        "assumed: 600 s of plan per design (the error grows 3-8x over 30 min from a design pose at 33-35 deg)"),
+    NUM("control.robust.accel_max_mps2", control.robust.accel_max_mps2, POS_TO, 0, 1e4, "m/s^2",
+        "assumed: command saturation (norm); 10 m/s^2 on the end effector is ~37 kN, one leg's ~40 kN margin"),
+    NUM("control.robust.angular_accel_max_radps2", control.robust.angular_accel_max_radps2, POS_TO, 0, 1e4, "rad/s^2",
+        "assumed: angular command saturation (norm)"),
+    NUM("control.robust.workspace_fraction", control.robust.workspace_fraction, POS_TO, 0, 100, "1",
+        "assumed: the commanded SAS brakes to stay within this fraction of sas.workspace_radius_m (0.9)"),
+    NUM("control.robust.latency_margin_s", control.robust.latency_margin_s, BOUNDED, 0, 10, "s",
         "assumed: 0.1 s, the estimator's history beyond sensors.pose_latency_s (a later pose is fused; older: dropped)"),
 
     NUM("sim.dt_s", sim.dt_s, BOUNDED, 1e-6, 1, "s", "Sect. 6: h = 0.01 s"),

@@ -101,7 +101,7 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     plant_in_init(&s->P, &s->st.in);
     /* the controller, never designed here: a built-in law runs in the simulation's own memory (bctx,
      * copied with the state), any other as given */
-    if (!controller && m->def.control.kind == FSS_CONTROL_LQG) {
+    if (!controller && fss_control_model_based(m->def.control.kind)) {
         if (err)
             snprintf(err, errlen, "control.kind=lqg: a simulation runs the controller it is given and designs none: pass "
                                   "fss_model_controller's (fss/design.h), or create it with fss_model_sim_create");
