@@ -14,7 +14,7 @@
 /* the controller choice (simulate) */
 #define CLI_SIM_OPTIONS                                                                                           \
     {"--control", OPT_MODEL, NULL, "control.kind", "NAME",                                                         \
-     "vibration controller (kinematic: Sect. 8.1; dynamic: Sect. 8.2; lqg: model-based, Kalman filter + LQR, docs/lqg.md)"}, \
+     "vibration controller (kinematic: Sect. 8.1; dynamic: Sect. 8.2; lqg: model-based, Kalman filter + LQR; robust: lqg for a plant it does not know exactly; docs/lqg.md)"}, \
     {"--kinematic-mode", OPT_MODEL, NULL, "control.kinematic_mode", "NAME",                                        \
      "kinematic compensation (cycle: Sect. 8.1; rest: arrive at rest; continuous: ideal, exact)"},               \
     CLI_RUN_OPTIONS

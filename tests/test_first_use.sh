@@ -38,8 +38,8 @@ grep -q "commands saturated [0-9]* steps (sum over the 2 seeds)" "$tmp/l.out" &&
 # --- one list of valid values: help texts, messages and the field table agree ---
 fields=$("$FSS_BIN" params --json | py 'import json,sys; print(json.load(sys.stdin)["control"]["kind"])')
 want="none|kinematic|dynamic|lqg|robust" # the field table's names less "user" (the C API's)
-"$FSS_BIN" simulate --help | grep -q -- "--control NAME .*: $want \[model control.kind" && ok || bad "simulate --help lists $want"
-"$FSS_BIN" stability --help | grep -q -- "--control NAME .*: $want \[model control.kind" && ok || bad "stability --help lists $want"
+"$FSS_BIN" simulate --help >"$tmp/sh.txt"; grep -q -- "--control NAME .*: $want \[model control.kind" "$tmp/sh.txt" && ok || bad "simulate --help lists $want"
+"$FSS_BIN" stability --help >"$tmp/sh.txt"; grep -q -- "--control NAME .*: $want \[model control.kind" "$tmp/sh.txt" && ok || bad "stability --help lists $want"
 expect_fail "must be one of $want" "$FSS_BIN" simulate --control lqr
 expect_fail "must be one of $want" "$FSS_BIN" sweep --control lqr
 expect_fail "must be one of $want (the model field control.kind) (user: a controller of your own" "$FSS_BIN" simulate --control user

@@ -263,6 +263,12 @@ typedef struct {
     double model_angular_accel_noise_radps2_per_rthz[3]; /* the same on its angular acceleration, 1e-5 each */
     double integral_time_s;          /* integral action on the measured terminal position (the pose and the SAS's
                                         encoders): the LQR weighs its integral with the scale terminal_m x this; 0: none */
+    double alignment_max_s;          /* initial alignment (docs/lqg.md): the run starts with the time-varying Kalman
+                                        filter from a wide prior on the accelerometer's and gyro's biases, until its
+                                        bias covariances come within 4x of the steady state's or for this long; then
+                                        the steady-state gains. 0: none (the steady-state filter from t = 0) */
+    double alignment_accel_bias_prior_mps2;  /* the alignment's prior std of each accelerometer bias, 0.02 (2 mg) */
+    double alignment_gyro_bias_prior_radps;  /* the same for each gyro bias, 1e-3 (0.06 deg/s) */
     double design_delay_s;           /* the computation delay the design assumes (a pessimistic design model for delay
                                         robustness); 0, or below control.delay_s: control.delay_s */
     int track_design;                /* fss_lqg_track_design: tracking (fss_model_controller_track) designs about

@@ -66,6 +66,10 @@ typedef struct {
                                 pose the estimator could have fused did not come) */
     double fusion_gap_max_s; /* the largest age of the newest fused pose over the run (the run's start counts as
                                 a fused pose: the filter starts on its prior) */
+    /* the initial alignment (control.*.alignment_max_s; docs/lqg.md): the time it took (NAN: none, or not ended),
+     * and the biases it found then */
+    double alignment_s;
+    double alignment_accel_bias_mps2[3], alignment_gyro_bias_radps[3];
 } fss_lqg_pose_stats;
 void fss_lqg_pose_stats_get(const fss_lqg *c, fss_lqg_pose_stats *out);
 

@@ -111,6 +111,9 @@ int fss_lqg_transfer(fss_lqg *dst, const fss_lqg *src)
     dst->n_received = src->n_received, dst->n_fused = src->n_fused, dst->n_late = src->n_late;
     dst->n_dropped = src->n_dropped, dst->n_before = src->n_before;
     dst->lost_steps = src->lost_steps, dst->age_max = src->age_max;
+    /* (the alignment: its state, and the filter's mode; both designs' steady-state gains are their own) */
+    dst->aligning = src->aligning, dst->frozen = src->frozen, dst->align_steps = src->align_steps;
+    memcpy(dst->align_b, src->align_b, sizeof dst->align_b);
     memcpy(dst->xh, src->xh, sizeof dst->xh);
     memcpy(dst->P, src->P, sizeof dst->P);
     memcpy(dst->e_prev, src->e_prev, sizeof dst->e_prev);
@@ -142,6 +145,11 @@ void fss_lqg_pose_stats_get(const fss_lqg *c, fss_lqg_pose_stats *out)
     out->before_start = c->n_before;
     out->fusion_lost_s = (double)c->lost_steps * c->T;
     out->fusion_gap_max_s = (double)c->age_max * c->T;
+    out->alignment_s = c->align_max > 0 && c->align_steps >= 0 ? (double)c->align_steps * c->T : NAN;
+    for (int k = 0; k < 3; k++) {
+        out->alignment_accel_bias_mps2[k] = c->align_steps >= 0 ? c->align_b[k] : NAN;
+        out->alignment_gyro_bias_radps[k] = c->align_steps >= 0 ? c->align_b[3 + k] : NAN;
+    }
 }
 
 int fss_lqg_state_size(const fss_lqg *c)
@@ -289,6 +297,38 @@ static void lqg_init(void *ctx, const fss_model *m)
     memset(c->yp_held, 0, sizeof c->yp_held);
     memcpy(c->P, c->P0, sizeof c->P);
     memcpy(c->hist, c->hist0, sizeof(kf_slot) * (size_t)(c->Lb + 1));
+    c->align_steps = -1;
+    memset(c->align_b, 0, sizeof c->align_b);
+    c->aligning = c->align_max > 0;
+    c->frozen = !c->aligning;
+    if (c->aligning) /* the time-varying filter from the steady state's covariances, the biases' widened */
+        for (int k = 0; k < 3; k++) {
+            double pa = c->w->alignment_accel_bias_prior_mps2, pg = c->w->alignment_gyro_bias_prior_radps;
+            for (int j = 0; j < NE; j++) {
+                c->P[(E_BA + k) * NE + j] = c->P[j * NE + E_BA + k] = 0;
+                c->P[(E_BG + k) * NE + j] = c->P[j * NE + E_BG + k] = 0;
+            }
+            c->P[(E_BA + k) * NE + E_BA + k] = pa * pa;
+            c->P[(E_BG + k) * NE + E_BG + k] = pg * pg;
+        }
+}
+
+/* The initial alignment's end: its bias covariances within 4x of the steady state's (2x in std), or its longest
+ * time; the filter then runs on its steady-state gains from the estimate it reached. */
+static void alignment_check(fss_lqg *c)
+{
+    int done = c->n >= c->align_max;
+    if (!done) {
+        done = 1;
+        for (int k = 0; k < 3 && done; k++)
+            done = c->P[(E_BA + k) * NE + E_BA + k] <= 4 * c->P0[(E_BA + k) * NE + E_BA + k] &&
+                   c->P[(E_BG + k) * NE + E_BG + k] <= 4 * c->P0[(E_BG + k) * NE + E_BG + k];
+    }
+    if (!done) return;
+    c->aligning = 0;
+    c->frozen = 1;
+    c->align_steps = c->n;
+    for (int k = 0; k < 3; k++) c->align_b[k] = c->xh[E_BA + k], c->align_b[3 + k] = c->xh[E_BG + k];
 }
 
 /* Tracking (meas->ref_active; docs/tracking.md): the design is about the nominal pose, so the controller
@@ -405,6 +445,7 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
         lqg_track_frame(m, meas, &mt, &Q);
         meas = &mt;
     }
+    if (c->aligning) alignment_check(c);
     int S = c->Lb + 1;
     long n = c->n;
     kf_slot *slot = &c->hist[n % S], *prev = n > 0 ? &c->hist[(n - 1) % S] : NULL;

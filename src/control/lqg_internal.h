@@ -52,6 +52,10 @@ struct fss_lqg {
     double e_prev[NU], cbuf[MAX_DELAY_STEPS][NU];
     double xi[3];      /* the integral of the measured terminal position (m s) */
     double yp_held[6]; /* the newest pose fused (its value until the next: the integral's reading) */
+    long align_max;    /* initial alignment: its longest, in steps (0: none) */
+    int aligning;      /* 1 while the time-varying filter of the alignment runs */
+    long align_steps;  /* the steps it took (-1: not ended) */
+    double align_b[6]; /* the biases it found: accelerometer 3, gyro 3 */
     kf_slot *hist; /* Lb + 1 slots (a ring; the sampled-loop analysis sees the newest L + 1, the only ones
                       on-time poses reach) */
     kf_slot *hist0; /* the preconditioned history (covariances) a run starts from */

@@ -304,6 +304,7 @@ int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
     c->Lb = (int)floor((d->sensors.pose_latency_s + w->latency_margin_s) / T + 0.5);
     if (c->Lb < c->L) c->Lb = c->L;
     c->ni = w->integral_time_s > 0 ? 3 : 0;
+    c->align_max = (long)floor(w->alignment_max_s / T + 0.5);
     c->nz = NX + NU + NU * nd + 3 + c->ni;
     size_t nz = (size_t)c->nz;
     c->K = malloc(sizeof(double) * NU * nz);

@@ -64,6 +64,16 @@ json_t *fss_sim_stats_object(const fss_sim_summary *s)
     json_object_set_new(o, "poses_before_start", e ? json_integer(s->poses_before_start) : json_null());
     json_object_set_new(o, "pose_fusion_lost_s", e ? json_real(s->pose_fusion_lost_s) : json_null());
     json_object_set_new(o, "pose_fusion_gap_max_s", e ? json_real(s->pose_fusion_gap_max_s) : json_null());
+    /* the initial alignment (docs/lqg.md): the time it took and the biases it found, null without one */
+    int al = e && isfinite(s->alignment_s);
+    json_object_set_new(o, "alignment_s", al ? json_real(s->alignment_s) : json_null());
+    json_t *ba = al ? json_array() : json_null(), *bg = al ? json_array() : json_null();
+    for (int k = 0; al && k < 3; k++) {
+        json_array_append_new(ba, json_real(s->alignment_accel_bias_mps2[k]));
+        json_array_append_new(bg, json_real(s->alignment_gyro_bias_radps[k]));
+    }
+    json_object_set_new(o, "alignment_accel_bias_mps2", ba);
+    json_object_set_new(o, "alignment_gyro_bias_radps", bg);
     return o;
 }
 

@@ -224,6 +224,9 @@ fss_model_def fss_default_model_def(fss_preset preset)
     set3(d.control.lqg.model_angular_accel_noise_radps2_per_rthz, 1e-5, 1e-5, 1e-5);
     d.control.lqg.integral_time_s = 0.0;          /* no integral action */
     d.control.lqg.design_delay_s = 0.0;           /* the model's control.delay_s */
+    d.control.lqg.alignment_max_s = 0.0;          /* no initial alignment */
+    d.control.lqg.alignment_accel_bias_prior_mps2 = 0.02; /* 2 mg: a navigation-grade accelerometer's turn-on bias x10 */
+    d.control.lqg.alignment_gyro_bias_prior_radps = 1e-3;
     d.control.lqg.track_design = FSS_LQG_TRACK_SCHEDULED; /* tracking: re-designed along the plan (docs/tracking.md) */
     d.control.lqg.track_interval_s = 600.0;
     /* command limits: 10 m/s^2 on the 3.7 t end effector is ~37 kN, what one leg's margin
@@ -240,6 +243,7 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.control.robust = d.control.lqg;
     d.control.robust.integral_time_s = 10.0; /* the offset of a wrong model's statics, removed within ~a minute */
     d.control.robust.design_delay_s = 0.04;  /* a delay margin above 50 ms */
+    d.control.robust.alignment_max_s = 60.0; /* the biases found at start (fast's statistics begin at 300 s) */
     d.control.robust.command_mps2 = 0.2;     /* with it, the input disk margin the longer delay costs */
     set3(d.control.robust.model_accel_noise_mps2_per_rthz, 1e-2, 1e-2, 1e-4); /* horizontal: cable modes */
     set3(d.control.robust.model_angular_accel_noise_radps2_per_rthz, 1e-4, 1e-4, 1e-4);
