@@ -357,10 +357,11 @@ static int run(report_ctx *ctx)
     if (st) return st;
 
     /* ---- the response: uncontrolled and lqg (designed on the physical preset), fast beside physical ---- */
-    enum { NV = 5 };
+    enum { NV = 7 };
     static const char *const vname[NV] = {"physical, no control", "physical, lqg (its own design)",
                                           "fast, no control", "fast, lqg designed on physical",
-                                          "fast, lqg designed on fast with straight cables"};
+                                          "fast, lqg designed on fast with straight cables",
+                                          "physical, robust (its own design)", "fast, robust designed on physical"};
     int N = rs_seeds(ctx);
     if (N > 3) N = 3; /* (a fast run with lqg costs about 6 CPU-s) */
     rs_run *runs = calloc((size_t)(NV * N), sizeof *runs);
@@ -370,17 +371,18 @@ static int run(report_ctx *ctx)
     }
     /* the designs: the physical preset's, and the truth preset's own parameters with straight cables (30 t, drive
      * sides in series, the 3-D wind's aerodynamic damping in its linearisation; no chains: fss linearize has none) */
-    fss_model_def design = P->def, design2 = F->def;
+    fss_model_def design = P->def, design2 = F->def, design3 = P->def;
     design.control.kind = design2.control.kind = FSS_CONTROL_LQG;
+    design3.control.kind = FSS_CONTROL_ROBUST;
     design2.cable.model = FSS_CABLE_STRAIGHT;
     design2.cable.structural_damping_modes = FSS_DAMPING_PLATFORM;
     for (int v = 0; v < NV; v++) {
-        fss_model_def d = v < 2 ? P->def : F->def;
-        d.control.kind = v == 1 || v >= 3 ? FSS_CONTROL_LQG : FSS_CONTROL_NONE;
+        fss_model_def d = v < 2 || v == 5 ? P->def : F->def;
+        d.control.kind = v >= 5 ? FSS_CONTROL_ROBUST : v == 1 || v >= 3 ? FSS_CONTROL_LQG : FSS_CONTROL_NONE;
         if (ctx->quick) d.sim.duration_s = rs_duration(ctx, v < 2 ? P : F), d.sim.stats_from_s = 0;
         rs_seed_runs(runs + v * N, N, &d);
         for (int k = 0; k < N; k++) {
-            runs[v * N + k].design = v == 3 ? &design : v == 4 ? &design2 : NULL;
+            runs[v * N + k].design = v == 3 ? &design : v == 4 ? &design2 : v == 6 ? &design3 : NULL;
             if (k == 0) runs[v * N + k].trace_every = 10;
         }
     }
@@ -418,6 +420,12 @@ static int run(report_ctx *ctx)
     report_row_add(ctx, "fast_lqg_own_terminal_rms", "terminal RMS error, lqg designed on fast with straight cables, run in "
                    "preset fast", "mm", NAN, CMP_AT_MOST, req_rms_mm);
     rs_set_stat(ctx, "fast_lqg_own_terminal_rms", rms[4], "the same seeds");
+    report_row_add(ctx, "physical_robust_terminal_rms", "terminal RMS error, robust (its own design), preset physical, "
+                   "v10 = 4 m/s", "mm", NAN, CMP_AT_MOST, req_rms_mm);
+    rs_set_stat(ctx, "physical_robust_terminal_rms", rms[5], "600 s from rest, statistics from t = 0 (docs/lqg.md)");
+    report_row_add(ctx, "fast_robust_terminal_rms", "terminal RMS error, robust designed on physical, run in preset fast",
+                   "mm", NAN, CMP_AT_MOST, req_rms_mm);
+    rs_set_stat(ctx, "fast_robust_terminal_rms", rms[6], "the same seeds (docs/lqg.md: the Monte Carlo over the uncertainty set)");
     report_text(ctx,
                 "The lqg controller designed on the engineer's model (physical: straight massless cables, scalar "
                 "gust at one point) runs on the truth plant: terminal error %.2f mm RMS against %.2f mm on its own "
@@ -437,26 +445,29 @@ static int run(report_ctx *ctx)
     char foot[256];
     fig.footer = report_footer_models(ctx, P, F, foot, sizeof foot);
     rp_panel *p1 = rp_add_panel(&fig, "No control", "t (s)", "terminal error x (mm)");
-    rp_panel *p2 = rp_add_panel(&fig, "lqg (designed on physical)", "t (s)", "terminal error x (mm)");
+    rp_panel *p2 = rp_add_panel(&fig, "lqg and robust (designed on physical)", "t (s)", "terminal error x (mm)");
     if (!ctx->quick) {
         rp_add_marker(p1, RP_MARK_VLINE, F->def.sim.stats_from_s, 0, "fast: statistics from here");
         rp_add_marker(p2, RP_MARK_VLINE, F->def.sim.stats_from_s, 0, NULL);
     }
     double *ym[NV] = {0};
-    for (int v = 0; v < 4 && !st; v++) {
+    static const int drawn[5] = {0, 1, 2, 3, 6}; /* (and robust on fast beside lqg) */
+    for (int q5 = 0; q5 < 5 && !st; q5++) {
+        int v = drawn[q5];
         const rs_trace *tr = &runs[v * N].tr;
         if (!(ym[v] = rs_buffer(ctx, tr->n > 0 ? tr->n : 1))) st = 2;
         for (int i = 0; !st && i < tr->n; i++) ym[v][i] = tr->v[TR_EX][i] * 1e3;
         if (!st) {
-            rp_series *q = rp_add_series(v % 2 ? p2 : p1, tr->v[TR_T], ym[v], tr->n, v < 2 ? "physical" : "fast (truth plant)");
-            if (q) q->color = v < 2 ? 1 : 2, q->width = 1.2;
+            rp_series *q = rp_add_series(v == 6 || v % 2 ? p2 : p1, tr->v[TR_T], ym[v], tr->n,
+                                         v == 6 ? "fast, robust" : v < 2 ? "physical" : "fast (truth plant)");
+            if (q) q->color = v == 6 ? 3 : v < 2 ? 1 : 2, q->width = 1.2;
         }
     }
     if (!st)
         st = report_figure(ctx, "fast_response",
                            "Terminal error along the wind, first seed: the physical preset (from rest) and the truth "
                            "plant fast (from the mean-wind equilibrium), without control and with lqg designed on the "
-                           "physical preset.",
+                           "physical preset; below also robust designed on the physical preset, on fast.",
                            &fig);
     for (int v = 0; v < NV; v++) free(ym[v]);
     free(vals);

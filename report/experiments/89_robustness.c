@@ -15,13 +15,13 @@
 #include "fss/robustness.h"
 #include "io/outputs_json.h"
 
-enum { NCTL = 4, CHUNK = 8, NDRV = 8 };
+enum { NCTL = 5, LQG = 3, CHUNK = 8, NDRV = 8 };
 static const char *const ctl_name[NCTL] = {"kinematic", "dynamic, lambda = 2.6", "dynamic, lambda = 2.6, delay compensation",
-                                           "lqg"};
+                                           "lqg", "robust"};
 
 static void set_controller(fss_model_def *d, int c)
 {
-    d->control.kind = c == 0 ? FSS_CONTROL_KINEMATIC : c == 3 ? FSS_CONTROL_LQG : FSS_CONTROL_DYNAMIC;
+    d->control.kind = c == 0 ? FSS_CONTROL_KINEMATIC : c == 3 ? FSS_CONTROL_LQG : c == 4 ? FSS_CONTROL_ROBUST : FSS_CONTROL_DYNAMIC;
     d->control.gain = d->control.gain_rot = 2.6;
     d->control.delay_compensation = c == 2 ? FSS_DELAY_EXTRAPOLATE : FSS_DELAY_NONE;
 }
@@ -142,7 +142,7 @@ static int run(report_ctx *ctx)
                          kmin >= 0 ? mtext(a[6], 48, g->channels[kmin].gain_margin_high, "%.3g", 1) : "-",
                          kmin >= 0 ? g->channels[kmin].name : "-");
     }
-    const fss_margins *lq[2] = {&res[NCTL - 1].mg, &res[2 * NCTL - 1].mg};
+    const fss_margins *lq[2] = {&res[LQG].mg, &res[NCTL + LQG].mg};
     for (int k = 0; k < 2; k++) {
         char id[48], q[160];
         snprintf(id, sizeof id, "lqg_input_disk_margin_%s", fss_preset_name(k));
@@ -165,7 +165,7 @@ static int run(report_ctx *ctx)
     int samples = (int)report_pick(ctx, 48, 8), nchunk = (samples + CHUNK - 1) / CHUNK;
     double dur = report_pick(ctx, 120, 20);
     fss_model_def nom = ctx->physical->def, des;
-    set_controller(&nom, 3);
+    set_controller(&nom, LQG);
     nom.sim.duration_s = dur;
     if (!rs_design_def(ctx, &nom, &des)) des = nom;
     char err[400] = "";
