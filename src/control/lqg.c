@@ -159,6 +159,11 @@ int fss_lqg_state_size(const fss_lqg *c)
 
 void fss_lqg_state_io(fss_lqg *c, double *x, int set)
 {
+    /* the analysed loop is the steady-state one: a state set from outside ends an initial alignment */
+    if (set && c->aligning) {
+        c->aligning = 0;
+        c->frozen = 1;
+    }
     struct {
         double *p;
         int n;
