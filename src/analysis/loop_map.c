@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "control/ctrl_ops.h"
 #include "fss/cable.h"
 #include "fss/design.h"
 #include "sim/sim_hooks.h"
@@ -179,6 +180,7 @@ int loop_map_open(const fss_model *m0, const fss_controller *c, int tap, loop_ma
     d.sensors.pose_latency_jitter_s = 0;
     d.wind.generator = FSS_GEN_FILTER; /* unused (the wind is replaced by zero) but cheap to create */
     d.sim.start = FSS_START_REST;
+    d.control.lqg.alignment_max_s = d.control.robust.alignment_max_s = 0; /* (the model's own: its steady state) */
     /* warm-up: whole periods covering the pose latency, so that the analysed period sees poses that
      * were taken after t = 0 (the lqg filter skips earlier ones) */
     int lat = m0->timing.pose_latency_steps, warm = P * (1 + (lat + P - 1) / P);
@@ -209,6 +211,9 @@ int loop_map_open(const fss_model *m0, const fss_controller *c, int tap, loop_ma
     if (!st) st = c ? fss_sim_create(L->m, &run, &L->work, err, errlen) : fss_model_sim_create(L->m, &L->work, err, errlen);
     /* the wind replaced by zero (wind.model = field: by its aerodynamic damping about the mean wind), and no
      * wind on the lumped chains either */
+    /* the analysed loop is the controller's steady state: a start-up transient (lqg's initial alignment) ended */
+    const ctrl_ops *ops = ctrl_ops_of(c);
+    if (!st && ops && ops->steady) ops->steady(c->ctx);
     if (!st) st = fss_sim_set_wind_linear_(L->base, err, errlen);
     if (!st) fss_sim_set_still_air_(L->base);
     if (!st) {

@@ -22,6 +22,9 @@ typedef struct {
     void (*free)(void *ctx);
     /* what its estimator did with the poses of this run (NULL: it has none); out is a fss_lqg_pose_stats */
     void (*pose_stats)(const void *ctx, fss_lqg_pose_stats *out);
+    /* the loop analyses' controller from now on: its steady state, any start-up transient ended (lqg: the
+     * initial alignment's time-varying filter); NULL: it has none */
+    void (*steady)(void *ctx);
 } ctrl_ops;
 
 /* The first member of a library controller's context. */

@@ -157,13 +157,18 @@ int fss_lqg_state_size(const fss_lqg *c)
     return NE + NU + NU * c->nd + (c->ni ? 3 + 6 : 0) + (c->L + 1) * (NE + NKNOWN + 6);
 }
 
+/* The steady-state controller from now on (ctrl_ops.steady): an initial alignment ended where it is, unrecorded. */
+static void lqg_steady(void *ctx)
+{
+    fss_lqg *c = ctx;
+    c->aligning = 0;
+    c->frozen = 1;
+}
+
 void fss_lqg_state_io(fss_lqg *c, double *x, int set)
 {
     /* the analysed loop is the steady-state one: a state set from outside ends an initial alignment */
-    if (set && c->aligning) {
-        c->aligning = 0;
-        c->frozen = 1;
-    }
+    if (set && c->aligning) lqg_steady(c);
     struct {
         double *p;
         int n;
@@ -589,7 +594,8 @@ static void ops_state_io(void *ctx, double *x, int set) { fss_lqg_state_io(ctx, 
 static long ops_saturated(const void *ctx) { return fss_lqg_saturated_steps(ctx); }
 static void ops_free(void *ctx) { fss_lqg_free(ctx); }
 static void ops_pose_stats(const void *ctx, fss_lqg_pose_stats *out) { fss_lqg_pose_stats_get(ctx, out); }
-const ctrl_ops lqg_ctrl_ops = {lqg_init, ops_copy, ops_state_size, ops_state_io, ops_saturated, ops_free, ops_pose_stats};
+const ctrl_ops lqg_ctrl_ops = {lqg_init,      ops_copy, ops_state_size, ops_state_io,
+                               ops_saturated, ops_free, ops_pose_stats, lqg_steady};
 
 /* the memory through fss_controller's state callbacks: fss_lqg_state_io's */
 static int pub_state_size(const void *ctx) { return fss_lqg_state_size(ctx); }

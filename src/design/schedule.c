@@ -101,7 +101,7 @@ static void sched_pose_stats(const void *ctx, fss_lqg_pose_stats *out)
 }
 
 static const ctrl_ops sched_ops = {sched_init, sched_copy, sched_state_size, sched_state_io, sched_saturated, sched_free,
-                                   sched_pose_stats};
+                                   sched_pose_stats, NULL};
 
 int lqg_schedule_create(const fss_model *design, int n, const fss_track_point *p, fss_controller *out, char *err,
                         size_t errlen)

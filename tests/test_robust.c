@@ -1,0 +1,169 @@
+/* The robust controller (control.kind = robust, docs/lqg.md "The robust controller"): lqg's runtime with its own
+ * weights. Checks that would catch a wrong plumbing or a wrong equation:
+ * - robust with every control.robust field at lqg's value is lqg, bit for bit (the kinds differ only by weights);
+ * - integral action removes the steady offset a wrong design model leaves (design cables 20 % stiffer than the
+ *   truth's, the mean wind): the mean terminal error over the last 200 s falls to a small fraction of lqg's;
+ * - the initial alignment finds an accelerometer bias it was not told (1 mg on x) to within 5 %, ends before its
+ *   longest time, and says so in the summary (lqg: none, NAN);
+ * - the loop analyses see the steady-state controller: fss stability of robust with and without the alignment
+ *   gives the same growth rate (an aligning, time-varying filter is not the analysed loop);
+ * - the integrators are controller state: the state size grows by 3 integrals + the 6 of the held pose. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fss/design.h"
+#include "fss/fss.h"
+#include "fss/linear.h"
+#include "fss/lqg.h"
+#include "fss/sim.h"
+#include "test.h"
+
+static fss_model *make(const fss_model_def *d)
+{
+    fss_model *m = malloc(sizeof *m);
+    char err[512];
+    int st = fss_model_init(m, d, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    return m;
+}
+
+typedef struct {
+    double t0, sum[3];
+    long n;
+} mean_acc;
+
+static void on_step(const fss_sim_record *r, void *user)
+{
+    mean_acc *a = user;
+    if (r->t_s < a->t0) return;
+    for (int k = 0; k < 3; k++) a->sum[k] += r->terminal_error_m[k];
+    a->n++;
+}
+
+/* one run of truth t with the controller designed on d; the mean terminal error from t0 */
+static void run(const fss_model *t, const fss_model *d, double t0, fss_sim_summary *sum, double mean[3])
+{
+    char err[512];
+    fss_controller c;
+    int st = fss_model_controller(d, &c, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    mean_acc a = {t0, {0, 0, 0}, 0};
+    st = fss_sim_run(t, &c, sum, on_step, &a, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    for (int k = 0; k < 3; k++) mean[k] = a.n ? a.sum[k] / (double)a.n : NAN;
+    fss_controller_free(&c);
+}
+
+static void test_robust_is_lqg_with_its_weights(void)
+{
+    fss_model_def a = fss_default_model_def(FSS_PRESET_PHYSICAL), b = a;
+    a.control.kind = FSS_CONTROL_LQG;
+    b.control.kind = FSS_CONTROL_ROBUST;
+    b.control.robust = b.control.lqg;
+    a.sim.duration_s = b.sim.duration_s = 60;
+    fss_model *ma = make(&a), *mb = make(&b);
+    fss_sim_summary sa, sb;
+    double m1[3], m2[3];
+    run(ma, ma, 0, &sa, m1);
+    run(mb, mb, 0, &sb, m2);
+    CHECK(sa.terminal_error_rms_m == sb.terminal_error_rms_m);
+    CHECK(sa.pointing_error_rms_arcmin == sb.pointing_error_rms_arcmin);
+    CHECK(memcmp(m1, m2, sizeof m1) == 0);
+    /* and the defaults differ where docs/lqg.md says */
+    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    CHECK(d.control.robust.integral_time_s > 0 && d.control.lqg.integral_time_s == 0);
+    CHECK(d.control.robust.design_delay_s > d.control.delay_s);
+    free(ma), free(mb);
+}
+
+static void test_integral_removes_the_offset(void)
+{
+    fss_model_def t = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    t.sim.duration_s = 400;
+    t.wind.kappa = 1e-9; /* the mean wind alone: a steady load */
+    t.sensors.pose_noise_m = 0;
+    fss_model_def dl = t, di = t;
+    dl.control.kind = di.control.kind = FSS_CONTROL_LQG;
+    dl.cable.modulus_pa = di.cable.modulus_pa = 1.2 * t.cable.modulus_pa; /* a wrong design model */
+    di.control.lqg.integral_time_s = 10;
+    t.control.kind = FSS_CONTROL_LQG;
+    fss_model *mt = make(&t), *ml = make(&dl), *mi = make(&di);
+    fss_sim_summary s;
+    double el[3], ei[3];
+    run(mt, ml, 200, &s, el);
+    CHECK(!s.diverged);
+    run(mt, mi, 200, &s, ei);
+    CHECK(!s.diverged);
+    double nl = sqrt(el[0] * el[0] + el[1] * el[1] + el[2] * el[2]), ni = sqrt(ei[0] * ei[0] + ei[1] * ei[1] + ei[2] * ei[2]);
+    printf("mean terminal error over 200-400 s: lqg %.3g mm, with integral action %.3g mm\n", nl * 1e3, ni * 1e3);
+    CHECK_MSG(nl > 1e-5, "the wrong design model should leave an offset: %g m", nl);
+    CHECK_MSG(ni < 0.1 * nl, "integral action: %g m against %g m", ni, nl);
+    free(mt), free(ml), free(mi);
+}
+
+static void test_alignment(void)
+{
+    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    d.sim.duration_s = 80;
+    d.control.kind = FSS_CONTROL_ROBUST;
+    d.sensors.accel_bias_mps2[0] = 0.0098; /* 1 mg, not told to the design */
+    fss_model *m = make(&d);
+    fss_sim_summary s;
+    double mean[3];
+    run(m, m, 0, &s, mean);
+    printf("alignment: %.2f s, accelerometer bias found %.4g %.4g %.4g m/s^2\n", s.alignment_s, s.alignment_accel_bias_mps2[0],
+           s.alignment_accel_bias_mps2[1], s.alignment_accel_bias_mps2[2]);
+    CHECK(isfinite(s.alignment_s) && s.alignment_s > 0 && s.alignment_s < d.control.robust.alignment_max_s);
+    NEAR_REL(s.alignment_accel_bias_mps2[0], 0.0098, 0.05);
+    CHECK(fabs(s.alignment_accel_bias_mps2[1] - d.sensors.accel_bias_mps2[1]) < 5e-4);
+    free(m);
+    d.control.kind = FSS_CONTROL_LQG;
+    m = make(&d);
+    run(m, m, 0, &s, mean);
+    CHECK(isnan(s.alignment_s) && isnan(s.alignment_accel_bias_mps2[0]));
+    free(m);
+}
+
+static void test_analysis_sees_the_steady_loop(void)
+{
+    fss_model_def a = fss_default_model_def(FSS_PRESET_PHYSICAL), b;
+    a.control.kind = FSS_CONTROL_ROBUST;
+    b = a;
+    b.control.robust.alignment_max_s = 0;
+    fss_model *ma = make(&a), *mb = make(&b);
+    char err[512];
+    fss_controller ca, cb;
+    CHECK(fss_model_controller(ma, &ca, err, sizeof err) == FSS_OK);
+    CHECK(fss_model_controller(mb, &cb, err, sizeof err) == FSS_OK);
+    fss_stability sa, sb;
+    int st = fss_loop_stability(ma, &ca, &sa, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    st = fss_loop_stability(mb, &cb, &sb, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    printf("robust loop: growth %.6g 1/s (aligning at start), %.6g 1/s (no alignment)\n", sa.max_growth_rate_per_s,
+           sb.max_growth_rate_per_s);
+    CHECK(sa.max_growth_rate_per_s < 0);
+    NEAR(sa.max_growth_rate_per_s, sb.max_growth_rate_per_s, 1e-9);
+    /* the state: lqg's with the design's longer delay, plus 3 integrals and the held pose */
+    fss_model_def c = b;
+    c.control.robust.integral_time_s = 0;
+    fss_model *mc = make(&c);
+    fss_controller cc;
+    CHECK(fss_model_controller(mc, &cc, err, sizeof err) == FSS_OK);
+    CHECK(cb.state_size(cb.ctx) == cc.state_size(cc.ctx) + 9);
+    fss_stability_free(&sa);
+    fss_stability_free(&sb);
+    fss_controller_free(&ca), fss_controller_free(&cb), fss_controller_free(&cc);
+    free(ma), free(mb), free(mc);
+}
+
+int main(void)
+{
+    test_robust_is_lqg_with_its_weights();
+    test_integral_removes_the_offset();
+    test_alignment();
+    test_analysis_sees_the_steady_loop();
+    printf("%d passed, %d failed\n", test_passed_, test_failed_);
+    return test_failed_ ? 1 : 0;
+}
