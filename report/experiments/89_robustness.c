@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "experiments/loops.h"
 #include "experiments/runs.h"
 #include "experiments/series.h"
 #include "figures/figure.h"
@@ -26,38 +27,6 @@ static void set_controller(fss_model_def *d, int c)
     d->control.delay_compensation = c == 2 ? FSS_DELAY_EXTRAPOLATE : FSS_DELAY_NONE;
 }
 
-/* one controller's margins (a unit of the parallel batch: plain bytes) */
-typedef struct {
-    int rc;
-    char err[240];
-    fss_margins mg;
-} margin_result;
-
-typedef struct {
-    const report_ctx *ctx;
-    const fss_model_def *def; /* [2 * NCTL] */
-    margin_result *res;
-} margin_batch;
-
-static int margin_unit(int i, void *user)
-{
-    const margin_batch *b = user;
-    margin_result *r = &b->res[i];
-    memset(r, 0, sizeof *r);
-    fss_model_def dd;
-    int design = rs_design_def(b->ctx, &b->def[i], &dd);
-    fss_model *m = malloc(sizeof *m), *md = malloc(sizeof *md);
-    fss_controller c = {0};
-    r->rc = !m || !md ? FSS_ERR_NOMEM : fss_model_init(m, &b->def[i], r->err, sizeof r->err);
-    if (!r->rc) r->rc = fss_model_init(md, design ? &dd : &b->def[i], r->err, sizeof r->err);
-    if (!r->rc) r->rc = fss_model_controller(md, &c, r->err, sizeof r->err);
-    if (!r->rc) r->rc = fss_loop_margins(m, &c, &r->mg, r->err, sizeof r->err);
-    fss_controller_free(&c);
-    free(m);
-    free(md);
-    return 0; /* told by rc */
-}
-
 /* the Monte Carlo in chunks of CHUNK samples (one seed each): a unit designs the controller once */
 typedef struct {
     const fss_model_def *nominal, *design;
@@ -70,12 +39,7 @@ typedef struct {
 static int mc_unit(int k, void *user)
 {
     const mc_batch *b = user;
-    unsigned char *skip = malloc((size_t)b->samples);
-    if (!skip) return b->rc[k] = FSS_ERR_NOMEM;
-    for (int i = 0; i < b->samples; i++) skip[i] = i / CHUNK != k;
-    fss_sweep_opts so = {0, 1, skip, NULL, NULL, NULL, NULL};
-    b->rc[k] = fss_robustness_run(b->nominal, b->design, b->u, 1, b->samples, 1, 1, &so, b->runs, NULL, NULL, NULL, 0);
-    free(skip);
+    b->rc[k] = rs_robustness_part(b->nominal, b->design, b->u, b->samples, k * CHUNK, CHUNK, b->runs, NULL, 0);
     return 0;
 }
 
@@ -93,7 +57,7 @@ static int run(report_ctx *ctx)
     int st = 0;
     /* ---- the margins ---- */
     fss_model_def defs[2 * NCTL];
-    margin_result *res = calloc(2 * NCTL, sizeof *res);
+    rs_margin_result *res = calloc(2 * NCTL, sizeof *res);
     if (!res) {
         snprintf(ctx->err, sizeof ctx->err, "out of memory");
         return 2;
@@ -103,8 +67,7 @@ static int run(report_ctx *ctx)
             defs[k * NCTL + c] = pm[k]->def;
             set_controller(&defs[k * NCTL + c], c);
         }
-    margin_batch mb = {ctx, defs, res};
-    st = report_parallel(ctx, 2 * NCTL, margin_unit, &mb, &(report_slots){res, sizeof *res, sizeof *res, 2 * NCTL}, 1);
+    st = rs_margins_all(ctx, defs, 2 * NCTL, res);
     for (int i = 0; i < 2 * NCTL && !st; i++)
         if (res[i].rc) {
             snprintf(ctx->err, sizeof ctx->err, "margins (%s, %s): %s", fss_preset_name(i / NCTL), ctl_name[i % NCTL], res[i].err);
