@@ -20,7 +20,7 @@
 #include "figures/figure.h"
 
 enum { NCTL = 4, NCASE = 3, DYN = 1, LQG = 2, ROB = 3, CHUNK = 4, ERRLEN = 200 };
-static const char *const ctl_name[NCTL] = {"none", "dynamic, lambda = 2.6 (the paper's law)", "lqg", "robust"};
+static const char *const ctl_name[NCTL] = {"none", "dynamic (the paper's law), lambda = 2.6", "lqg", "robust"};
 static const fss_control_kind ctl_kind[NCTL] = {FSS_CONTROL_NONE, FSS_CONTROL_DYNAMIC, FSS_CONTROL_LQG, FSS_CONTROL_ROBUST};
 /* the plants; [1] for a controller with a design model: designed on physical */
 static const char *const case_name[2][NCASE] = {{"nominal physical", "nominal fast", "Monte Carlo around fast"},
@@ -124,6 +124,14 @@ static const char *num(char *buf, size_t n, double v, double scale)
     snprintf(buf, n, "%.3g", v * scale);
     return buf;
 }
+/* median / 95th percentile / worst (v[3]) as text; one "diverged" when the median did */
+static const char *triple(char *buf, size_t n, const double *v, double scale)
+{
+    char a[3][32];
+    if (isinf(v[0])) return snprintf(buf, n, "diverged"), buf;
+    snprintf(buf, n, "%s / %s / %s", num(a[0], 32, v[0], scale), num(a[1], 32, v[1], scale), num(a[2], 32, v[2], scale));
+    return buf;
+}
 /* a margin: "inf" when none is lost */
 static const char *margin(char *buf, size_t n, double v, double scale)
 {
@@ -132,25 +140,18 @@ static const char *margin(char *buf, size_t n, double v, double scale)
     return buf;
 }
 
-/* the margin columns of controller c's nominal physical row */
-static void margin_cells(const rs_margin_result *r, int c, char a[4][64])
+/* the margins of controller c's nominal physical loop, as text */
+static void margin_text(const rs_margin_result *r, int c, char *out, size_t n)
 {
     const fss_margins *g = &r->mg;
-    if (c == 0) {
-        for (int k = 0; k < 4; k++) snprintf(a[k], 64, "no feedback");
-    } else if (r->rc) {
-        snprintf(a[0], 64, "error");
-        for (int k = 1; k < 4; k++) snprintf(a[k], 64, "-");
-    } else if (!g->stable) {
-        snprintf(a[0], 64, "unstable (growth %+.2e 1/s)", g->max_growth_rate_per_s);
-        for (int k = 1; k < 4; k++) snprintf(a[k], 64, "-");
-    } else {
-        char h[32];
-        snprintf(a[0], 64, "%.3g .. %s", g->input.gain_low, margin(h, sizeof h, g->input.gain_high, 1));
-        margin(a[1], 64, g->input.phase_deg, 1);
-        margin(a[2], 64, g->input_delay_margin_s, 1e3);
-        margin(a[3], 64, g->output_delay_margin_s, 1e3);
-    }
+    char a[4][32];
+    if (c == 0) snprintf(out, n, "no feedback");
+    else if (r->rc) snprintf(out, n, "error: %s", r->err);
+    else if (!g->stable) snprintf(out, n, "unstable (growth %+.2e 1/s)", g->max_growth_rate_per_s);
+    else
+        snprintf(out, n, "%.3g .. %s, +-%s deg; %s / %s ms", g->input.gain_low, margin(a[0], 32, g->input.gain_high, 1),
+                 margin(a[1], 32, g->input.phase_deg, 1), margin(a[2], 32, g->input_delay_margin_s, 1e3),
+                 margin(a[3], 32, g->output_delay_margin_s, 1e3));
 }
 
 static void sweep_runs_of(const rs_run *r, int n, fss_sweep_run *out)
@@ -262,41 +263,43 @@ static int run(report_ctx *ctx)
 
     /* ---- the table ---- */
     report_block *t = NULL;
-    if (!st)
-        t = report_table_begin(
-            ctx, "study",
-            "Every controller on FAST as it is, v10 = 4 m/s: the nominal physical preset (its own design), the nominal "
-            "truth plant fast (lqg and robust designed on physical; none and the dynamic law have no design model) and "
-            "truth models drawn around fast from the default uncertainty set (designed on the nominal physical preset; "
-            "fss robustness --model F --design-model P --uncertainty default). Requirements: terminal RMS <= 10 mm, "
-            "pointing RMS <= 8 arcmin, no limit exceeded, not diverged; a diverged run counts as infinite error; SAS "
-            "travel and leg force (with gravity): the largest of the runs that did not diverge; the margins: of the "
-            "nominal physical loop (fss margins --preset physical --control C: input disk margin, every SAS channel at "
-            "once; the smallest loop-at-a-time delay margins at the SAS command and at the measurements)",
-            "controller\tplant\truns\trequirements met\tdiverged\tterminal RMS median (mm)\t95th percentile (mm)\tworst "
-            "(mm)\tpointing RMS median (arcmin)\t95th percentile (arcmin)\tworst (arcmin)\tSAS travel max (mm)\tleg force "
-            "max (kN)\tinput disk margin: gain\tinput disk margin: phase (deg)\tdelay margin, input (ms)\tdelay margin, "
-            "output (ms)");
+    if (!st) {
+        report_text(ctx,
+                    "Every controller at v10 = 4 m/s on three plants: the nominal physical preset (its own design), the "
+                    "nominal truth plant fast (lqg and robust designed on physical; none and the dynamic law have no "
+                    "design model) and %d truth models drawn around fast from the default uncertainty set (fss robustness "
+                    "--model F --design-model P --uncertainty default, F the preset fast, P the preset physical). A run "
+                    "meets the requirements with terminal RMS <= 10 mm, pointing RMS <= 8 arcmin, no limit exceeded and "
+                    "not diverged; a diverged run counts as infinite error. SAS travel and leg force (with gravity) are "
+                    "the largest of the runs that did not diverge. The margins are those of the nominal physical loop "
+                    "(fss margins --preset physical --control C): the input disk margin (every SAS channel at once) and "
+                    "the smallest loop-at-a-time delay margins at the SAS command and at the measurements.",
+                    S);
+        t = report_table_begin(ctx, "study",
+                               "Every controller on FAST as it is: nominal physical, nominal fast, and the Monte Carlo "
+                               "around fast (designed on physical)",
+                               "controller\tplant\truns\trequirements met\tdiverged\tterminal RMS median / 95th percentile / "
+                               "worst (mm)\tpointing RMS median / 95th percentile / worst (arcmin)\tSAS travel max (mm)\tleg "
+                               "force max (kN)\tmargins of the nominal physical loop: input disk gain, phase; delay, input / "
+                               "output");
+    }
     for (int c = 0; c < NCTL && t; c++)
         for (int k = 0; k < NCASE; k++) {
             const cell *e = &cl[c][k];
-            char mg[4][64], b[8][32];
-            margin_cells(&mres[c], c, mg);
-            if (k) /* (the margins are the nominal physical loop's) */
-                for (int j = 0; j < 4; j++) snprintf(mg[j], 64, "-");
+            char mg[160] = "-", b[2][32], tx[2][112];
+            if (!k) margin_text(&mres[c], c, mg, sizeof mg); /* (the nominal physical loop's, on its row) */
             if (e->err[0]) {
-                report_table_row(t, "%s\t%s\terror: %s\t-\t-\t-\t-\t-\t-\t-\t-\t-\t-\t%s\t%s\t%s\t%s", ctl_name[c],
-                                 case_name[has_design(c)][k], e->err, mg[0], mg[1], mg[2], mg[3]);
+                report_table_row(t, "%s\t%s\terror: %s\t-\t-\t-\t-\t-\t-\t%s", ctl_name[c], case_name[has_design(c)][k],
+                                 e->err, mg);
                 continue;
             }
             char runs_txt[64];
             if (e->failed) snprintf(runs_txt, sizeof runs_txt, "%d (%d could not start)", e->n, e->failed);
             else snprintf(runs_txt, sizeof runs_txt, "%d", e->n);
-            report_table_row(t, "%s\t%s\t%s\t%d (%.0f %%)\t%d\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s", ctl_name[c],
-                             case_name[has_design(c)][k], runs_txt, e->met, 100.0 * e->met / e->n, e->diverged, num(b[0], 32, e->te[0], 1e3),
-                             num(b[1], 32, e->te[1], 1e3), num(b[2], 32, e->te[2], 1e3), num(b[3], 32, e->pe[0], 1),
-                             num(b[4], 32, e->pe[1], 1), num(b[5], 32, e->pe[2], 1), num(b[6], 32, e->sas_m, 1e3),
-                             num(b[7], 32, e->leg_N, 1e-3), mg[0], mg[1], mg[2], mg[3]);
+            report_table_row(t, "%s\t%s\t%s\t%d (%.0f %%)\t%d\t%s\t%s\t%s\t%s\t%s", ctl_name[c], case_name[has_design(c)][k],
+                             runs_txt, e->met, 100.0 * e->met / e->n, e->diverged, triple(tx[0], sizeof tx[0], e->te, 1e3),
+                             triple(tx[1], sizeof tx[1], e->pe, 1), num(b[0], 32, e->sas_m, 1e3),
+                             num(b[1], 32, e->leg_N, 1e-3), mg);
         }
 
     /* ---- rows: the Monte Carlo of lqg and robust ---- */
