@@ -39,7 +39,7 @@ assert not missing, f"PNGs not referenced by report.html: {sorted(missing)}"
 for name in ("fig05_mean_wind fig06_spectrum fig08_wind_force fig13_step_responses fig14_platform_offsets "
              "fig15_terminal_offsets fig17_kinematic_error fig18_kinematic_feedback fig19_kinematic_leg1 "
              "fig20_gain_sweep fig21_feedback_force fig22_terminal_errors fig23_leg_forces fig24_sas_motion "
-             "seeds_spread presets_gain_sweep cables_focal_cap require_check").split():
+             "seeds_spread presets_gain_sweep cables_focal_cap require_check study_cdf").split():
     assert name + ".png" in refs, f"{name}.png missing"
     assert name + ".svg" in refs, f"{name}.svg missing"
 assert "Not yet implemented" not in html and "Failed:" not in html, "an experiment did not run"
@@ -70,7 +70,7 @@ for r in s["rows"]:
 for phrase in ("table below", "table above", "figure below", "figure above"):
     assert phrase not in html, phrase
 for anchor in ("summary", "fig13", "fig14", "fig17", "fig20", "fig21", "seeds", "sensitivity", "presets", "cables",
-               "require"):
+               "study", "require"):
     assert f'href="#{anchor}"' in html and (f'id="{anchor}"' in html or f"id={anchor}>" in html), anchor
 PY
 
@@ -130,7 +130,7 @@ for r in s["rows"]:
     assert isinstance(v, (int, float)) and math.isfinite(v), f"{r['id']}: fss {v!r}"
     assert r["fss_spread"] is None or math.isfinite(r["fss_spread"]), r
 tables = {t["id"]: t for t in s["tables"]}
-for i in ("modes", "best_gain_why", "seeds", "sensitivity", "presets", "require"):
+for i in ("modes", "best_gain_why", "seeds", "sensitivity", "presets", "require", "study"):
     assert i in tables and tables[i]["rows"], f"table {i} missing or empty"
     assert all(len(r) == len(tables[i]["columns"]) for r in tables[i]["rows"]), f"table {i}: ragged rows"
 assert all(r["rule"] for r in s["rows"]), "a row without its comparison rule"
@@ -193,6 +193,50 @@ print(f"report rows = their own runs: terminal RMS {rows['terminal_rms_none']['f
       f"lowest mode {rows['freq_lowest']['fss']:.4f} Hz")
 PY
 
+# the study section: every controller on every plant, each once (none, the dynamic law, lqg, robust x nominal
+# physical, nominal fast, the Monte Carlo around fast), and its Monte Carlo of lqg and robust = fss robustness
+# run on its own (designed on physical, truth models around fast: the quick report's samples of 30 s from t = 0)
+if [ -z "${FSS_SANITIZED:-}" ]; then
+  echo '{"preset": "fast"}' >"$tmp/F.json"
+  echo '{"preset": "physical"}' >"$tmp/P.json"
+  S=$(/usr/bin/python3 -c '
+import json, sys
+t = {t["id"]: t for t in json.load(open(sys.argv[1]))["tables"]}["study"]
+print(t["rows"][2][2])' "$out/summary.json") || bad "the study table"
+  for c in lqg robust; do
+    "$FSS_BIN" robustness --model "$tmp/F.json" --design-model "$tmp/P.json" --control "$c" --uncertainty default \
+      --samples "$S" --duration 30 --stats-from 0 --jobs 1 --json >"$tmp/mc_$c.json" 2>/dev/null || bad "robustness --control $c"
+  done
+  /usr/bin/python3 - "$out/summary.json" "$tmp" <<'PY' && ok || bad "the study section's Monte Carlo differs from fss robustness run on its own"
+import json, sys
+s, d = json.load(open(sys.argv[1])), sys.argv[2]
+t = {t["id"]: t for t in s["tables"]}["study"]
+col = {c: i for i, c in enumerate(t["columns"])}
+ctl = [r[0] for r in t["rows"]]
+assert len(t["rows"]) == 12 and len(set(ctl)) == 4 and all(ctl.count(c) == 3 for c in set(ctl)), ctl
+assert all(len(r) == len(t["columns"]) for r in t["rows"]), "ragged rows"
+rows = {r["id"]: r for r in s["rows"]}
+for c in ("lqg", "robust"):
+    r = [r for r in t["rows"] if r[0] == c and r[1].startswith("Monte Carlo")]
+    assert len(r) == 1, (c, r)
+    r = r[0]
+    j = json.load(open(f"{d}/mc_{c}.json"))
+    mm = lambda v: "diverged" if v is None else "%.3g" % (v * 1e3)
+    am = lambda v: "diverged" if v is None else "%.3g" % v
+    te, pe = j["terminal_error_rms_m"], j["pointing_error_rms_arcmin"]
+    three = lambda q, f: "diverged" if q["median"] is None else " / ".join(f(q[k]) for k in ("median", "p95", "worst"))
+    want = {"runs": str(j["runs"]), "requirements met": "%d (%.0f %%)" % (j["met"], 100.0 * j["met"] / j["runs"]),
+            "diverged": str(j["diverged"]), "terminal RMS median / 95th percentile / worst (mm)": three(te, mm),
+            "pointing RMS median / 95th percentile / worst (arcmin)": three(pe, am)}
+    for k, v in want.items():
+        assert r[col[k]] == v, (c, k, r[col[k]], "fss robustness:", v)
+    assert rows[f"study_{c}_met_fraction"]["fss"] == j["met_fraction"], (rows[f"study_{c}_met_fraction"], j["met_fraction"])
+    if te["median"] is not None:
+        assert abs(rows[f"study_{c}_terminal_median"]["fss"] - te["median"] * 1e3) <= 1e-9 * te["median"] * 1e3
+print("study: the Monte Carlo of lqg and robust = fss robustness's")
+PY
+fi
+
 # the docs' slow blocks (the full report's tables and numbers, docs-gen) still run on a report: every
 # command finds its table, row and column, and each table's header is the docs' (the numbers of a
 # quick report differ; test_docs_report compares those with a full report)
@@ -207,13 +251,14 @@ left=$(find "$out" -name '*.tmp.*' -o -name '*.part' | head -3)
 # -- thread determinism and the progress watchdog -- are left to the Release pass: each extra report
 # costs minutes there. The rerun into the same directory and the physical preset still run.
 san=${FSS_SANITIZED:-}
-# ... and the reruns there skip the three sections that dominate a sanitized run (lqg design, the
-# stability maps, both presets, and the truth plant's lumped runs: minutes under ASan); the first
+# ... and the reruns there skip the four sections that dominate a sanitized run (lqg design, the
+# stability maps, both presets, and the truth plant's lumped runs, also in the study's Monte Carlo:
+# minutes under ASan); the first
 # report above ran them under ASan.
 light=()
 if [ -n "$san" ]; then
   keys=$("$FSS_BIN" report --only nope --out "$tmp/x" 2>&1 | sed -n 's/.*(one of \(.*\))$/\1/p' | tr -d ' ')
-  light=(--only "$(tr , '\n' <<<"$keys" | grep -vxE 'controllers|stability|fast' | paste -sd, -)")
+  light=(--only "$(tr , '\n' <<<"$keys" | grep -vxE 'controllers|stability|fast|study' | paste -sd, -)")
   [ -n "$keys" ] && [ "${light[1]}" != "$keys" ] && ok || bad "the experiment keys from the --only message: '$keys'"
 fi
 # deterministic: the same rows with one thread and several, also re-using the directory
