@@ -278,7 +278,14 @@ int lqg_design_check(const fss_model *m, char *err, size_t errlen)
                                   "every step (1/sim.dt_s = %g Hz)", d->sensors.accel_rate_hz, 1.0 / T);
         return FSS_ERR_INVALID;
     }
-    return fss_linearize_supported_(m, err, errlen);
+    int st = fss_linearize_supported_(m, err, errlen);
+    if (st && err && m->def.cable.model == FSS_CABLE_LUMPED) { /* what to do about it */
+        size_t n = strlen(err);
+        snprintf(err + n, errlen > n ? errlen - n : 0, "; control.kind=%s is designed on a model with straight or catenary "
+                 "cables: give one with --design-model (e.g. {\"preset\": \"physical\"}; docs/lqg.md)",
+                 fss_control_name(m->def.control.kind));
+    }
+    return st;
 }
 
 int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
