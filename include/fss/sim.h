@@ -105,9 +105,9 @@ typedef struct {
     long poses_before_start;            /* not fused: taken before t = 0 (a latency at the run's start) */
     double pose_fusion_lost_s;          /* time during which the newest fused pose was older than the estimator's
                                            history plus one pose period (a pose it could have fused did not come) */
+    double pose_fusion_gap_max_s;       /* the largest age of the newest fused pose (the longest without news) */
     double alignment_s;                 /* the controller's initial alignment: the time it took (NAN: none) */
     double alignment_accel_bias_mps2[3], alignment_gyro_bias_radps[3]; /* the biases it found (NAN: none) */
-    double pose_fusion_gap_max_s;       /* the largest age of the newest fused pose (the longest without news) */
 } fss_sim_summary;
 
 /* Why a run stopped early. A diverging simulation is a result, not an error. */

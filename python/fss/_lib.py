@@ -55,6 +55,8 @@ typedef struct {
     long poses_before_start;
     double pose_fusion_lost_s;
     double pose_fusion_gap_max_s;
+    double alignment_s;
+    double alignment_accel_bias_mps2[3], alignment_gyro_bias_radps[3];
 } fss_sim_summary;
 
 typedef struct fss_stability fss_stability;
