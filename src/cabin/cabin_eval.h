@@ -11,6 +11,15 @@
  * read): no round trip through the Z-Y-X angles. */
 int cabin_kinematics_rp(const fss_model *m, const fss_cabin_motion *in, const double BRP[3][3], fss_cabin_kin *k);
 
+/* SAS leg i (0..5) from the end effector's pose and twist relative to the base, in {B} (a leg's length does not
+ * depend on the base's motion): its length L = |B S_i| (A.5, A.6), sliding rate L' = s_i . B S_i' (A.8, A.10
+ * without the base's terms) and the affine map of its acceleration from the relative acceleration
+ * acc = [B t_P''; B eps_P]: L'' = J . acc + c (A.12, A.16 in {B}), J = [s_i; (B R_P p_i) x s_i] (unit in its first
+ * three entries), c = (|B S_i'|^2 - L'^2) / L + s_i . (B w_P x (B w_P x B R_P p_i)). FSS_ERR_SINGULAR for a leg of
+ * zero length. */
+int cabin_sas_leg_rate(const fss_sas_def *sd, int i, const double tP_m[3], const double BRP[3][3], const double vP_mps[3],
+                       const double wP_radps[3], double *L_m, double *Ldot_mps, double J[6], double *c_mps2);
+
 /* How cabin_dynamics_ex reads the bodies' motion from the kinematics k. */
 typedef struct {
     int statics;           /* 1: every body at rest (only gravity acts: a = w = eps = 0) */

@@ -5,6 +5,7 @@
  * not rotate this is the paper's (A.11). Its derivative A_i adds the base-spin terms to
  * (A.17). Leg parts are named by the joint they hang from: the base-side part at
  * B_i + T_i r (sas.leg_base_side), the platform-side part at P_i + T_i r (sas.leg_platform_side). */
+#include "cabin/cabin_eval.h"
 #include "cabin/cabin_internal.h"
 #include "math/rotation.h"
 
@@ -100,6 +101,26 @@ int cabin_sas_kinematics(const fss_model *m, const fss_cabin_motion *in, m3 BRP,
     cabin_body_set(&k->body[FSS_BODY_END_EFFECTOR], sd->end_effector.mass_kg, v3_add(tP, eo),
                    cabin_point_vel(vP, wP, eo), cabin_point_acc(aP, wP, eP, eo), RP, wP, eP,
                    m3_load(sd->end_effector.inertia_kgm2));
+    return FSS_OK;
+}
+
+int cabin_sas_leg_rate(const fss_sas_def *sd, int i, const double tP_m[3], const double BRP[3][3], const double vP_mps[3],
+                       const double wP_radps[3], double *L_m, double *Ldot_mps, double J[6], double *c_mps2)
+{
+    v3 brp = m3_mulv(m3_load(BRP), v3_load(sd->platform_points_m[i]));  /* B R_P p_i */
+    v3 bS = v3_add(v3_sub(v3_load(tP_m), v3_load(sd->base_points_m[i])), brp); /* (A.5) */
+    double L = v3_norm(bS);                                                /* (A.6) */
+    if (!(L > 1e-9)) return FSS_ERR_SINGULAR;
+    v3 s = v3_scale(bS, 1.0 / L);                                          /* (A.7) */
+    v3 w = v3_load(wP_radps);
+    v3 bSd = v3_add(v3_load(vP_mps), v3_cross(w, brp));                   /* (A.8) in {B} */
+    double Ld = v3_dot(s, bSd);                                            /* (A.10) */
+    /* (A.16) with (A.12) in {B}: L'' = (|S'|^2 - L'^2) / L + s . (t_P'' + eps x r + w x (w x r)) */
+    v3 rs = v3_cross(brp, s); /* s . (eps x r) = eps . (r x s) */
+    J[0] = s.x, J[1] = s.y, J[2] = s.z, J[3] = rs.x, J[4] = rs.y, J[5] = rs.z;
+    *c_mps2 = (v3_dot(bSd, bSd) - Ld * Ld) / L + v3_dot(s, v3_cross(w, v3_cross(w, brp)));
+    *L_m = L;
+    *Ldot_mps = Ld;
     return FSS_OK;
 }
 
