@@ -345,8 +345,13 @@ int cmd_simulate(int argc, char **argv)
         if (sum.tracking)
             printf("; tracking the plan over %.0f s of its %.0f s: winch speed max %.4g m/s, cable tensions %.0f to %.0f N",
                    sum.t_end_s, plan_s, sum.winch_speed_max_mps, sum.cable_tension_min_N, sum.cable_tension_max_N);
-        if (sum.poses_lost)
-            printf("; %ld of %ld poses lost (sensors.pose_dropout_*)", sum.poses_lost, sum.poses_sampled);
+        if (sum.poses_lost > sum.poses_lost_outage)
+            printf("; %ld of %ld poses lost (sensors.pose_dropout_*)", sum.poses_lost - sum.poses_lost_outage, sum.poses_sampled);
+        if (sum.pose_outage_events)
+            printf("; %ld poses lost in the pose outage (sensors.pose_outage_*)", sum.poses_lost_outage);
+        if (sum.leg_saturated_steps)
+            printf("; leg %d at its speed limit in %ld steps, %ld times (sas.leg_saturated)", m->def.sas.leg_saturated,
+                   sum.leg_saturated_steps, sum.leg_saturation_events);
         if (sum.pose_estimator && (sum.poses_late || sum.poses_dropped))
             printf("; estimator: %ld poses fused late, %ld dropped", sum.poses_late, sum.poses_dropped);
         if (sum.pose_estimator && sum.pose_fusion_lost_s > 0)

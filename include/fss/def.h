@@ -178,6 +178,11 @@ typedef struct {
     double theta_b_rad;           /* B-axis angle (default 0, Sect. 2) */
 } fss_cabin_def;
 
+/* How the SAS executes a command that would drive its saturated leg past its speed limit (docs/sim.md,
+ * "Faults"): the nearest feasible end-effector acceleration (the minimum-norm change), or every other leg its own
+ * commanded acceleration (legs servoed each on its own, unaware of the limit). */
+typedef enum { FSS_LEG_SATURATION_NEAREST = 0, FSS_LEG_SATURATION_LEGS } fss_leg_saturation_response;
+
 /* Rigid Stewart manipulator (SAS): App. A and B. */
 typedef struct {
     double base_points_m[6][3];       /* b_i in {B} (App. B) */
@@ -198,6 +203,10 @@ typedef struct {
                                          between the command and the servo, 1 */
     double transport_delay_s;         /* an extra transport delay after control.delay_s, any length (between steps:
                                          the delayed held command's mean over the step, a linear interpolation), 0 */
+    int leg_saturated;                /* a saturated leg (1..6; 0: none): its length rate cannot exceed
+                                         leg_saturation_speed_mps in magnitude (docs/sim.md, "Faults") */
+    double leg_saturation_speed_mps;  /* that leg's speed limit; 0: the leg is stuck at its length */
+    int leg_saturation_response;      /* fss_leg_saturation_response: nearest | legs */
 } fss_sas_def;
 
 /* Sensors for the controllers (Sect. 8). */
@@ -240,6 +249,9 @@ typedef struct {
                                           lost one is lost too with probability 1 - 1 / burst), 1 */
     double pose_latency_jitter_s;      /* latency jitter: each pose sample is delivered an extra U(0, jitter) late
                                           (rounded to whole steps); it carries its true measurement time, 0 */
+    double pose_outage_start_s;        /* a pose outage (docs/sim.md, "Faults"): no pose is delivered while t is in
+                                          [start, start + duration), 0 */
+    double pose_outage_duration_s;     /* its duration; 0: none */
 } fss_sensor_def;
 
 /* The lqg controller's design weights (Bryson's rule: each a scale whose square's inverse is the

@@ -106,6 +106,12 @@ typedef struct {
     double pose_fusion_lost_s;          /* time during which the newest fused pose was older than the estimator's
                                            history plus one pose period (a pose it could have fused did not come) */
     double pose_fusion_gap_max_s;       /* the largest age of the newest fused pose (the longest without news) */
+    /* The truth's faults of the whole run (docs/sim.md, "Faults"): the pose outage ... */
+    long pose_outage_events;            /* outage windows (sensors.pose_outage_*) in which a pose was lost: 0 or 1 */
+    long poses_lost_outage;             /* of poses_lost, lost to the outage */
+    /* ... and the saturated leg (sas.leg_saturated) */
+    long leg_saturated_steps;           /* steps whose executed SAS acceleration its speed limit changed */
+    long leg_saturation_events;         /* entries into the limit (a step limited after one that was not) */
 } fss_sim_summary;
 
 /* Why a run stopped early. A diverging simulation is a result, not an error. */

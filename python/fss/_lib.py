@@ -55,6 +55,10 @@ typedef struct {
     long poses_before_start;
     double pose_fusion_lost_s;
     double pose_fusion_gap_max_s;
+    long pose_outage_events;
+    long poses_lost_outage;
+    long leg_saturated_steps;
+    long leg_saturation_events;
 } fss_sim_summary;
 
 typedef struct fss_stability fss_stability;

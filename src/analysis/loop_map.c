@@ -177,6 +177,10 @@ int loop_map_open(const fss_model *m0, const fss_controller *c, int tap, loop_ma
     memset(d.sensors.pose_gm_sigma_rad, 0, sizeof d.sensors.pose_gm_sigma_rad);
     d.sensors.pose_dropout_probability = 0;
     d.sensors.pose_latency_jitter_s = 0;
+    /* the truth's faults off (docs/sim.md, "Faults"): the analysed loop is the nominal one; an outage makes it
+     * time-varying and a saturated leg is a limit, both outside a linear map */
+    d.sensors.pose_outage_duration_s = 0;
+    d.sas.leg_saturated = 0;
     d.wind.generator = FSS_GEN_FILTER; /* unused (the wind is replaced by zero) but cheap to create */
     d.sim.start = FSS_START_REST;
     /* warm-up: whole periods covering the pose latency, so that the analysed period sees poses that

@@ -64,6 +64,11 @@ json_t *fss_sim_stats_object(const fss_sim_summary *s)
     json_object_set_new(o, "poses_before_start", e ? json_integer(s->poses_before_start) : json_null());
     json_object_set_new(o, "pose_fusion_lost_s", e ? json_real(s->pose_fusion_lost_s) : json_null());
     json_object_set_new(o, "pose_fusion_gap_max_s", e ? json_real(s->pose_fusion_gap_max_s) : json_null());
+    /* the truth's faults of the whole run */
+    json_object_set_new(o, "pose_outage_events", json_integer(s->pose_outage_events));
+    json_object_set_new(o, "poses_lost_outage", json_integer(s->poses_lost_outage));
+    json_object_set_new(o, "leg_saturated_steps", json_integer(s->leg_saturated_steps));
+    json_object_set_new(o, "leg_saturation_events", json_integer(s->leg_saturation_events));
     return o;
 }
 

@@ -184,6 +184,10 @@ static fss_sas_def default_sas(void)
     /* the truth's actuator imperfections, off (docs/sim.md): unit gains, no transport delay */
     for (int k = 0; k < 6; k++) s.actuator_gain[k] = 1.0;
     s.transport_delay_s = 0.0;
+    /* the truth's faults, off (docs/sim.md, "Faults"): no saturated leg */
+    s.leg_saturated = 0;
+    s.leg_saturation_speed_mps = 0.0;
+    s.leg_saturation_response = FSS_LEG_SATURATION_NEAREST;
     return s;
 }
 
@@ -206,6 +210,8 @@ fss_model_def fss_default_model_def(fss_preset preset)
     set3(d.sensors.pose_gm_tau_s, 10, 10, 10);
     set3(d.sensors.pose_gm_tau_rot_s, 10, 10, 10);
     d.sensors.pose_dropout_burst_samples = 1.0;
+    d.sensors.pose_outage_start_s = 0.0; /* no pose outage (docs/sim.md, "Faults") */
+    d.sensors.pose_outage_duration_s = 0.0;
     d.control.kind = FSS_CONTROL_NONE;
     d.control.gain = 2.6;     /* Sect. 8.2 */
     d.control.gain_rot = 2.6; /* Sect. 8.2: one lambda for both */

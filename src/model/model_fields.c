@@ -55,6 +55,7 @@ static const char *const delay_names[] = {"none", "extrapolate", NULL};
 static const char *const track_design_names[] = {"scheduled", "plan-mid", "nominal", NULL};
 static const char *const reaction_names[] = {"inertial", "minus-static", NULL};
 static const char *const cable_model_names[] = {"straight", "catenary", "lumped", NULL};
+static const char *const leg_saturation_names[] = {"nearest", "legs", NULL};
 static const char *const tilt_split_names[] = {"tension-centre", "max-min-tension", "min-rotator", "proportional", "cable-first", "tension-centre-2d", "tension-centre-all", NULL};
 
 const model_field model_fields[] = {
@@ -169,6 +170,12 @@ const model_field model_fields[] = {
         "truth only: gain of each command channel (a_x..a_z, eps_x..eps_z in {B}); 1 = ideal (both presets)"),
     NUM("sas.transport_delay_s", sas.transport_delay_s, BOUNDED, 0, 1, "s",
         "truth only: extra delay after control.delay_s, linearly interpolated between steps; 0 (both presets)"),
+    INT("sas.leg_saturated", sas.leg_saturated, 0, 6, "1",
+        "truth only: a leg (1..6) whose length rate is limited to sas.leg_saturation_speed_mps; 0 = none (both presets)"),
+    NUM("sas.leg_saturation_speed_mps", sas.leg_saturation_speed_mps, BOUNDED, 0, 10, "m/s",
+        "truth only: the saturated leg's speed limit; 0 = stuck at its length"),
+    ENUM("sas.leg_saturation_response", sas.leg_saturation_response, leg_saturation_names,
+         "truth only: at the limit, the nearest feasible end-effector acceleration (nearest) or the other legs as commanded (legs)"),
 
     NUM("sensors.pose_rate_hz", sensors.pose_rate_hz, POS_TO, 0, 1e6, "Hz", "Sect. 8.1"),
     NUM("sensors.pose_latency_s", sensors.pose_latency_s, BOUNDED, 0, 10, "s", "assumed: 0, as the paper"),
@@ -213,6 +220,10 @@ const model_field model_fields[] = {
         "truth only: mean length of a burst of lost samples (geometric); 1"),
     NUM("sensors.pose_latency_jitter_s", sensors.pose_latency_jitter_s, BOUNDED, 0, 10, "s",
         "truth only: each pose delivered an extra U(0, jitter) late, carrying its true measurement time; 0"),
+    NUM("sensors.pose_outage_start_s", sensors.pose_outage_start_s, BOUNDED, 0, 1e7, "s",
+        "truth only: a pose outage (e.g. total stations in fog) starts here; 0"),
+    NUM("sensors.pose_outage_duration_s", sensors.pose_outage_duration_s, BOUNDED, 0, 1e7, "s",
+        "truth only: no pose delivered while t is in [start, start + duration); 0 = none"),
 
     ENUM("control.kind", control.kind, control_names, "Sect. 8"),
     NUM("control.gain", control.gain, BOUNDED, -100, 100, "1", "Sect. 8.2: lambda"),

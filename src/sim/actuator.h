@@ -1,6 +1,7 @@
 /* The SAS actuator (docs/sim.md): the computation delay control.delay_s, the truth's transport delay
- * sas.transport_delay_s and channel gains sas.actuator_gain, and the servo's first-order lag
- * sas.servo_bandwidth_hz between the controller's command and the acceleration the SAS executes.
+ * sas.transport_delay_s and channel gains sas.actuator_gain, the servo's first-order lag
+ * sas.servo_bandwidth_hz between the controller's command and the acceleration the SAS executes, and the
+ * truth's saturated leg sas.leg_saturated.
  * Included by the step's translation unit (step.c) only, so its call there stays inline. */
 #ifndef FSS_SIM_ACTUATOR_H
 #define FSS_SIM_ACTUATOR_H
@@ -48,13 +49,14 @@ static inline void actuate(fss_sim *s)
     double fc = m->def.sas.servo_bandwidth_hz;
     if (!(fc > 0)) {
         s->st.exec = c;
-        return;
+    } else {
+        double a = m->timing.servo_alpha;
+        for (int i = 0; i < 3; i++) {
+            s->st.exec.a_mps2[i] += a * (c.a_mps2[i] - s->st.exec.a_mps2[i]);
+            s->st.exec.e_radps2[i] += a * (c.e_radps2[i] - s->st.exec.e_radps2[i]);
+        }
     }
-    double a = m->timing.servo_alpha;
-    for (int i = 0; i < 3; i++) {
-        s->st.exec.a_mps2[i] += a * (c.a_mps2[i] - s->st.exec.a_mps2[i]);
-        s->st.exec.e_radps2[i] += a * (c.e_radps2[i] - s->st.exec.e_radps2[i]);
-    }
+    if (m->def.sas.leg_saturated) sim_leg_saturate(s); /* (the servo's lag continues from the acceleration executed) */
 }
 
 #endif

@@ -97,15 +97,40 @@ static int pose_dropout(fss_sim *s)
     return lost;
 }
 
-/* A pose sample at step n (time t): its Gauss-Markov error, lost or not, then delivered now (taken
- * pose_latency_s ago) or, with latency jitter, queued to be delivered an extra U(0, jitter) later. */
+/* The truth's pose outage (sensors.pose_outage_start_s, _duration_s; docs/sim.md, "Faults"): 1 while t is in
+ * [start, start + duration) (t within the samples' tolerance, so that a sample at the window's start is in it). */
+static int pose_outage_at(const fss_sim *s, double t)
+{
+    const fss_sensor_def *sd = &s->m->def.sensors;
+    if (!(sd->pose_outage_duration_s > 0)) return 0;
+    double tt = t + 1e-9 * s->m->def.sim.dt_s;
+    return tt >= sd->pose_outage_start_s && tt < sd->pose_outage_start_s + sd->pose_outage_duration_s;
+}
+
+/* A pose lost to the outage at time t: counted (with its window, the first time). */
+static void pose_outage_lose(fss_sim *s)
+{
+    s->st.poses_lost++;
+    s->st.poses_lost_outage++;
+    if (!s->st.pose_outage_seen) s->st.pose_outage_events++;
+    s->st.pose_outage_seen = 1;
+}
+
+/* A pose sample at step n (time t): its Gauss-Markov error, lost (a dropout, the outage) or not, then delivered
+ * now (taken pose_latency_s ago) or, with latency jitter, queued to be delivered an extra U(0, jitter) later. The
+ * dropout chain advances in the outage too (its draws the same with or without one). */
 static void pose_sample(fss_sim *s, double t)
 {
     const fss_model *m = s->m;
     double gm[6];
     s->st.poses_sampled++;
     int has_gm = pose_gm_advance(s, t, gm);
-    if (pose_dropout(s)) {
+    int dropped = pose_dropout(s);
+    if (pose_outage_at(s, t)) {
+        pose_outage_lose(s);
+        return;
+    }
+    if (dropped) {
         s->st.poses_lost++;
         return;
     }
@@ -142,6 +167,10 @@ static void pose_deliver_queued(fss_sim *s, double t)
     memcpy(e, s->pose_queue[best], sizeof e);
     memcpy(s->pose_queue[best], s->pose_queue[--s->st.pose_pending], sizeof e);
     long age = s->st.n - (long)e[0];
+    if (pose_outage_at(s, t)) { /* taken before the outage, due in it: lost to it too */
+        pose_outage_lose(s);
+        return;
+    }
     if (age >= s->hist_n) { /* (cannot happen: the history covers the latency, the jitter and the queue's wait) */
         s->st.poses_lost++;
         return;

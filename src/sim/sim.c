@@ -93,6 +93,14 @@ int fss_sim_create(const fss_model *m, const fss_controller *controller, fss_sim
     int law = controller ? fss_builtin_kind(controller) : m->def.control.kind == FSS_CONTROL_USER ? -1 : m->def.control.kind;
     const fss_model *design = !controller ? m : law >= 0 ? ((const fss_builtin_ctx *)controller->ctx)->m : NULL;
     int continuous = law == FSS_CONTROL_KINEMATIC && design->def.control.kinematic_mode == FSS_KIN_CONTINUOUS;
+    if (continuous && m->def.sas.leg_saturated) {
+        if (err)
+            snprintf(err, errlen, "sas.leg_saturated=%d: a saturated leg limits the acceleration the SAS executes, and "
+                     "control.kinematic_mode=continuous (the ideal compensation: the SAS pose follows the platform) "
+                     "executes none; use another mode or controller, or sas.leg_saturated=0", m->def.sas.leg_saturated);
+        fss_sim_free(s);
+        return FSS_ERR_INVALID;
+    }
     int st = plant_init(&s->P, m, continuous, err, errlen);
     if (st) {
         fss_sim_free(s);
@@ -363,6 +371,11 @@ void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *o)
         o->pose_fusion_lost_s = ps.fusion_lost_s;
         o->pose_fusion_gap_max_s = ps.fusion_gap_max_s;
     }
+    /* the truth's faults */
+    o->pose_outage_events = s->st.pose_outage_events;
+    o->poses_lost_outage = s->st.poses_lost_outage;
+    o->leg_saturated_steps = s->st.leg_sat_steps;
+    o->leg_saturation_events = s->st.leg_sat_events;
 }
 
 void fss_sim_work(const fss_sim *s, double work_J[4]) { memcpy(work_J, s->st.y + PY_WORK, 4 * sizeof(double)); }

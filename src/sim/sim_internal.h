@@ -41,6 +41,11 @@ typedef struct {
     double pose_gm[6], t_pose_prev;
     int pose_gm_started, pose_in_burst, pose_pending;
     long poses_sampled, poses_lost, poses_delivered;
+    /* the truth's faults (docs/sim.md, "Faults"): the pose outage (sensors.h: 1 once a sample was lost to it; its
+     * windows that happened, the samples lost to them) and the saturated leg (actuator.h: 1 while limited; the
+     * steps limited, the entries into the limit) */
+    int pose_outage_seen, leg_sat_on;
+    long pose_outage_events, poses_lost_outage, leg_sat_steps, leg_sat_events;
     fss_measurement meas;
     /* inputs (inputs.h) */
     double wind_force;       /* the wind force of this step (N, along wind.direction) */
@@ -107,5 +112,9 @@ struct fss_sim {
     /* the run's state */
     sim_state st;
 };
+
+/* The truth's saturated leg (saturated_leg.c): limits s->st.exec, the acceleration the SAS executes over this step,
+ * where sas.leg_saturated's leg would pass its speed limit, and counts it. */
+void sim_leg_saturate(fss_sim *s);
 
 #endif

@@ -101,15 +101,15 @@ int fss_sim_step(fss_sim *s)
     }
     accumulate(s);
     /* a locked SAS's rows have zero derivative: they stay (the same values, not recomputed); so do
-     * the winches' rows without a track */
-    const int mid = s->st.locked ? PY_WORK : PY_SAS_T, end = s->st.in.tracking ? PY_N : PY_WINCH;
+     * the winches' rows without a track (a track unlocks the cabin: fss_sim_set_track) */
+    const int locked = s->st.locked, mid = locked ? PY_WORK : PY_SAS_T, end = s->st.in.tracking && !locked ? PY_N : PY_WINCH;
 #define RK_ROWS(stmt)                                   \
     do {                                                \
         for (int i = 0; i < PY_PLATFORM_N; i++) stmt;   \
         for (int i = mid; i < end; i++) stmt;           \
     } while (0)
     int st = 0;
-    if (s->st.locked) { /* no lumped cables, no track: the platform's and the work's rows */
+    if (locked) { /* no lumped cables, no track: the platform's and the work's rows */
         plant_derivative_platform(s->st.y, &s->st.ev, k1);
         RK_ROWS(yt[i] = s->st.y[i] + 0.5 * h * k1[i]);
         plant_eval_locked(&s->P, &s->st.in, t + 0.5 * h, yt, s->st.wind_force, 0, 0, &s->st.ev2);
