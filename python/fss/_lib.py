@@ -57,6 +57,10 @@ typedef struct {
     double pose_fusion_gap_max_s;
     double alignment_s;
     double alignment_accel_bias_mps2[3], alignment_gyro_bias_radps[3];
+    long pose_outage_events;
+    long poses_lost_outage;
+    long leg_saturated_steps;
+    long leg_saturation_events;
 } fss_sim_summary;
 
 typedef struct fss_stability fss_stability;
