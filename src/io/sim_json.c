@@ -74,6 +74,11 @@ json_t *fss_sim_stats_object(const fss_sim_summary *s)
     }
     json_object_set_new(o, "alignment_accel_bias_mps2", ba);
     json_object_set_new(o, "alignment_gyro_bias_radps", bg);
+    /* the truth's faults of the whole run */
+    json_object_set_new(o, "pose_outage_events", json_integer(s->pose_outage_events));
+    json_object_set_new(o, "poses_lost_outage", json_integer(s->poses_lost_outage));
+    json_object_set_new(o, "leg_saturated_steps", json_integer(s->leg_saturated_steps));
+    json_object_set_new(o, "leg_saturation_events", json_integer(s->leg_saturation_events));
     return o;
 }
 
