@@ -180,6 +180,11 @@ void fss_lumped_set_wind_velocities(fss_lumped *L, const double *V_mps) { L->Vf 
 
 int fss_lumped_drive(const fss_lumped *L) { return L->drive; }
 
+void fss_lumped_drive_stiffness(const fss_lumped *L, double kd_npm[6])
+{
+    for (int j = 0; j < 6; j++) kd_npm[j] = L->drive ? L->kd[j] : 0.0;
+}
+
 /* the wind is on (the statics include the drag at rest) */
 static int wind_on(const fss_lumped *L) { return L->drag_k > 0 && (L->Vf || L->ramp != 0 || L->gust != 0); }
 
@@ -296,10 +301,13 @@ int fss_lumped_static(fss_lumped *L, const fss_platform_state *p, double *yc, ch
         v3 D, Dv, rr, A = v3_load(c->base_points_m[j]);
         lumped_attach(L, p, CM33(R), j, &D, &Dv, &rr);
         double *x = yc + 3 * (size_t)j * nn, sj = 0.0;
-        /* start: the catenary's points at s = i ell (the straight chord if it has none) */
+        /* start: the catenary's points at s = i ell (the straight chord if it has none), of the chain's own
+         * length (the winches' on a track: far from the nominal pose the model's nominal length can be tens
+         * of metres off, and Newton from that shape does not converge) */
         fss_cable_end e;
         v3 S = v3_sub(D, A);
-        fss_cable_catenary_end(m, S, m->cable.unstretched_m[j], 0, &e);
+        const double L0 = L->ell[j] * L->n;
+        fss_cable_catenary_end(m, S, L0, 0, &e);
         double h = v3_dot(S, up);
         v3 eh = v3_unit(v3_axpy(-h, up, S));
         for (int i = 1; i <= nn; i++) {
@@ -308,7 +316,7 @@ int fss_lumped_static(fss_lumped *L, const fss_platform_state *p, double *yc, ch
                 q = v3_axpy((double)i / L->n, S, A);
             } else {
                 double xs, zs;
-                fss_catenary_point(&e.cat, m->cable.unstretched_m[j], w, EA, i * L->ell[j], &xs, &zs);
+                fss_catenary_point(&e.cat, L0, w, EA, i * L->ell[j], &xs, &zs);
                 q = v3_add(A, v3_add(v3_scale(eh, xs), v3_scale(up, zs)));
             }
             v3_store(q, x + 3 * (i - 1));
