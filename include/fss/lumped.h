@@ -61,6 +61,9 @@ void fss_lumped_set_wind(fss_lumped *L, double t_s, double gust_mps);
 void fss_lumped_set_wind_velocities(fss_lumped *L, const double *V_mps);
 /* 1 when the chains have drive sides (their pulley coordinates are part of the state). */
 int fss_lumped_drive(const fss_lumped *L);
+/* The drive sides' stiffness kd_j = EA / L_du,j (N/m; EA / 1 mm for a cable without one): at rest the span
+ * takes s_j = (T_1,j - Td0_j) / kd_j over the pulley (T_drive = Td0 + kd s). All 0 without drive sides. */
+void fss_lumped_drive_stiffness(const fss_lumped *L, double kd_npm[6]);
 
 /* The cables with the platform at pose p, node state yc: the cable forces on the platform
  * (out: tension_N = tension at D_j incl. the half element's weight, unit = chord unit,

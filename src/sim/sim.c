@@ -12,6 +12,7 @@
 #include "fss/cable_analysis.h"
 #include "fss/lqg.h"
 #include "fss/lumped.h"
+#include "fss/plan.h"
 #include "math/rotation.h"
 #include "sim/inputs.h"
 #include "sim/sim_internal.h"
@@ -238,6 +239,39 @@ int fss_sim_set_rotator_trajectory(fss_sim *s, int n, const double *t_s, const d
     return st;
 }
 
+/* Drive sides (fss/lumped.h): at rest the span takes s_j = (T_1,j - Td0_j) / kd_j of cable over the pulley
+ * from the drive side, Td0_j the first element's tension at the nominal pose. Where the planned pose's
+ * tension at the tower differs from the nominal pose's, the span would be longer by that much than the
+ * winch's length: the winches pay out s_j less, so that the span is the pose's (the catenary's tension at
+ * the anchor end T_A in both: the chains' own first-element tension differs from it by O(1/n), the same
+ * at both poses to first order). *out: a copy of p with those lengths (allocated). */
+static int drive_payout(const fss_sim *s, int n, const fss_track_point *p, fss_track_point **out, char *err,
+                        size_t errlen)
+{
+    const fss_model *m = s->m;
+    double kd[6], zero[3] = {0};
+    fss_lumped_drive_stiffness(s->P.lumped, kd);
+    fss_cable_inverse nom, inv;
+    int st = fss_cable_inverse_statics(m, m->def.cable.nominal_position_m, zero, m->def.cabin.theta_a_rad,
+                                       m->def.cabin.theta_b_rad, &nom, err, errlen);
+    fss_track_point *q = st ? NULL : malloc((size_t)n * sizeof *q);
+    if (!st && !q) st = FSS_ERR_NOMEM;
+    for (int i = 0; i < n && !st; i++) {
+        q[i] = p[i];
+        st = fss_cable_inverse_statics(m, p[i].platform_m, p[i].platform_phi_rad, p[i].theta_a_rad, p[i].theta_b_rad,
+                                       &inv, err, errlen);
+        /* (tension_phys_max_N: the anchor end's, the towers' tops being above the platform) */
+        for (int j = 0; j < 6 && !st; j++)
+            q[i].unstretched_m[j] -= (inv.tension_phys_max_N[j] - nom.tension_phys_max_N[j]) / kd[j];
+    }
+    if (st) {
+        free(q);
+        q = NULL;
+    }
+    *out = q;
+    return st;
+}
+
 int fss_sim_set_track(fss_sim *s, int n, const fss_track_point *p, char *err, size_t errlen)
 {
     const fss_model *m = s->m;
@@ -262,7 +296,10 @@ int fss_sim_set_track(fss_sim *s, int n, const fss_track_point *p, char *err, si
         fss_lumped_lengths(s->P.lumped, dL);
         for (int j = 0; j < 6; j++) dL[j] -= m->cable.unstretched_m[j];
     }
-    int st = fss_track_from_points(n, p, dL, &s->trk, err, errlen);
+    fss_track_point *pd = NULL; /* with drive sides: the points with the winches' lengths */
+    int st = s->P.lumped && fss_lumped_drive(s->P.lumped) ? drive_payout(s, n, p, &pd, err, errlen) : FSS_OK;
+    if (!st) st = fss_track_from_points(n, pd ? pd : p, dL, &s->trk, err, errlen);
+    free(pd);
     if (st) return st;
     s->st.in.tracking = 1;
     s->st.locked = 0; /* the rotator moves: the full cabin */
