@@ -145,6 +145,50 @@ static void test_still_offnominal(void)
     }
 }
 
+/* lumped cables far from the nominal pose: a still track at the planned pose of a 35 deg source (h = 0),
+ * windless, no control. There the shortest cable is about 223 m instead of 317 m: its chain's axial modes
+ * are above the RK4 step's limit (h omega_max 3.2 > 2.8) unless the step is cut into sub-steps; and with drive
+ * sides (the fast preset's cables) the tower tensions differ from the nominal ones by up to 220 kN, which
+ * pays up to 0.17 m of cable over the pulleys unless the winches take it back. Either way the platform
+ * left the pose by 0.3-1 m; held, it moves by millimetres (the chains' own start, as at the nominal pose). */
+static void test_lumped_far_pose(void)
+{
+    static const char *const names[2] = {"lumped", "lumped with drive sides (fast)"};
+    for (int k = 0; k < 2; k++) {
+        fss_model_def d = fss_default_model_def(k ? FSS_PRESET_FAST : FSS_PRESET_PHYSICAL);
+        d.cable.model = FSS_CABLE_LUMPED;
+        d.wind.v10_mps = 0.0;
+        d.control.kind = FSS_CONTROL_NONE;
+        d.sim.start = FSS_START_REST;
+        d.sim.stats_from_s = 0.0;
+        d.sim.duration_s = sanitized() ? 4.0 : 10.0;
+        fss_model *m = malloc(sizeof *m);
+        char err[512];
+        CHECK_MSG(fss_model_init(m, &d, err, sizeof err) == FSS_OK, "%s", err);
+        fss_plan_row row;
+        double dec = d.site.latitude_rad - 35.0 * M_PI / 180;
+        CHECK_MSG(fss_plan_row_at(m, dec, 0.0, 0.0, &row, err, sizeof err) == FSS_OK, "%s", err);
+        CHECK(row.flags == 0);
+        fss_track_point p[3];
+        memset(p, 0, sizeof p);
+        memcpy(p[0].platform_m, row.platform_m, sizeof p[0].platform_m);
+        memcpy(p[0].platform_phi_rad, row.platform_phi_rad, sizeof p[0].platform_phi_rad);
+        p[0].theta_a_rad = row.theta_a_rad;
+        p[0].theta_b_rad = row.theta_b_rad;
+        CHECK_MSG(fss_track_point_lengths(m, &p[0], NULL, err, sizeof err) == FSS_OK, "%s", err);
+        p[1] = p[2] = p[0];
+        p[1].t_s = 1, p[2].t_s = 2;
+        track_result r;
+        fss_sim_summary sum = run_track(m, p, 3, d.sim.duration_s, 0.0, &r);
+        printf("  still at the 35 deg pose (shortest cable %.0f m), %s: deviation from the pose at most %.3g mm, "
+               "tensions %.0f..%.0f kN\n", fmin(fmin(fmin(p[0].unstretched_m[0], p[0].unstretched_m[1]), fmin(p[0].unstretched_m[2], p[0].unstretched_m[3])), fmin(p[0].unstretched_m[4], p[0].unstretched_m[5])),
+               names[k], r.max_dev * 1e3, sum.cable_tension_min_N / 1e3, sum.cable_tension_max_N / 1e3);
+        CHECK(!sum.diverged);
+        CHECK_MSG(r.max_dev < 10e-3, "%s: %g m", names[k], r.max_dev);
+        free(m);
+    }
+}
+
 /* the winches keep their limits: a path that asks for more than they can give */
 static void test_winch_limits(void)
 {
@@ -414,6 +458,7 @@ int main(void)
 {
     test_lengths_hold_pose();
     test_still_offnominal();
+    test_lumped_far_pose();
     test_winch_limits();
     test_still_track_is_fixed_run();
     test_rotator_power();

@@ -55,6 +55,18 @@ static void lumped_update(fss_sim *s, double h)
     s->dyc_stage = s->kc[0];
 }
 
+/* RK4 sub-steps of the step h: the chains' axial modes are stable while h omega_max <= 2.5 (RK4's limit is
+ * 2.8; the check of plant_init at the model's lengths). A track shortens cables (omega_max ~ 1 / L):
+ * then the step is cut into the fewest equal sub-steps that keep the bound at the present winch
+ * lengths, the inputs held over all of them; 1 (the step itself) everywhere else. */
+static int chain_substeps(fss_sim *s, double h)
+{
+    if (!s->P.lumped || !s->st.in.tracking) return 1;
+    fss_lumped_set_lengths(s->P.lumped, s->st.y + PY_WINCH); /* (the first evaluation's: the same lengths) */
+    double hw = 0.5 * h * fss_lumped_substeps(s->P.lumped, 1.0); /* h omega_max, as plant_init */
+    return hw <= 2.5 ? 1 : (int)ceil(hw / 2.5);
+}
+
 /* The run ends here (a diverging simulation is a result: fss_sim_summary says why and when). */
 static void stop_diverged(fss_sim *s, double t, int reason)
 {
@@ -102,14 +114,15 @@ int fss_sim_step(fss_sim *s)
     accumulate(s);
     /* a locked SAS's rows have zero derivative: they stay (the same values, not recomputed); so do
      * the winches' rows without a track */
-    const int mid = s->st.locked ? PY_WORK : PY_SAS_T, end = s->st.in.tracking ? PY_N : PY_WINCH;
+    const int locked = s->st.locked; /* (never with a track: fss_sim_set_track unlocks) */
+    const int mid = locked ? PY_WORK : PY_SAS_T, end = s->st.in.tracking && !locked ? PY_N : PY_WINCH;
 #define RK_ROWS(stmt)                                   \
     do {                                                \
         for (int i = 0; i < PY_PLATFORM_N; i++) stmt;   \
         for (int i = mid; i < end; i++) stmt;           \
     } while (0)
     int st = 0;
-    if (s->st.locked) { /* no lumped cables, no track: the platform's and the work's rows */
+    if (locked) { /* no lumped cables, no track: the platform's and the work's rows */
         plant_derivative_platform(s->st.y, &s->st.ev, k1);
         RK_ROWS(yt[i] = s->st.y[i] + 0.5 * h * k1[i]);
         plant_eval_locked(&s->P, &s->st.in, t + 0.5 * h, yt, s->st.wind_force, 0, 0, &s->st.ev2);
@@ -120,25 +133,37 @@ int fss_sim_step(fss_sim *s)
         RK_ROWS(yt[i] = s->st.y[i] + h * k3[i]);
         plant_eval_locked(&s->P, &s->st.in, t + h, yt, s->st.wind_force, 0, 0, &s->st.ev2);
         plant_derivative_platform(yt, &s->st.ev2, k4);
-    } else {
-        derivative(s, s->st.y, &s->st.ev, k1);
-        memcpy(yt + PY_SAS_T, s->st.y + PY_SAS_T, 12 * sizeof(double));
-        RK_ROWS(yt[i] = s->st.y[i] + 0.5 * h * k1[i]);
-        lumped_stage(s, 1, 0.5, h);
-        st = evaluate(s, t + 0.5 * h, yt, &s->st.exec, s->st.wind_force, &s->st.ev2);
-        derivative(s, yt, &s->st.ev2, k2);
-        RK_ROWS(yt[i] = s->st.y[i] + 0.5 * h * k2[i]);
-        lumped_stage(s, 2, 0.5, h);
-        st = st ? st : evaluate(s, t + 0.5 * h, yt, &s->st.exec, s->st.wind_force, &s->st.ev2);
-        derivative(s, yt, &s->st.ev2, k3);
-        RK_ROWS(yt[i] = s->st.y[i] + h * k3[i]);
-        lumped_stage(s, 3, 1.0, h);
-        st = st ? st : evaluate(s, t + h, yt, &s->st.exec, s->st.wind_force, &s->st.ev2);
-        derivative(s, yt, &s->st.ev2, k4);
+        RK_ROWS(s->st.y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    } else { /* ns sub-steps of h / ns with the inputs held (ns = 1 but for short tracked chains) */
+        const int ns = chain_substeps(s, h);
+        const double hs = h / ns;
+        for (int q = 0; q < ns; q++) {
+            const double tq = t + q * hs;
+            if (q == 0) {
+                derivative(s, s->st.y, &s->st.ev, k1);
+            } else {
+                lumped_stage(s, 0, 0.0, hs);
+                st = st ? st : evaluate(s, tq, s->st.y, &s->st.exec, s->st.wind_force, &s->st.ev2);
+                derivative(s, s->st.y, &s->st.ev2, k1);
+            }
+            memcpy(yt + PY_SAS_T, s->st.y + PY_SAS_T, 12 * sizeof(double));
+            RK_ROWS(yt[i] = s->st.y[i] + 0.5 * hs * k1[i]);
+            lumped_stage(s, 1, 0.5, hs);
+            st = st ? st : evaluate(s, tq + 0.5 * hs, yt, &s->st.exec, s->st.wind_force, &s->st.ev2);
+            derivative(s, yt, &s->st.ev2, k2);
+            RK_ROWS(yt[i] = s->st.y[i] + 0.5 * hs * k2[i]);
+            lumped_stage(s, 2, 0.5, hs);
+            st = st ? st : evaluate(s, tq + 0.5 * hs, yt, &s->st.exec, s->st.wind_force, &s->st.ev2);
+            derivative(s, yt, &s->st.ev2, k3);
+            RK_ROWS(yt[i] = s->st.y[i] + hs * k3[i]);
+            lumped_stage(s, 3, 1.0, hs);
+            st = st ? st : evaluate(s, tq + hs, yt, &s->st.exec, s->st.wind_force, &s->st.ev2);
+            derivative(s, yt, &s->st.ev2, k4);
+            RK_ROWS(s->st.y[i] += hs / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+            lumped_update(s, hs);
+        }
     }
-    RK_ROWS(s->st.y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
 #undef RK_ROWS
-    lumped_update(s, h);
     s->st.n++;
     if (s->P.continuous) { /* the SAS pose follows the platform exactly */
         fss_platform_state p;
