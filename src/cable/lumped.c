@@ -301,12 +301,14 @@ int fss_lumped_static(fss_lumped *L, const fss_platform_state *p, double *yc, ch
         v3 D, Dv, rr, A = v3_load(c->base_points_m[j]);
         lumped_attach(L, p, CM33(R), j, &D, &Dv, &rr);
         double *x = yc + 3 * (size_t)j * nn, sj = 0.0;
-        /* start: the catenary's points at s = i ell (the straight chord if it has none), of the chain's own
-         * length (the winches' on a track: far from the nominal pose the model's nominal length can be tens
-         * of metres off, and Newton from that shape does not converge) */
+        /* start: the catenary's points at s = i ell (the straight chord if it has none), of the model's length
+         * while the chain's is within 0.1 % of it (the chains' own lengths differ by O(1/n^2), 7e-6 at 8
+         * elements), else of the chain's own (the winches' on a track: far from the nominal pose the nominal
+         * length can be tens of metres off, and Newton from that shape does not converge) */
         fss_cable_end e;
         v3 S = v3_sub(D, A);
-        const double L0 = L->ell[j] * L->n;
+        const double Lm = m->cable.unstretched_m[j], Lc = L->ell[j] * L->n;
+        const double L0 = fabs(Lc - Lm) <= 1e-3 * Lm ? Lm : Lc;
         fss_cable_catenary_end(m, S, L0, 0, &e);
         double h = v3_dot(S, up);
         v3 eh = v3_unit(v3_axpy(-h, up, S));
