@@ -56,7 +56,10 @@ static void block_append(report_block *b, const char *fmt, ...)
 
 static report_block *new_block(report_ctx *ctx, int is_table)
 {
-    if (ctx->nblocks >= REPORT_MAX_BLOCKS) return NULL;
+    if (ctx->nblocks >= REPORT_MAX_BLOCKS) {
+        ctx->dropped_blocks++; /* never silently: the experiment fails (report/core/run.c) */
+        return NULL;
+    }
     report_block *b = &ctx->blocks[ctx->nblocks++];
     memset(b, 0, sizeof *b);
     b->is_table = is_table;

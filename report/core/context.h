@@ -28,8 +28,8 @@
 #include "fss/fss.h"
 #include "report.h"
 
-enum { REPORT_MAX_ROWS = 160, REPORT_MAX_FIGS = 64, REPORT_MAX_SETTINGS = 128, REPORT_MAX_FILES = 160 };
-enum { REPORT_MAX_BLOCKS = 64, REPORT_MAX_SEEDSETS = 48 };
+enum { REPORT_MAX_ROWS = 256, REPORT_MAX_FIGS = 64, REPORT_MAX_SETTINGS = 128, REPORT_MAX_FILES = 160 };
+enum { REPORT_MAX_BLOCKS = 160, REPORT_MAX_SEEDSETS = 48 };
 
 /* Return value of an experiment whose computation is not available yet; status of one
  * that --only left out. */
@@ -179,6 +179,7 @@ struct report_ctx {
     char exp_message[64][600];
     char footer[256];                 /* provenance line drawn on every figure */
     int nblocks, nseedsets;
+    int dropped_blocks, dropped_rows; /* beyond REPORT_MAX_BLOCKS / REPORT_MAX_ROWS: the experiment then fails (run.c) */
     report_block blocks[REPORT_MAX_BLOCKS];
     report_seedset seedsets[REPORT_MAX_SEEDSETS];
     report_headline head[2];          /* by preset (FSS_PRESET_PAPER, FSS_PRESET_PHYSICAL) */

@@ -50,7 +50,10 @@ const char *const report_required_ids[] = {
 static report_row *new_row(report_ctx *ctx, const char *id, const char *quantity, const char *unit,
                            const char *section, double paper, report_cmp cmp, double tol)
 {
-    if (ctx->nrows >= REPORT_MAX_ROWS) return NULL;
+    if (ctx->nrows >= REPORT_MAX_ROWS) {
+        ctx->dropped_rows++; /* never silently: the experiment fails (report/core/run.c) */
+        return NULL;
+    }
     report_row *r = &ctx->rows[ctx->nrows++];
     memset(r, 0, sizeof *r);
     snprintf(r->id, sizeof r->id, "%s", id);

@@ -316,7 +316,14 @@ int report_run(const report_options *o)
         double t0 = now_s();
         ctx->exp = x;
         ctx->err[0] = 0;
+        int db = ctx->dropped_blocks, dr = ctx->dropped_rows;
         int st = x->run ? x->run(ctx) : REPORT_NOT_IMPLEMENTED;
+        if (!st && (ctx->dropped_blocks > db || ctx->dropped_rows > dr)) { /* a full report: an error, not a shorter one */
+            snprintf(ctx->err, sizeof ctx->err, "the report is full: %d text/table block(s) and %d row(s) dropped (at most %d "
+                     "and %d: REPORT_MAX_BLOCKS, REPORT_MAX_ROWS in report/core/context.h)", ctx->dropped_blocks - db,
+                     ctx->dropped_rows - dr, REPORT_MAX_BLOCKS, REPORT_MAX_ROWS);
+            st = 1;
+        }
         ctx->exp = NULL;
         if (ctx->output_failed) { /* a file could not be written: no report (only rank 0 writes: report_figure) */
             report_progress_end(ctx->prog, "FAILED: an output could not be written");
