@@ -146,7 +146,7 @@ static void margin_text(const rs_margin_result *r, int c, char *out, size_t n)
     const fss_margins *g = &r->mg;
     char a[4][32];
     if (c == 0) snprintf(out, n, "no feedback");
-    else if (r->rc) snprintf(out, n, "error: %s", r->err);
+    else if (r->rc) snprintf(out, n, "error: %.140s", r->err);
     else if (!g->stable) snprintf(out, n, "unstable (growth %+.2e 1/s)", g->max_growth_rate_per_s);
     else
         snprintf(out, n, "%.3g .. %s, +-%s deg; %s / %s ms", g->input.gain_low, margin(a[0], 32, g->input.gain_high, 1),
@@ -233,7 +233,7 @@ static int run(report_ctx *ctx)
             cell_of(sw + (r - runs), n, scratch, &cl[c][k]);
             for (int i = 0; i < n; i++)
                 if (r[i].status && !cl[c][k].err[0] && cl[c][k].failed == n)
-                    snprintf(cl[c][k].err, ERRLEN, "%s", r[i].err[0] ? r[i].err : fss_status_string(r[i].status));
+                    snprintf(cl[c][k].err, ERRLEN, "%.*s", ERRLEN - 1, r[i].err[0] ? r[i].err : fss_status_string(r[i].status));
         }
 
     /* ---- the margins of the nominal physical loops ---- */
