@@ -31,6 +31,44 @@
     VEC(p ".com_m", m.com_m, BOUNDED, -100, 100, "m", src_com),                             \
     MAT(p ".inertia_kgm2", m.inertia_kgm2, -1e10, 1e10, "kg m^2", src_inertia)
 
+/* the weights and estimator settings of one LQG-type controller (control.lqg, control.robust):
+ * the same fields, with the sources that differ between the two given by the caller */
+#define LQG_WEIGHTS(p, m, s_command, s_accel_noise, s_angular_noise, s_integral, s_alignment, s_delay)                   \
+    NUM(p ".terminal_m", m.terminal_m, POS_TO, 0, 100, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),          \
+    NUM(p ".pointing_rad", m.pointing_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR pointing error scale, 1 arcmin"),       \
+    NUM(p ".sas_m", m.sas_m, POS_TO, 0, 100, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),         \
+    NUM(p ".sas_rad", m.sas_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR SAS rotation scale"),                             \
+    NUM(p ".command_mps2", m.command_mps2, POS_TO, 0, 1e4, "m/s^2", s_command),                                          \
+    NUM(p ".command_radps2", m.command_radps2, POS_TO, 0, 1e4, "rad/s^2", "assumed: LQR angular command scale"),         \
+    NUM(p ".wind_force_walk_n_per_rts", m.wind_force_walk_n_per_rts, POS_TO, 0, 1e9, "N/sqrt(s)",                        \
+        "assumed: Kalman filter wind-force random walk"),                                                                \
+    NUM(p ".wind_force_tau_s", m.wind_force_tau_s, POS_TO, 0, 1e6, "s", "assumed: wind-force correlation time"),         \
+    NUM(p ".wind_force_walk_vertical", m.wind_force_walk_vertical, BOUNDED, 0, 1e3, "1",                                 \
+        "assumed: the vertical wind force's walk / the horizontal's (1: the same on every axis)"),                       \
+    VEC(p ".model_accel_noise_mps2_per_rthz", m.model_accel_noise_mps2_per_rthz, BOUNDED, 0, 1e3,                        \
+        "m/s^2/sqrt(Hz)", s_accel_noise),                                                                                \
+    VEC(p ".model_angular_accel_noise_radps2_per_rthz", m.model_angular_accel_noise_radps2_per_rthz,                     \
+        BOUNDED, 0, 1e3, "rad/s^2/sqrt(Hz)", s_angular_noise),                                                           \
+    NUM(p ".integral_time_s", m.integral_time_s, BOUNDED, 0, 1e6, "s", s_integral),                                      \
+    NUM(p ".alignment_max_s", m.alignment_max_s, BOUNDED, 0, 1e5, "s", s_alignment),                                     \
+    NUM(p ".alignment_accel_bias_prior_mps2", m.alignment_accel_bias_prior_mps2, POS_TO, 0, 10, "m/s^2",                 \
+        "assumed: 0.02 (2 mg), the alignment's prior on each accelerometer bias"),                                       \
+    NUM(p ".alignment_gyro_bias_prior_radps", m.alignment_gyro_bias_prior_radps, POS_TO, 0, 1, "rad/s",                  \
+        "assumed: 1e-3, the alignment's prior on each gyro bias"),                                                       \
+    NUM(p ".design_delay_s", m.design_delay_s, BOUNDED, 0, 0.1, "s", s_delay),                                           \
+    ENUM(p ".track_design", m.track_design, track_design_names,                                                          \
+         "assumed: scheduled (tracking: a design about the planned pose every track_interval_s; docs/tracking.md)"),     \
+    NUM(p ".track_interval_s", m.track_interval_s, BOUNDED, 10, 1e5, "s",                                                \
+        "assumed: 600 s of plan per design (the error grows 3-8x over 30 min from a design pose at 33-35 deg)"),         \
+    NUM(p ".accel_max_mps2", m.accel_max_mps2, POS_TO, 0, 1e4, "m/s^2",                                                  \
+        "assumed: command saturation (norm); 10 m/s^2 on the end effector is ~37 kN, one leg's ~40 kN margin"),          \
+    NUM(p ".angular_accel_max_radps2", m.angular_accel_max_radps2, POS_TO, 0, 1e4, "rad/s^2",                            \
+        "assumed: angular command saturation (norm)"),                                                                   \
+    NUM(p ".workspace_fraction", m.workspace_fraction, POS_TO, 0, 100, "1",                                              \
+        "assumed: the commanded SAS brakes to stay within this fraction of sas.workspace_radius_m (0.9)"),               \
+    NUM(p ".latency_margin_s", m.latency_margin_s, BOUNDED, 0, 10, "s",                                                  \
+        "assumed: 0.1 s, the estimator's history beyond sensors.pose_latency_s (a later pose is fused; older: dropped)")
+
 static const char *const preset_names[] = {"paper", "physical", "fast", NULL};
 static const char *const spectrum_names[] = {"davenport", "kaimal", "karman", NULL};
 static const char *const speed_names[] = {"cabin", "v10", NULL};
@@ -233,80 +271,19 @@ const model_field model_fields[] = {
     ENUM("control.delay_compensation", control.delay_compensation, delay_names,
          "assumed: none, as the paper (extrapolate: a causal lead against the sample-and-hold lag)"),
     NUM("control.delay_s", control.delay_s, BOUNDED, 0, 10, "s", "assumed: 0 paper; 0.01 physical (one control cycle)"),
-    NUM("control.lqg.terminal_m", control.lqg.terminal_m, POS_TO, 0, 100, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),
-    NUM("control.lqg.pointing_rad", control.lqg.pointing_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR pointing error scale, 1 arcmin"),
-    NUM("control.lqg.sas_m", control.lqg.sas_m, POS_TO, 0, 100, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),
-    NUM("control.lqg.sas_rad", control.lqg.sas_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR SAS rotation scale"),
-    NUM("control.lqg.command_mps2", control.lqg.command_mps2, POS_TO, 0, 1e4, "m/s^2", "assumed: LQR command scale"),
-    NUM("control.lqg.command_radps2", control.lqg.command_radps2, POS_TO, 0, 1e4, "rad/s^2", "assumed: LQR angular command scale"),
-    NUM("control.lqg.wind_force_walk_n_per_rts", control.lqg.wind_force_walk_n_per_rts, POS_TO, 0, 1e9, "N/sqrt(s)",
-        "assumed: Kalman filter wind-force random walk"),
-    NUM("control.lqg.wind_force_tau_s", control.lqg.wind_force_tau_s, POS_TO, 0, 1e6, "s", "assumed: wind-force correlation time"),
-    NUM("control.lqg.wind_force_walk_vertical", control.lqg.wind_force_walk_vertical, BOUNDED, 0, 1e3, "1",
-        "assumed: the vertical wind force's walk / the horizontal's (1: the same on every axis)"),
-    VEC("control.lqg.model_accel_noise_mps2_per_rthz", control.lqg.model_accel_noise_mps2_per_rthz, BOUNDED, 0, 1e3,
-        "m/s^2/sqrt(Hz)", "assumed: the estimator's model error on the platform's acceleration (1e-4: linearisation)"),
-    VEC("control.lqg.model_angular_accel_noise_radps2_per_rthz", control.lqg.model_angular_accel_noise_radps2_per_rthz,
-        BOUNDED, 0, 1e3, "rad/s^2/sqrt(Hz)", "assumed: the same on the platform's angular acceleration (1e-5)"),
-    NUM("control.lqg.integral_time_s", control.lqg.integral_time_s, BOUNDED, 0, 1e6, "s",
-        "assumed: integral action on the measured terminal position, its LQR scale terminal_m x this (0: none)"),
-    NUM("control.lqg.alignment_max_s", control.lqg.alignment_max_s, BOUNDED, 0, 1e5, "s",
-        "assumed: 0, none (the steady-state filter from t = 0; docs/lqg.md, \"Initial alignment\")"),
-    NUM("control.lqg.alignment_accel_bias_prior_mps2", control.lqg.alignment_accel_bias_prior_mps2, POS_TO, 0, 10, "m/s^2",
-        "assumed: 0.02 (2 mg), the alignment's prior on each accelerometer bias"),
-    NUM("control.lqg.alignment_gyro_bias_prior_radps", control.lqg.alignment_gyro_bias_prior_radps, POS_TO, 0, 1, "rad/s",
-        "assumed: 1e-3, the alignment's prior on each gyro bias"),
-    NUM("control.lqg.design_delay_s", control.lqg.design_delay_s, BOUNDED, 0, 0.1, "s",
-        "assumed: the computation delay the design assumes (0, or below control.delay_s: control.delay_s)"),
-    ENUM("control.lqg.track_design", control.lqg.track_design, track_design_names,
-         "assumed: scheduled (tracking: a design about the planned pose every track_interval_s; docs/tracking.md)"),
-    NUM("control.lqg.track_interval_s", control.lqg.track_interval_s, BOUNDED, 10, 1e5, "s",
-        "assumed: 600 s of plan per design (the error grows 3-8x over 30 min from a design pose at 33-35 deg)"),
-    NUM("control.lqg.accel_max_mps2", control.lqg.accel_max_mps2, POS_TO, 0, 1e4, "m/s^2",
-        "assumed: command saturation (norm); 10 m/s^2 on the end effector is ~37 kN, one leg's ~40 kN margin"),
-    NUM("control.lqg.angular_accel_max_radps2", control.lqg.angular_accel_max_radps2, POS_TO, 0, 1e4, "rad/s^2",
-        "assumed: angular command saturation (norm)"),
-    NUM("control.lqg.workspace_fraction", control.lqg.workspace_fraction, POS_TO, 0, 100, "1",
-        "assumed: the commanded SAS brakes to stay within this fraction of sas.workspace_radius_m (0.9)"),
-    NUM("control.lqg.latency_margin_s", control.lqg.latency_margin_s, BOUNDED, 0, 10, "s",
-        "assumed: 0.1 s, the estimator's history beyond sensors.pose_latency_s (a later pose is fused; older: dropped)"),
-    NUM("control.robust.terminal_m", control.robust.terminal_m, POS_TO, 0, 100, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),
-    NUM("control.robust.pointing_rad", control.robust.pointing_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR pointing error scale, 1 arcmin"),
-    NUM("control.robust.sas_m", control.robust.sas_m, POS_TO, 0, 100, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),
-    NUM("control.robust.sas_rad", control.robust.sas_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR SAS rotation scale"),
-    NUM("control.robust.command_mps2", control.robust.command_mps2, POS_TO, 0, 1e4, "m/s^2", "assumed: 0.2 (robust: a cheaper command than lqg's 1, for the input disk and delay margins; docs/lqg.md)"),
-    NUM("control.robust.command_radps2", control.robust.command_radps2, POS_TO, 0, 1e4, "rad/s^2", "assumed: LQR angular command scale"),
-    NUM("control.robust.wind_force_walk_n_per_rts", control.robust.wind_force_walk_n_per_rts, POS_TO, 0, 1e9, "N/sqrt(s)",
-        "assumed: Kalman filter wind-force random walk"),
-    NUM("control.robust.wind_force_tau_s", control.robust.wind_force_tau_s, POS_TO, 0, 1e6, "s", "assumed: wind-force correlation time"),
-    NUM("control.robust.wind_force_walk_vertical", control.robust.wind_force_walk_vertical, BOUNDED, 0, 1e3, "1",
-        "assumed: the vertical wind force's walk / the horizontal's (1: the same on every axis)"),
-    VEC("control.robust.model_accel_noise_mps2_per_rthz", control.robust.model_accel_noise_mps2_per_rthz, BOUNDED, 0, 1e3,
-        "m/s^2/sqrt(Hz)", "assumed: [1e-2, 1e-2, 1e-4] (robust: the horizontal accelerations from the accelerometer, not the model: cable modes; docs/lqg.md)"),
-    VEC("control.robust.model_angular_accel_noise_radps2_per_rthz", control.robust.model_angular_accel_noise_radps2_per_rthz,
-        BOUNDED, 0, 1e3, "rad/s^2/sqrt(Hz)", "assumed: 1e-4 each (robust: as the translations, 10x lqg's; docs/lqg.md)"),
-    NUM("control.robust.integral_time_s", control.robust.integral_time_s, BOUNDED, 0, 1e6, "s",
-        "assumed: 10 s (robust: integral action on the measured terminal position against a wrong model's offset; docs/lqg.md)"),
-    NUM("control.robust.alignment_max_s", control.robust.alignment_max_s, BOUNDED, 0, 1e5, "s",
-        "assumed: 60 s (robust: initial alignment, the biases found at start; docs/lqg.md)"),
-    NUM("control.robust.alignment_accel_bias_prior_mps2", control.robust.alignment_accel_bias_prior_mps2, POS_TO, 0, 10, "m/s^2",
-        "assumed: 0.02 (2 mg), the alignment's prior on each accelerometer bias"),
-    NUM("control.robust.alignment_gyro_bias_prior_radps", control.robust.alignment_gyro_bias_prior_radps, POS_TO, 0, 1, "rad/s",
-        "assumed: 1e-3, the alignment's prior on each gyro bias"),
-    NUM("control.robust.design_delay_s", control.robust.design_delay_s, BOUNDED, 0, 0.1, "s",
-        "assumed: 0.04 s (robust: designed for 40 ms of delay, a delay margin above 50 ms; docs/lqg.md)"),
-    ENUM("control.robust.track_design", control.robust.track_design, track_design_names,
-         "assumed: scheduled (tracking: a design about the planned pose every track_interval_s; docs/tracking.md)"),
-    NUM("control.robust.track_interval_s", control.robust.track_interval_s, BOUNDED, 10, 1e5, "s",
-        "assumed: 600 s of plan per design (the error grows 3-8x over 30 min from a design pose at 33-35 deg)"),
-    NUM("control.robust.accel_max_mps2", control.robust.accel_max_mps2, POS_TO, 0, 1e4, "m/s^2",
-        "assumed: command saturation (norm); 10 m/s^2 on the end effector is ~37 kN, one leg's ~40 kN margin"),
-    NUM("control.robust.angular_accel_max_radps2", control.robust.angular_accel_max_radps2, POS_TO, 0, 1e4, "rad/s^2",
-        "assumed: angular command saturation (norm)"),
-    NUM("control.robust.workspace_fraction", control.robust.workspace_fraction, POS_TO, 0, 100, "1",
-        "assumed: the commanded SAS brakes to stay within this fraction of sas.workspace_radius_m (0.9)"),
-    NUM("control.robust.latency_margin_s", control.robust.latency_margin_s, BOUNDED, 0, 10, "s",
-        "assumed: 0.1 s, the estimator's history beyond sensors.pose_latency_s (a later pose is fused; older: dropped)"),
+    LQG_WEIGHTS("control.lqg", control.lqg, "assumed: LQR command scale",
+                "assumed: the estimator's model error on the platform's acceleration (1e-4: linearisation)",
+                "assumed: the same on the platform's angular acceleration (1e-5)",
+                "assumed: integral action on the measured terminal position, its LQR scale terminal_m x this (0: none)",
+                "assumed: 0, none (the steady-state filter from t = 0; docs/lqg.md, \"Initial alignment\")",
+                "assumed: the computation delay the design assumes (0, or below control.delay_s: control.delay_s)"),
+    LQG_WEIGHTS("control.robust", control.robust,
+                "assumed: 0.2 (robust: a cheaper command than lqg's 1, for the input disk and delay margins; docs/lqg.md)",
+                "assumed: [1e-2, 1e-2, 1e-4] (robust: the horizontal accelerations from the accelerometer, not the model: cable modes; docs/lqg.md)",
+                "assumed: 1e-4 each (robust: as the translations, 10x lqg's; docs/lqg.md)",
+                "assumed: 10 s (robust: integral action on the measured terminal position against a wrong model's offset; docs/lqg.md)",
+                "assumed: 60 s (robust: initial alignment, the biases found at start; docs/lqg.md)",
+                "assumed: 0.04 s (robust: designed for 40 ms of delay, a delay margin above 50 ms; docs/lqg.md)"),
 
     NUM("sim.dt_s", sim.dt_s, BOUNDED, 1e-6, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS_TO, 0, 1e6, "s", "assumed: 600 s (at most 1e8 steps of sim.dt_s)"),
