@@ -7,6 +7,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "fss/model.h"
+#include "fss/sim.h"
+
 static int test_passed_ = 0, test_failed_ = 0;
 
 #define CHECK(cond)                                                                    \
@@ -57,6 +60,27 @@ static int test_passed_ = 0, test_failed_ = 0;
                     __FILE__, __LINE__, #a, a_, #b, b_, fabs(a_ - b_) / s_, r_);               \
         }                                                                                      \
     } while (0)
+
+/* a model initialised from d on the heap (the caller frees it with free); a bad d is a failed
+ * check with fss_model_init's message */
+static inline fss_model *test_model(const fss_model_def *d)
+{
+    fss_model *m = malloc(sizeof *m);
+    char err[512];
+    int st = fss_model_init(m, d, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    return m;
+}
+
+/* a simulation of m run by c (the caller frees it with fss_sim_free); a failure is a failed check */
+static inline fss_sim *test_sim_start(const fss_model *m, const fss_controller *c)
+{
+    fss_sim *s = NULL;
+    char err[512];
+    int st = fss_sim_create(m, c, &s, err, sizeof err);
+    CHECK_MSG(st == FSS_OK, "%s", err);
+    return s;
+}
 
 static inline int test_report(const char *name)
 {

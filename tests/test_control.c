@@ -322,14 +322,6 @@ static void test_lqg_embedded_equals_builtin(void)
  * latency (0.24 s) in a truth without latency: the loop carries the truth's pose history and the
  * design's filter memory; the run differs from both matched ones. (3) without a controller a
  * simulation of control.kind = lqg refuses (it never designs). */
-static fss_model *make_def(const fss_model_def *d)
-{
-    fss_model *m = malloc(sizeof *m);
-    char err[512];
-    CHECK_MSG(fss_model_init(m, d, err, sizeof err) == FSS_OK, "%s", err);
-    return m;
-}
-
 static fss_sim_summary run_with(const fss_model *truth, const fss_model *design, fss_sim **keep)
 {
     fss_controller c;
@@ -393,7 +385,7 @@ static void test_dynamic_law_frame(void)
         d.control.frame = FSS_FRAME_NOMINAL;
         d.sensors.accel_specific_force = sf;
         memcpy(d.cable.nominal_rotation_rad, rnom, sizeof rnom);
-        fss_model *m = make_def(&d);
+        fss_model *m = test_model(&d);
         fss_builtin_ctx ctx;
         fss_controller c = fss_builtin_controller(m, &ctx);
         c.init(c.ctx, m);
@@ -437,7 +429,7 @@ static void test_design_and_truth(void)
     dd.sim.duration_s = 60;
     fss_model_def dt = dd;
     dt.control.gain = dt.control.gain_rot = 1.0;
-    fss_model *D = make_def(&dd), *T = make_def(&dt);
+    fss_model *D = test_model(&dd), *T = test_model(&dt);
     fss_sim_summary x = run_with(T, D, NULL), y = run_with(D, D, NULL), z = run_with(T, T, NULL);
     CHECK(x.steps > 0 && !memcmp(&x, &y, sizeof x));
     CHECK(x.terminal_error_rms_m != z.terminal_error_rms_m);
@@ -450,7 +442,7 @@ static void test_design_and_truth(void)
     dd.sim.duration_s = 30;
     dt = dd;
     dt.sensors.pose_latency_s = 0;
-    D = make_def(&dd), T = make_def(&dt);
+    D = test_model(&dd), T = test_model(&dt);
     CHECK(D->timing.pose_latency_steps > 0 && T->timing.pose_latency_steps == 0);
     fss_sim *sa, *sb, *sc;
     run_with(T, D, &sa), run_with(T, T, &sb), run_with(D, D, &sc);

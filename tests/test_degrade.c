@@ -17,15 +17,6 @@
 
 #include "alloc_count.h"
 
-static fss_model *make(const fss_model_def *d)
-{
-    fss_model *m = malloc(sizeof *m);
-    char err[512];
-    int st = fss_model_init(m, d, err, sizeof err);
-    CHECK_MSG(st == FSS_OK, "%s", err);
-    return m;
-}
-
 /* ---- a probe: records the step of every pose it is given, commands a constant relative acceleration ---- */
 typedef struct {
     long np, pose_n[4096];
@@ -53,7 +44,7 @@ static void probe_update(void *ctx, const fss_model *m, const fss_measurement *m
 static void test_leg_rate_kinematics(void)
 {
     fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     fss_cabin_motion in;
     fss_cabin_motion_initial(m, &in);
     const double tC[3] = {0.3, -0.2, 0.1}, vC[3] = {0.05, -0.02, 0.03}, aC[3] = {0.4, 0.1, -0.2};
@@ -113,7 +104,7 @@ static void test_pose_outage(void)
         d.sensors.pose_outage_start_s = t0;
         d.sensors.pose_outage_duration_s = dur;
         if (jit) d.sensors.pose_latency_jitter_s = 0.05;
-        fss_model *m = make(&d);
+        fss_model *m = test_model(&d);
         probe *p = calloc(1, sizeof *p);
         fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = p};
         fss_sim *s = NULL;
@@ -156,7 +147,7 @@ static void test_pose_outage(void)
     d.sim.duration_s = 1;
     d.sensors.pose_outage_start_s = 5;
     d.sensors.pose_outage_duration_s = 10;
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     fss_sim_summary sum;
     char err[512];
     CHECK(fss_model_sim_run(m, &sum, NULL, NULL, err, sizeof err) == FSS_OK);
@@ -197,7 +188,7 @@ static void test_outage_lqg(void)
         d.sim.duration_s = T;
         d.sensors.pose_outage_start_s = t0;
         d.sensors.pose_outage_duration_s = q ? dur : 0;
-        fss_model *m = make(&d);
+        fss_model *m = test_model(&d);
         window w[3] = {{30, t0, 0, 0, 0}, {t0, t0 + dur, 0, 0, 0}, {t0 + dur + 10, T, 0, 0, 0}};
         char err[512];
         CHECK_MSG(fss_model_sim_run(m, &sums[q], on_step, w, err, sizeof err) == FSS_OK, "%s", err);
@@ -236,7 +227,7 @@ static void test_leg_limit_step(void)
         d.sas.leg_saturated = 3;
         d.sas.leg_saturation_speed_mps = 0.004;
         d.sas.leg_saturation_response = resp ? FSS_LEG_SATURATION_LEGS : FSS_LEG_SATURATION_NEAREST;
-        fss_model *m = make(&d);
+        fss_model *m = test_model(&d);
         probe *p = calloc(1, sizeof *p);
         p->a[0] = 0.02, p->a[1] = -0.01, p->e[2] = 0.004; /* moves every leg */
         fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = p};
@@ -333,7 +324,7 @@ static fss_sim_summary run_leg(double speed, int resp, leg_watch *w)
         d.sas.leg_saturation_speed_mps = speed;
         d.sas.leg_saturation_response = resp;
     }
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     *w = (leg_watch){0, 0, INFINITY, -INFINITY, 0, 0, fmax(speed, 0)};
     fss_sim_summary sum;
     char err[512];
@@ -397,7 +388,7 @@ static void test_fault_ranges(void)
     d.control.kind = FSS_CONTROL_KINEMATIC;
     d.control.kinematic_mode = FSS_KIN_CONTINUOUS;
     d.sas.leg_saturated = 2;
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     fss_sim *s = NULL;
     CHECK(fss_sim_create(m, NULL, &s, err, sizeof err) == FSS_ERR_INVALID && strstr(err, "sas.leg_saturated") && !s);
     free(m);

@@ -16,24 +16,6 @@
 
 #include "alloc_count.h"
 
-static fss_model *make(const fss_model_def *d)
-{
-    fss_model *m = malloc(sizeof *m);
-    char err[512];
-    int st = fss_model_init(m, d, err, sizeof err);
-    CHECK_MSG(st == FSS_OK, "%s", err);
-    return m;
-}
-
-static fss_sim *start(const fss_model *m, const fss_controller *c)
-{
-    fss_sim *s = NULL;
-    char err[512];
-    int st = fss_sim_create(m, c, &s, err, sizeof err);
-    CHECK_MSG(st == FSS_OK, "%s", err);
-    return s;
-}
-
 /* ---- a probe: records every pose and inertial sample it is given, commands cmd(t) ---- */
 enum { MAXP = 250000 };
 typedef struct {
@@ -105,7 +87,7 @@ static fss_model_def quiet(double duration_s)
 static fss_sim_summary run_probe(const fss_model *m, probe *p, double (*x)[6], long nx)
 {
     fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = p};
-    fss_sim *s = start(m, &c);
+    fss_sim *s = test_sim_start(m, &c);
     long n = 0;
     for (;;) {
         fss_platform_state ps;
@@ -131,7 +113,7 @@ static void test_pose_latency(void)
         fss_model_def d = quiet(60);
         d.sensors.pose_latency_s = 0.24;
         d.sensors.pose_latency_jitter_s = jit ? 0.15 : 0;
-        fss_model *m = make(&d);
+        fss_model *m = test_model(&d);
         probe *p = probe_new();
         long nx = m->timing.steps + 1;
         double(*x)[6] = malloc((size_t)nx * sizeof *x);
@@ -181,7 +163,7 @@ static void test_pose_dropouts(void)
     d.sensors.pose_rate_hz = 100; /* a sample every step */
     d.sensors.pose_dropout_probability = 0.3;
     d.sensors.pose_dropout_burst_samples = 4;
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     probe *p = probe_new();
     fss_sim_summary sum = run_probe(m, p, NULL, 0);
     /* the gaps between the measurement times the controller was given */
@@ -217,7 +199,7 @@ static void test_pose_gauss_markov(void)
         d.sensors.pose_gm_sigma_m[i] = sig[i], d.sensors.pose_gm_tau_s[i] = tau[i];
         d.sensors.pose_gm_sigma_rad[i] = sig[3 + i], d.sensors.pose_gm_tau_rot_s[i] = tau[3 + i];
     }
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     probe *p = probe_new();
     run_probe(m, p, NULL, 0);
     CHECK(p->np > 79000);
@@ -261,11 +243,11 @@ static void test_triads(void)
 {
     fss_model_def d = quiet(20);
     d.sensors.accel_specific_force = 1; /* the specific force in {C} (gravity through the tilt) */
-    fss_model *m0 = make(&d);
+    fss_model *m0 = test_model(&d);
     const double ka[3] = {1.02, 0.97, 1.005}, ta[3] = {0.01, -0.02, 0.03}, kg[3] = {0.95, 1.1, 1.0}, tg[3] = {-0.03, 0, 0.05};
     memcpy(d.sensors.accel_scale_factor, ka, sizeof ka), memcpy(d.sensors.accel_misalignment_rad, ta, sizeof ta);
     memcpy(d.sensors.gyro_scale_factor, kg, sizeof kg), memcpy(d.sensors.gyro_misalignment_rad, tg, sizeof tg);
-    fss_model *m1 = make(&d);
+    fss_model *m1 = test_model(&d);
     probe *p0 = probe_new(), *p1 = probe_new();
     run_probe(m0, p0, NULL, 0);
     run_probe(m1, p1, NULL, 0);
@@ -293,7 +275,7 @@ static void test_triads(void)
     d.sensors.accel_bias_mps2[0] = 1e-4;
     d.sensors.accel_bias_unmodelled_mps2[0] = 9.80665e-3;
     d.sensors.gyro_bias_unmodelled_radps[2] = -2e-6;
-    fss_model *m2 = make(&d);
+    fss_model *m2 = test_model(&d);
     probe *p2 = probe_new();
     run_probe(m2, p2, NULL, 0);
     NEAR(p2->acc[p2->na - 1][0], 1e-4 + 9.80665e-3, 1e-12);
@@ -323,11 +305,11 @@ static void test_actuator(void)
         d.sas.transport_delay_s = delays[q];
         const double g[6] = {0.4, 1.7, 1.0, 0.5, 2.0, 1.25};
         memcpy(d.sas.actuator_gain, g, sizeof g);
-        fss_model *m = make(&d);
+        fss_model *m = test_model(&d);
         probe *p = probe_new();
         p->cmd = cmd_wave;
         fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = p};
-        fss_sim *s = start(m, &c);
+        fss_sim *s = test_sim_start(m, &c);
         double td = delays[q] / d.sim.dt_s; /* in steps, after the computation delay's one */
         long k = 1 + (long)floor(td + 1e-9), n = 0;
         double f = td - floor(td + 1e-9), err = 0, tau = 1 + td;
@@ -363,7 +345,7 @@ static void test_actuator_in_the_loop(void)
     b.sas.transport_delay_s = 0.02;
     for (int k = 0; k < 6; k++) c.sas.actuator_gain[k] = 0.5;
     e.control.gain = e.control.gain_rot = 0.5 * d.control.gain;
-    fss_model *ma = make(&a), *mb = make(&b), *mc = make(&c), *me = make(&e);
+    fss_model *ma = test_model(&a), *mb = test_model(&b), *mc = test_model(&c), *me = test_model(&e);
     fss_stability sa, sb, sc, se;
     char err[512];
     CHECK(fss_closed_loop_stability(ma, &sa, err, sizeof err) == FSS_OK);
@@ -385,7 +367,7 @@ static fss_sim_summary run_lqg(const fss_model *design, const fss_model *truth, 
     fss_controller c;
     char err[512];
     CHECK(fss_model_controller(design, &c, err, sizeof err) == FSS_OK);
-    fss_sim *s = start(truth, &c);
+    fss_sim *s = test_sim_start(truth, &c);
     double se = 0;
     long n = 0;
     for (;;) {
@@ -423,7 +405,7 @@ static void test_late_poses(void)
     dt.sensors.pose_latency_s = 0.30; /* the truth's: 6 steps later than the design's 0.24 s */
     d0.control.lqg.latency_margin_s = 0; /* a design whose history is its latency alone (before: every design) */
     dfar.sensors.pose_latency_s = 0.40;  /* beyond the history of 0.34 s */
-    fss_model *D = make(&dd), *T = make(&dt), *D0 = make(&d0), *F = make(&dfar);
+    fss_model *D = test_model(&dd), *T = test_model(&dt), *D0 = test_model(&d0), *F = test_model(&dfar);
     double e_on, e_fused, e_dropped, e_far;
     fss_sim_summary on = run_lqg(D, D, &e_on), fu = run_lqg(D, T, &e_fused), dr = run_lqg(D0, T, &e_dropped),
                     fa = run_lqg(D, F, &e_far);
@@ -451,7 +433,7 @@ static void test_lost_poses(void)
     dt.sensors.pose_dropout_probability = 0.2;
     dt.sensors.pose_dropout_burst_samples = 8; /* bursts of 0.8 s on average */
     dt.sensors.pose_latency_jitter_s = 0.2;
-    fss_model *D = make(&dd), *T = make(&dt);
+    fss_model *D = test_model(&dd), *T = test_model(&dt);
     fss_sim_summary r = run_lqg(D, T, NULL);
     CHECK(r.poses_lost > 50);
     long pending = r.poses_sampled - r.poses_delivered - r.poses_lost; /* still on their way at the end */
@@ -465,7 +447,7 @@ static void test_lost_poses(void)
     fss_controller c;
     char err[512];
     CHECK(fss_model_controller(D, &c, err, sizeof err) == FSS_OK);
-    fss_sim *s = start(T, &c);
+    fss_sim *s = test_sim_start(T, &c);
     long before = alloc_count;
     for (int k = 0; k < 2000; k++) fss_sim_step(s);
     CHECK_MSG(alloc_count == before, "fss_sim_step allocated %ld times", alloc_count - before);
@@ -477,7 +459,7 @@ static void test_lost_poses(void)
     fss_model_def dj = physical_lqg(60), dm = dj;
     dj.sensors.pose_latency_jitter_s = 0.15;
     dm.control.lqg.latency_margin_s = 0.2;
-    fss_model *J = make(&dj), *M = make(&dm);
+    fss_model *J = test_model(&dj), *M = test_model(&dm);
     fss_sim_summary jt = run_lqg(M, J, NULL);
     CHECK(jt.poses_dropped == 0 && jt.poses_fused == jt.poses_delivered - jt.poses_before_start && jt.poses_late > 100);
     CHECK(jt.pose_fusion_lost_s == 0);
@@ -511,7 +493,7 @@ static void feed(fss_controller *k, const fss_model *m, long n, const double *po
 static void test_out_of_order_exact(void)
 {
     fss_model_def d = physical_lqg(10);
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     fss_lqg *c[3];
     char err[512];
     for (int q = 0; q < 3; q++) CHECK(fss_lqg_create(m, &c[q], err, sizeof err) == FSS_OK);
@@ -563,7 +545,7 @@ static void test_truth_only(void)
 {
     fss_model_def dd = physical_lqg(30), di = dd;
     set_all_imperfections(&di);
-    fss_model *D = make(&dd), *DI = make(&di);
+    fss_model *D = test_model(&dd), *DI = test_model(&di);
     fss_sim_summary a = run_lqg(D, DI, NULL), b = run_lqg(DI, DI, NULL), c = run_lqg(D, D, NULL);
     CHECK(a.steps > 0 && !memcmp(&a, &b, sizeof a));
     CHECK(a.terminal_error_rms_m != c.terminal_error_rms_m && a.poses_lost > 0);
@@ -571,7 +553,7 @@ static void test_truth_only(void)
     fss_controller k1, k2;
     char err[512];
     CHECK(fss_model_controller(D, &k1, err, sizeof err) == FSS_OK && fss_model_controller(D, &k2, err, sizeof err) == FSS_OK);
-    fss_sim *s1 = start(DI, &k1), *s2 = start(DI, &k2);
+    fss_sim *s1 = test_sim_start(DI, &k1), *s2 = test_sim_start(DI, &k2);
     for (int k = 0; k < 1234; k++) fss_sim_step(s1);
     CHECK(fss_sim_copy(s2, s1) == FSS_OK);
     while (fss_sim_step(s1)) fss_sim_step(s2);
@@ -590,11 +572,11 @@ static void test_servo_design_truth(void)
     fss_model_def d = quiet(0.5);
     d.wind.area_m2 = 0;
     d.sas.servo_bandwidth_hz = 2;
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     probe *p = probe_new();
     p->cmd = cmd_wave;
     fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = p};
-    fss_sim *s = start(m, &c);
+    fss_sim *s = test_sim_start(m, &c);
     double al = 1 - exp(-2 * M_PI * 2 * d.sim.dt_s), e = 0;
     long n = 0;
     while (fss_sim_step(s)) {
@@ -607,7 +589,7 @@ static void test_servo_design_truth(void)
     free(m);
     fss_model_def dd = physical_lqg(30), dt = dd;
     dt.sas.servo_bandwidth_hz = 2;
-    fss_model *D = make(&dd), *T = make(&dt);
+    fss_model *D = test_model(&dd), *T = test_model(&dt);
     fss_sim_summary a = run_lqg(D, T, NULL), b = run_lqg(T, T, NULL);
     CHECK(a.terminal_error_rms_m != b.terminal_error_rms_m);
     printf("SAS servo 2 Hz in the truth: lqg designed for 5 Hz %s at %.1f s (%.3f mm RMS); designed for 2 Hz %.3f mm RMS\n",

@@ -13,24 +13,6 @@
 
 #define CM66(a) ((const double(*)[6])(a))
 
-static fss_model *make(fss_model_def *d)
-{
-    fss_model *m = malloc(sizeof *m);
-    char err[512];
-    int st = fss_model_init(m, d, err, sizeof err);
-    CHECK_MSG(st == FSS_OK, "%s", err);
-    return m;
-}
-
-static fss_sim *start(const fss_model *m, const fss_controller *c)
-{
-    fss_sim *s = NULL;
-    char err[512];
-    int st = fss_sim_create(m, c, &s, err, sizeof err);
-    CHECK_MSG(st == FSS_OK, "%s", err);
-    return s;
-}
-
 /* ---- a probe controller: keeps the last accelerometer and gyro readings, commands probe_a ---- */
 typedef struct {
     double f[3], g[3];
@@ -71,10 +53,10 @@ static void test_static_tilt(void)
     d.control.kind = FSS_CONTROL_USER;
     d.sensors.accel_specific_force = 1;
     d.cable.nominal_rotation_rad[1] = tilt; /* the platform rests tilted about Y (perturbation: an equilibrium) */
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     probe_ctx pc = {0};
     fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = &pc};
-    fss_sim *s = start(m, &c);
+    fss_sim *s = test_sim_start(m, &c);
     while (fss_sim_step(s)) {}
     double g = -d.gravity_mps2[2];
     CHECK(pc.samples > 100);
@@ -98,13 +80,13 @@ static void test_constant_acceleration(void)
     d.sensors.accel_specific_force = 1;
     d.cable.modulus_pa = 1e-6;
     d.cable.damping_nspm = 0;
-    fss_model *m0 = make(&d);
+    fss_model *m0 = test_model(&d);
     fss_rigid_body b = fss_cabin_rigid_body(m0);
     memcpy(d.wind.application_point_m, b.com_m, sizeof b.com_m);
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     probe_ctx pc = {0};
     fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = &pc};
-    fss_sim *s = start(m, &c);
+    fss_sim *s = test_sim_start(m, &c);
     double F = 2.0e4, t[2] = {0, 10}, v[2] = {F, F};
     char err[256];
     CHECK(fss_sim_set_wind_series(s, 2, t, v, 0, err, sizeof err) == FSS_OK);
@@ -128,10 +110,10 @@ static void test_delay_and_servo(void)
     d.control.kind = FSS_CONTROL_USER;
     d.control.delay_s = 0.03;
     d.sas.servo_bandwidth_hz = 5;
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     probe_ctx pc = {.a_cmd = {0.01, 0, 0}};
     fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = &pc};
-    fss_sim *s = start(m, &c);
+    fss_sim *s = test_sim_start(m, &c);
     long n = 0;
     while (fss_sim_step(s)) n++;
     double h = d.sim.dt_s, al = 1 - exp(-2 * M_PI * 5 * h), v = 0;
@@ -189,7 +171,7 @@ static void undamped_modes(const fss_modes *md, double w_radps[6], double shapes
 static double measured_ratio(const fss_model *m, int is_speed, double value, int k, const double shape[6],
                              double w_radps, const double M[6][6])
 {
-    fss_sim *s = start(m, NULL);
+    fss_sim *s = test_sim_start(m, NULL);
     double t[2] = {0, 1e4}, v[2] = {value, value};
     char err[256];
     CHECK(fss_sim_set_wind_series(s, 2, t, v, is_speed, err, sizeof err) == FSS_OK);
@@ -251,7 +233,7 @@ static void test_structural_decay(void)
         d.cable.structural_damping_ratio = 0.01;
         memset(d.wind.direction, 0, sizeof d.wind.direction);
         d.wind.direction[axis] = 1;
-        fss_model *m = make(&d);
+        fss_model *m = test_model(&d);
         fss_modes md;
         mass_stiffness(m, &md);
         double w[6], sh[6][6];
@@ -272,7 +254,7 @@ static void test_aerodynamic_decay(void)
     fss_model_def d;
     decay_def(&d);
     d.wind.relative_velocity = 1;
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     fss_modes md, pred;
     char err[256];
     mass_stiffness(m, &md);
@@ -288,7 +270,7 @@ static void test_aerodynamic_decay(void)
     NEAR_REL(z, pred.damping_ratio[k], 0.05);
     /* without the relative velocity the same run is undamped */
     d.wind.relative_velocity = 0;
-    fss_model *m0 = make(&d);
+    fss_model *m0 = test_model(&d);
     double z0 = measured_ratio(m0, 1, V, k, sh[k], w[k], CM66(md.M));
     NEAR(z0, 0.0, 1e-4);
     free(m0);
@@ -302,7 +284,7 @@ static void test_aerodynamic_decay(void)
  * by a 0.5 s gust of 20 m/s, then still air. Without the relative velocity it does not decay. */
 static double still_air_slope(const fss_model *m, const double shape[6], double w, const double M[6][6], double *amp)
 {
-    fss_sim *s = start(m, NULL);
+    fss_sim *s = test_sim_start(m, NULL);
     double t[4] = {0, 0.5, 0.51, 1e4}, v[4] = {20, 20, 0, 0};
     char err[256];
     CHECK(fss_sim_set_wind_series(s, 4, t, v, 1, err, sizeof err) == FSS_OK);
@@ -344,7 +326,7 @@ static void test_still_air_decay(void)
     memset(d.wind.direction, 0, sizeof d.wind.direction);
     d.wind.direction[2] = 1;
     memset(d.wind.application_point_m, 0, sizeof d.wind.application_point_m);
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     fss_modes md;
     mass_stiffness(m, &md);
     double w[6], sh[6][6], amp;
@@ -357,7 +339,7 @@ static void test_still_air_decay(void)
            "(zeta(A) = %.2e)\n", w[k] / (2 * M_PI), amp, slope, pred, 4.0 / (3.0 * M_PI) * c * amp);
     NEAR_REL(slope, pred, 0.01);
     d.wind.relative_velocity = 0; /* the force then ignores the motion: no decay in still air */
-    fss_model *m0 = make(&d);
+    fss_model *m0 = test_model(&d);
     double slope0 = still_air_slope(m0, sh[k], w[k], CM66(md.M), &amp);
     printf("  without the relative velocity: d(1/A)/dt %.3g\n", slope0);
     CHECK(fabs(slope0) < 0.02 * pred);

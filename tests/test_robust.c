@@ -19,15 +19,6 @@
 #include "fss/sim.h"
 #include "test.h"
 
-static fss_model *make(const fss_model_def *d)
-{
-    fss_model *m = malloc(sizeof *m);
-    char err[512];
-    int st = fss_model_init(m, d, err, sizeof err);
-    CHECK_MSG(st == FSS_OK, "%s", err);
-    return m;
-}
-
 typedef struct {
     double t0, sum[3];
     long n;
@@ -62,7 +53,7 @@ static void test_robust_is_lqg_with_its_weights(void)
     b.control.kind = FSS_CONTROL_ROBUST;
     b.control.robust = b.control.lqg;
     a.sim.duration_s = b.sim.duration_s = 60;
-    fss_model *ma = make(&a), *mb = make(&b);
+    fss_model *ma = test_model(&a), *mb = test_model(&b);
     fss_sim_summary sa, sb;
     double m1[3], m2[3];
     run(ma, ma, 0, &sa, m1);
@@ -88,7 +79,7 @@ static void test_integral_removes_the_offset(void)
     dl.cable.modulus_pa = di.cable.modulus_pa = 1.2 * t.cable.modulus_pa; /* a wrong design model */
     di.control.lqg.integral_time_s = 10;
     t.control.kind = FSS_CONTROL_LQG;
-    fss_model *mt = make(&t), *ml = make(&dl), *mi = make(&di);
+    fss_model *mt = test_model(&t), *ml = test_model(&dl), *mi = test_model(&di);
     fss_sim_summary s;
     double el[3], ei[3];
     run(mt, ml, 200, &s, el);
@@ -108,7 +99,7 @@ static void test_alignment(void)
     d.sim.duration_s = 80;
     d.control.kind = FSS_CONTROL_ROBUST;
     d.sensors.accel_bias_mps2[0] = 0.0098; /* 1 mg, not told to the design */
-    fss_model *m = make(&d);
+    fss_model *m = test_model(&d);
     fss_sim_summary s;
     double mean[3];
     run(m, m, 0, &s, mean);
@@ -119,7 +110,7 @@ static void test_alignment(void)
     CHECK(fabs(s.alignment_accel_bias_mps2[1] - d.sensors.accel_bias_mps2[1]) < 5e-4);
     free(m);
     d.control.kind = FSS_CONTROL_LQG;
-    m = make(&d);
+    m = test_model(&d);
     run(m, m, 0, &s, mean);
     CHECK(isnan(s.alignment_s) && isnan(s.alignment_accel_bias_mps2[0]));
     free(m);
@@ -131,7 +122,7 @@ static void test_analysis_sees_the_steady_loop(void)
     a.control.kind = FSS_CONTROL_ROBUST;
     b = a;
     b.control.robust.alignment_max_s = 0;
-    fss_model *ma = make(&a), *mb = make(&b);
+    fss_model *ma = test_model(&a), *mb = test_model(&b);
     char err[512];
     fss_controller ca, cb;
     CHECK(fss_model_controller(ma, &ca, err, sizeof err) == FSS_OK);
@@ -148,7 +139,7 @@ static void test_analysis_sees_the_steady_loop(void)
     /* the state: lqg's with the design's longer delay, plus 3 integrals and the held pose */
     fss_model_def c = b;
     c.control.robust.integral_time_s = 0;
-    fss_model *mc = make(&c);
+    fss_model *mc = test_model(&c);
     fss_controller cc;
     CHECK(fss_model_controller(mc, &cc, err, sizeof err) == FSS_OK);
     CHECK(cb.state_size(cb.ctx) == cc.state_size(cc.ctx) + 9);

@@ -23,15 +23,6 @@ static fss_model *make(int preset, void (*edit)(fss_model_def *))
     return m;
 }
 
-static fss_sim *start(const fss_model *m, const fss_controller *c)
-{
-    fss_sim *s = NULL;
-    char err[512];
-    int st = fss_sim_create(m, c, &s, err, sizeof err);
-    CHECK_MSG(st == FSS_OK, "%s", err);
-    return s;
-}
-
 /* ---- no wind, no control: the system stays at its equilibrium ---- */
 static void no_wind(fss_model_def *d)
 {
@@ -49,7 +40,7 @@ static void test_no_wind_equilibrium(void)
 {
     for (int p = 0; p < 3; p++) { /* paper, physical, paper with the reaction minus its static value */
         fss_model *m = p < 2 ? make(p, no_wind) : make(FSS_PRESET_PAPER, no_wind_minus_static);
-        fss_sim *s = start(m, NULL);
+        fss_sim *s = test_sim_start(m, NULL);
         double worst = 0, worst_rot = 0;
         while (fss_sim_step(s)) {
             const fss_sim_record *r = fss_sim_last(s);
@@ -77,7 +68,7 @@ static void test_locked_equals_rigid(void)
 {
     for (int p = 0; p < 2; p++) {
         fss_model *m = make(p, short_run);
-        fss_sim *s = start(m, NULL);
+        fss_sim *s = test_sim_start(m, NULL);
         /* a constant 500 N along X and a ramp in Y, at the platform centre, from an external series */
         double t[3] = {0, 10, 20}, Fx[3] = {500, 500, 500};
         char err[256];
@@ -144,7 +135,7 @@ static void test_locked_equals_full(void)
         fss_model *m = make(v < 3 ? FSS_PRESET_PAPER : FSS_PRESET_PHYSICAL, edits[v]);
         /* the built-in 'none' takes the locked path; a user controller commanding zero, the full one */
         fss_controller zero = {.name = "zero", .update = zero_update};
-        fss_sim *a = start(m, NULL), *b = start(m, &zero);
+        fss_sim *a = test_sim_start(m, NULL), *b = test_sim_start(m, &zero);
         enum { NQ = 8 };
         double sc[NQ] = {0}, wo[NQ] = {0}, feedback = 0;
         long n = 0;
@@ -249,7 +240,7 @@ static void test_energy_balance(void)
         fss_model *m = make(p, energy_run);
         fss_model mc = *m; /* the coupling's gravity: none in the perturbation convention */
         if (m->def.cable.convention == FSS_CABLE_PERTURBATION) memset(mc.def.gravity_mps2, 0, sizeof mc.def.gravity_mps2);
-        fss_sim *s = start(m, NULL);
+        fss_sim *s = test_sim_start(m, NULL);
         memset(rotator_now, 0, sizeof rotator_now);
         double E0 = total_energy(m, s, &mc), gross = 0;
         while (fss_sim_step(s)) {
@@ -285,7 +276,7 @@ static void test_rotator_trajectory(void)
         fss_model *m = make(p, rotator_run);
         fss_model mc = *m;
         if (m->def.cable.convention == FSS_CABLE_PERTURBATION) memset(mc.def.gravity_mps2, 0, sizeof mc.def.gravity_mps2);
-        fss_sim *s = start(m, NULL);
+        fss_sim *s = test_sim_start(m, NULL);
         /* theta_B = 0.2 (1 - cos(pi t / 20)) / 2 and theta_A = 0.1 sin(pi t / 20), sampled every 0.01 s */
         enum { N = 3001 };
         static double t[N], ab[N][6];
@@ -341,7 +332,7 @@ static void test_ideal_compensation(void)
 {
     for (int p = 0; p < 2; p++) {
         fss_model *m = make(p, ideal_kinematic);
-        fss_sim *s = start(m, NULL);
+        fss_sim *s = test_sim_start(m, NULL);
         double worst = 0, moved = 0, point = 0;
         while (fss_sim_step(s)) {
             const fss_sim_record *r = fss_sim_last(s);
@@ -367,7 +358,7 @@ static void kinematic_cycle(fss_model_def *d)
 static void test_kinematic_diverges(void)
 {
     fss_model *m = make(FSS_PRESET_PAPER, kinematic_cycle);
-    fss_sim *s = start(m, NULL);
+    fss_sim *s = test_sim_start(m, NULL);
     long steps = 0;
     while (fss_sim_step(s)) steps++;
     fss_sim_summary sm;
@@ -417,7 +408,7 @@ static void test_accelerometer_average(void)
     probe_ctx pc;
     fss_controller c = {.name = "probe", .init = probe_init, .update = probe_update, .ctx = &pc};
     /* the last sample is taken at the last step's start: compare with the velocity there */
-    fss_sim *s = start(m, &c);
+    fss_sim *s = test_sim_start(m, &c);
     fss_platform_state at_sample = fss_platform_nominal(m);
     while (1) {
         fss_platform_state cur;
@@ -438,7 +429,7 @@ static void test_accelerometer_average(void)
 /* ---- determinism: same seed -> identical bits; another seed differs; a copy continues identically ---- */
 static uint64_t hash_run(const fss_model *m, long steps, fss_sim **keep)
 {
-    fss_sim *s = start(m, NULL);
+    fss_sim *s = test_sim_start(m, NULL);
     uint64_t h = 1469598103934665603ULL;
     for (long k = 0; k < steps && fss_sim_step(s); k++) {
         const unsigned char *b = (const unsigned char *)fss_sim_last(s);
@@ -469,7 +460,7 @@ static void test_determinism(void)
     CHECK(hash_run(m, 2000, NULL) == hash_run(m, 2000, NULL));
     CHECK(hash_run(m, 2000, NULL) != hash_run(m2, 2000, NULL));
     /* fork a run in the middle */
-    fss_sim *a, *b = start(m, NULL);
+    fss_sim *a, *b = test_sim_start(m, NULL);
     hash_run(m, 700, &a);
     CHECK(fss_sim_copy(b, a) == FSS_OK);
     int same = 1;
@@ -537,7 +528,7 @@ static void test_no_allocation(void)
 #ifdef HAVE_ALLOC_COUNT
     for (int p = 0; p < 2; p++) {
         fss_model *m = make(p, det_run);
-        fss_sim *s = start(m, NULL);
+        fss_sim *s = test_sim_start(m, NULL);
         long before = alloc_count;
         for (int k = 0; k < 500; k++) fss_sim_step(s);
         CHECK_MSG(alloc_count == before, "fss_sim_step allocated %ld times", alloc_count - before);
