@@ -10,6 +10,7 @@
 #include "cli_wind_opts.h"
 #include "csv_inputs.h"
 #include "fss/design.h"
+#include "fss/lqg.h"
 #include "fss/sim.h"
 #include "fss_view.h"
 #include "io/outputs_json.h"
@@ -296,7 +297,7 @@ int cmd_simulate(int argc, char **argv)
         fprintf(stderr, "fss simulate: warning: the estimator dropped %ld of %ld poses delivered (older than its history of "
                         "sensors.pose_latency_s + control.%s.latency_margin_s = %g s)\n",
                 sum.poses_dropped, sum.poses_delivered, dm->def.control.kind == FSS_CONTROL_ROBUST ? "robust" : "lqg",
-                dm->def.sensors.pose_latency_s + (dm->def.control.kind == FSS_CONTROL_ROBUST ? dm->def.control.robust.latency_margin_s : dm->def.control.lqg.latency_margin_s));
+                dm->def.sensors.pose_latency_s + fss_lqg_weights(&dm->def)->latency_margin_s);
     if (sum.pose_estimator && sum.pose_fusion_lost_s > 0)
         fprintf(stderr, "fss simulate: warning: the estimator ran %.2f s in all without an expected pose (longest %.2f s "
                         "since the newest pose it fused was taken)\n", sum.pose_fusion_lost_s, sum.pose_fusion_gap_max_s);

@@ -28,6 +28,13 @@ extern "C" {
 
 typedef struct fss_lqg fss_lqg;
 
+/* The weights of a model's model-based controller: control.robust for control.kind = robust, else
+ * control.lqg (the one runtime designs either from its block). */
+static inline const fss_lqg_def *fss_lqg_weights(const fss_model_def *d)
+{
+    return d->control.kind == FSS_CONTROL_ROBUST ? &d->control.robust : &d->control.lqg;
+}
+
 /* estimator state: platform 12, wind force 3, accel bias 3, gyro bias 3, previous v 3, the
  * accelerometer's and the gyro's anti-alias filter states 3 + 3 */
 enum { FSS_LQG_NE = 30 };

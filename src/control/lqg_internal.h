@@ -72,11 +72,8 @@ struct fss_lqg {
     double tmp[NE * NE];
 };
 
-/* The weights of the model's model-based controller: control.robust (kind robust) or control.lqg. */
-static inline const fss_lqg_def *lqg_weights_of(const fss_model_def *d)
-{
-    return d->control.kind == FSS_CONTROL_ROBUST ? &d->control.robust : &d->control.lqg;
-}
+/* The weights of the model's model-based controller (fss_lqg_weights of fss/lqg.h). */
+static inline const fss_lqg_def *lqg_weights_of(const fss_model_def *d) { return fss_lqg_weights(d); }
 /* The computation delay its design assumes, in steps: control.delay_s's, or the longer w->design_delay_s. */
 static inline int lqg_design_delay_steps(const fss_model *m, const fss_lqg_def *w)
 {
