@@ -452,14 +452,16 @@ static int run(report_ctx *ctx)
     }
     double *ym[NV] = {0};
     static const int drawn[5] = {0, 1, 2, 3, 6}; /* (and robust on fast beside lqg) */
+    /* the legend: the panel says no control or designed on physical, the line its plant and controller */
+    static const char *const label[NV] = {"physical", "physical, lqg", "fast (truth plant)", "fast, lqg", NULL, NULL,
+                                          "fast, robust"};
     for (int q5 = 0; q5 < 5 && !st; q5++) {
         int v = drawn[q5];
         const rs_trace *tr = &runs[v * N].tr;
         if (!(ym[v] = rs_buffer(ctx, tr->n > 0 ? tr->n : 1))) st = 2;
         for (int i = 0; !st && i < tr->n; i++) ym[v][i] = tr->v[TR_EX][i] * 1e3;
         if (!st) {
-            rp_series *q = rp_add_series(v == 6 || v % 2 ? p2 : p1, tr->v[TR_T], ym[v], tr->n,
-                                         v == 6 ? "fast, robust" : v < 2 ? "physical" : "fast (truth plant)");
+            rp_series *q = rp_add_series(v == 6 || v % 2 ? p2 : p1, tr->v[TR_T], ym[v], tr->n, label[v]);
             if (q) q->color = v == 6 ? 3 : v < 2 ? 1 : 2, q->width = 1.2;
         }
     }
