@@ -87,7 +87,7 @@ static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, con
         Phi[(ii + k) * nz + ii + k] = 1;
         for (int j = 0; j < NX; j++) Phi[(ii + k) * nz + j] = c->T * c->Ct[k][j];
     }
-    /* weights: terminal error and pointing (outputs 0..5 of the linear model), SAS pose, command */
+    /* weights: terminal error and pointing (outputs 0..5 of the linear model), SAS pose, command, the platform's velocity */
     double *Qz = calloc((size_t)nz * nz, sizeof(double)), R[NU * NU] = {0};
     if (!Qz) return FSS_ERR_NOMEM;
     double wy[6];
@@ -106,6 +106,8 @@ static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, con
         Qz[(FSS_LIN_X_SAS_RHO + k) * nz + FSS_LIN_X_SAS_RHO + k] += 1.0 / (w->sas_rad * w->sas_rad);
         R[k * NU + k] = 1.0 / (w->command_mps2 * w->command_mps2);
         R[(3 + k) * NU + 3 + k] = 1.0 / (w->command_radps2 * w->command_radps2);
+        if (w->platform_velocity_mps > 0) /* the cabin's velocity: damping of its own modes */
+            Qz[(FSS_LIN_X_V + k) * nz + FSS_LIN_X_V + k] += 1.0 / (w->platform_velocity_mps * w->platform_velocity_mps);
         if (c->ni) {
             double si = w->terminal_m * w->integral_time_s;
             Qz[(ii + k) * nz + ii + k] = 1.0 / (si * si);

@@ -223,6 +223,7 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.control.lqg.sas_rad = 0.05;
     d.control.lqg.command_mps2 = 1.0;
     d.control.lqg.command_radps2 = 0.2;
+    d.control.lqg.platform_velocity_mps = 0.0; /* the cabin's velocity not weighed */
     d.control.lqg.wind_force_walk_n_per_rts = 300.0;
     d.control.lqg.wind_force_tau_s = 100.0;
     d.control.lqg.wind_force_walk_vertical = 1.0; /* the same walk on every axis */
@@ -248,9 +249,13 @@ fss_model_def fss_default_model_def(fss_preset preset)
     /* robust (docs/lqg.md, "The robust controller"): lqg's structure, designed for a plant it does not know exactly */
     d.control.robust = d.control.lqg;
     d.control.robust.integral_time_s = 10.0; /* the offset of a wrong model's statics, removed within ~a minute */
-    d.control.robust.design_delay_s = 0.04;  /* a delay margin above 50 ms */
+    d.control.robust.design_delay_s = 0.03;  /* with the two below: a delay margin above 50 ms */
     d.control.robust.alignment_max_s = 60.0; /* the biases found at start (fast's statistics begin at 300 s) */
-    d.control.robust.command_mps2 = 0.2;     /* with it, the input disk margin the longer delay costs */
+    d.control.robust.command_mps2 = 0.3;     /* a cheaper command than lqg's, for the margins */
+    d.control.robust.command_radps2 = 0.1;   /* a cheaper angular command: the delay margin */
+    /* the cabin's velocity at 3 cm/s weighed: the LQR adds damping to the cabin's 0.36-0.95 Hz modes (damping
+     * ratio ~0.005), whose resonances set the input disk margin (docs/lqg.md, "Margins") */
+    d.control.robust.platform_velocity_mps = 0.03;
     set3(d.control.robust.model_accel_noise_mps2_per_rthz, 1e-2, 1e-2, 1e-4); /* horizontal: cable modes */
     set3(d.control.robust.model_angular_accel_noise_radps2_per_rthz, 1e-4, 1e-4, 1e-4);
     /* assumed: the rotation of the dynamic law at the nominal state; the measured rotation adds a

@@ -33,13 +33,15 @@
 
 /* the weights and estimator settings of one LQG-type controller (control.lqg, control.robust):
  * the same fields, with the sources that differ between the two given by the caller */
-#define LQG_WEIGHTS(p, m, s_command, s_accel_noise, s_angular_noise, s_integral, s_alignment, s_delay)                   \
+#define LQG_WEIGHTS(p, m, s_command, s_command_rad, s_velocity, s_accel_noise, s_angular_noise, s_integral, s_alignment, \
+                    s_delay)                                                                                         \
     NUM(p ".terminal_m", m.terminal_m, POS_TO, 0, 100, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),          \
     NUM(p ".pointing_rad", m.pointing_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR pointing error scale, 1 arcmin"),       \
     NUM(p ".sas_m", m.sas_m, POS_TO, 0, 100, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),         \
     NUM(p ".sas_rad", m.sas_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR SAS rotation scale"),                             \
     NUM(p ".command_mps2", m.command_mps2, POS_TO, 0, 1e4, "m/s^2", s_command),                                          \
-    NUM(p ".command_radps2", m.command_radps2, POS_TO, 0, 1e4, "rad/s^2", "assumed: LQR angular command scale"),         \
+    NUM(p ".command_radps2", m.command_radps2, POS_TO, 0, 1e4, "rad/s^2", s_command_rad),                                \
+    NUM(p ".platform_velocity_mps", m.platform_velocity_mps, BOUNDED, 0, 100, "m/s", s_velocity),                       \
     NUM(p ".wind_force_walk_n_per_rts", m.wind_force_walk_n_per_rts, POS_TO, 0, 1e9, "N/sqrt(s)",                        \
         "assumed: Kalman filter wind-force random walk"),                                                                \
     NUM(p ".wind_force_tau_s", m.wind_force_tau_s, POS_TO, 0, 1e6, "s", "assumed: wind-force correlation time"),         \
@@ -271,19 +273,22 @@ const model_field model_fields[] = {
     ENUM("control.delay_compensation", control.delay_compensation, delay_names,
          "assumed: none, as the paper (extrapolate: a causal lead against the sample-and-hold lag)"),
     NUM("control.delay_s", control.delay_s, BOUNDED, 0, 10, "s", "assumed: 0 paper; 0.01 physical (one control cycle)"),
-    LQG_WEIGHTS("control.lqg", control.lqg, "assumed: LQR command scale",
+    LQG_WEIGHTS("control.lqg", control.lqg, "assumed: LQR command scale", "assumed: LQR angular command scale",
+                "assumed: 0, the platform's velocity not weighed (the LQR scale of the cabin's velocity)",
                 "assumed: the estimator's model error on the platform's acceleration (1e-4: linearisation)",
                 "assumed: the same on the platform's angular acceleration (1e-5)",
                 "assumed: integral action on the measured terminal position, its LQR scale terminal_m x this (0: none)",
                 "assumed: 0, none (the steady-state filter from t = 0; docs/lqg.md, \"Initial alignment\")",
                 "assumed: the computation delay the design assumes (0, or below control.delay_s: control.delay_s)"),
     LQG_WEIGHTS("control.robust", control.robust,
-                "assumed: 0.2 (robust: a cheaper command than lqg's 1, for the input disk and delay margins; docs/lqg.md)",
+                "assumed: 0.3 (robust: a cheaper command than lqg's 1, for the input disk and delay margins; docs/lqg.md)",
+                "assumed: 0.1 (robust: a cheaper angular command than lqg's 0.2, for the delay margin; docs/lqg.md)",
+                "assumed: 0.03 (robust: the LQR damps the cabin's lightly damped modes, for the input disk margin; docs/lqg.md)",
                 "assumed: [1e-2, 1e-2, 1e-4] (robust: the horizontal accelerations from the accelerometer, not the model: cable modes; docs/lqg.md)",
                 "assumed: 1e-4 each (robust: as the translations, 10x lqg's; docs/lqg.md)",
                 "assumed: 10 s (robust: integral action on the measured terminal position against a wrong model's offset; docs/lqg.md)",
                 "assumed: 60 s (robust: initial alignment, the biases found at start; docs/lqg.md)",
-                "assumed: 0.04 s (robust: designed for 40 ms of delay, a delay margin above 50 ms; docs/lqg.md)"),
+                "assumed: 0.03 s (robust: designed for 30 ms of delay, a delay margin above 50 ms; docs/lqg.md)"),
 
     NUM("sim.dt_s", sim.dt_s, BOUNDED, 1e-6, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS_TO, 0, 1e6, "s", "assumed: 600 s (at most 1e8 steps of sim.dt_s)"),
