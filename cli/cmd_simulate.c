@@ -68,7 +68,8 @@ int cmd_simulate(int argc, char **argv)
         {"--ab", OPT_STRING, &ab_file, NULL, "FILE.csv",
          "A-B rotator trajectory: t_s,thetaA_rad,thetaB_rad [,thetaA_radps,...]; default: constant angles"},
         {"--path", OPT_STRING, &path_file, NULL, "PLAN.csv",
-         "track a plan of fss plan --csv (docs/tracking.md): start at rest on its first pose (t = 0), winches drive the "
+         "track a plan of fss plan --csv (docs/tracking.md): start on its first pose (t = 0: at rest there, or with "
+         "--start equilibrium at the mean wind's static equilibrium with its lengths), winches drive the "
          "cables to the lengths of the model's inverse statics at each planned pose, the rotator follows the planned "
          "angles, target and pointing reference move with the plan; the run covers the whole plan unless --duration (or "
          "sim.duration_s in --set or the model file) says otherwise; needs cable.convention=pretensioned (--preset physical)"},
@@ -126,8 +127,7 @@ int cmd_simulate(int argc, char **argv)
                                 "(--preset physical, or --set cable.convention=pretensioned)"
                           : m->def.control.kind == FSS_CONTROL_KINEMATIC && m->def.control.kinematic_mode == FSS_KIN_CONTINUOUS
                               ? "control.kinematic_mode=continuous (the ideal compensation) does not follow a moving target"
-                          : m->def.sim.start != FSS_START_REST ? "sim.start=equilibrium: a tracking run starts at rest on the plan's first pose"
-                                                               : NULL;
+                              : NULL;
         if (why) {
             fprintf(stderr, "fss simulate: --path %s: %s\n", path_file, why);
             free(m);

@@ -8,6 +8,7 @@
 #include "fss/sim.h"
 #include "math/rotation.h"
 #include "sim/track.h"
+#include "still_track.h"
 #include "test.h"
 
 static int sanitized(void) { return getenv("FSS_SANITIZED") != NULL; }
@@ -165,19 +166,8 @@ static void test_lumped_far_pose(void)
         fss_model *m = malloc(sizeof *m);
         char err[512];
         CHECK_MSG(fss_model_init(m, &d, err, sizeof err) == FSS_OK, "%s", err);
-        fss_plan_row row;
-        double dec = d.site.latitude_rad - 35.0 * M_PI / 180;
-        CHECK_MSG(fss_plan_row_at(m, dec, 0.0, 0.0, &row, err, sizeof err) == FSS_OK, "%s", err);
-        CHECK(row.flags == 0);
         fss_track_point p[3];
-        memset(p, 0, sizeof p);
-        memcpy(p[0].platform_m, row.platform_m, sizeof p[0].platform_m);
-        memcpy(p[0].platform_phi_rad, row.platform_phi_rad, sizeof p[0].platform_phi_rad);
-        p[0].theta_a_rad = row.theta_a_rad;
-        p[0].theta_b_rad = row.theta_b_rad;
-        CHECK_MSG(fss_track_point_lengths(m, &p[0], NULL, err, sizeof err) == FSS_OK, "%s", err);
-        p[1] = p[2] = p[0];
-        p[1].t_s = 1, p[2].t_s = 2;
+        still_track_at(m, d.site.latitude_rad - 35.0 * M_PI / 180, 0.0, p);
         track_result r;
         fss_sim_summary sum = run_track(m, p, 3, d.sim.duration_s, 0.0, &r);
         printf("  still at the 35 deg pose (shortest cable %.0f m), %s: deviation from the pose at most %.3g mm, "

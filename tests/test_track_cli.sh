@@ -24,6 +24,27 @@ py 'import csv,sys
 rows=[r for r in csv.DictReader(l for l in open(sys.argv[1]) if not l.startswith("#"))]
 dy=float(rows[-1]["targety_m"])-float(rows[0]["targety_m"]); assert abs(dy-0.348) < 1e-3, dy' "$tmp/t.csv" && ok || bad "moving target"
 
+# sim.start=equilibrium: the run starts at rest where the mean wind (on a 150 m^2 cabin, next to no turbulence)
+# balances the platform on the plan's first lengths: no acceleration at t = 0, where a start at rest has
+# the mean wind's F/m (about 0.17 m/s^2)
+for st in rest equilibrium; do
+  "$FSS_BIN" simulate --preset physical --set wind.area_m2=150 --set wind.kappa=1e-20 --set sim.start=$st --duration 1 \
+    --path "$tmp/plan.csv" --control none --json --csv "$tmp/s-$st.csv" --every 1 >"$tmp/s-$st.json" 2>/dev/null \
+    && ok || bad "simulate --path, sim.start=$st"
+done
+py 'import csv,json,sys
+def a0(f):
+    r=next(csv.DictReader(l for l in open(f) if not l.startswith("#")))
+    return sum(float(r[k])**2 for k in ("axC_mps2","ayC_mps2","azC_mps2"))**0.5
+assert json.load(open(sys.argv[1]+"/s-equilibrium.json"))["start"] == "equilibrium"
+ar, ae = a0(sys.argv[1]+"/s-rest.csv"), a0(sys.argv[1]+"/s-equilibrium.csv")
+assert ar > 0.1 and ae < 1e-6 * ar, (ar, ae)' "$tmp" && ok || bad "the equilibrium start is balanced"
+# no equilibrium (a mean wind lifting the cabin by ten times its weight): a message naming sim.start, exit 3,
+# nothing written
+"$FSS_BIN" simulate --preset physical --set wind.area_m2=150 --set wind.v10_mps=100 --set wind.direction=0,0,1 \
+  --set sim.start=equilibrium --duration 5 --path "$tmp/plan.csv" --csv "$tmp/no-eq.csv" >/dev/null 2>"$tmp/e0" \
+  && bad "no equilibrium accepted" || { [ $? -eq 3 ] && grep -q "sim.start=equilibrium" "$tmp/e0" && [ ! -e "$tmp/no-eq.csv" ] && ok || bad "no equilibrium: $(cat "$tmp/e0")"; }
+
 # the paper preset's perturbation convention cannot track: exit 2, a message naming the field
 "$FSS_BIN" simulate --duration 5 --path "$tmp/plan.csv" >/dev/null 2>"$tmp/e1" && bad "paper preset accepted" || { [ $? -eq 2 ] && grep -q "cable.convention" "$tmp/e1" && ok || bad "paper preset: $(cat "$tmp/e1")"; }
 # a plan without a needed column, times not increasing, a flagged row: exit 2, nothing written

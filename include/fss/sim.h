@@ -171,13 +171,16 @@ typedef struct {
 } fss_track_point;
 
 /* Follow a planned path (before the first step): n >= 2 samples, times strictly increasing. The run
- * then starts at rest on the first pose with the winches at its lengths; the winches drive the unstretched
+ * then starts with the winches at the first sample's lengths, the rotator at its angles and the SAS at
+ * nominal, the platform at rest on the first pose (sim.start = rest) or at the static equilibrium under the
+ * mean wind with those lengths (sim.start = equilibrium; with lumped cables the chains and drive sides with
+ * it; an error naming sim.start when there is none); the winches drive the unstretched
  * lengths toward the plan's (winch.*), the rotator follows the planned angles; all are interpolated by cubic
  * Hermite segments (rates and accelerations are the interpolant's derivatives, held at rest after the last
  * sample). The terminal target and the pointing reference move with the plan; the controllers see the pose
  * as a deviation from the plan and its motion as feedforward (fss_measurement.ref_*). Requires the
  * pretensioned cable convention (the perturbation convention linearises about the nominal pose), not the
- * continuous kinematic mode, no rotator trajectory, sim.start = rest. Copies the data. The controller is
+ * continuous kinematic mode, no rotator trajectory. Copies the data. The controller is
  * the simulation's as created: lqg designed along the plan comes from fss_model_controller_track
  * (fss/design.h; fss_model_sim_create_track does both). */
 int fss_sim_set_track(fss_sim *s, int n, const fss_track_point *p, char *err, size_t errlen);

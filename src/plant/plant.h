@@ -82,6 +82,9 @@ typedef struct {
     double ext_wrench[6];   /* an external wrench (force, moment about O_C; global) added to the wind's */
     int tracking;           /* the winches' lengths PY_WINCH.. are the cables' (else the model's) */
     int still_air;          /* no wind on the lumped chains either (the linear analyses: unloaded, in still air) */
+    int wind_mean;          /* wind.model = field: the mean wind at every point (ramp complete), no turbulence, on the
+                               cabin and the chains (a start's static equilibrium; the scalar model's mean: F and t
+                               given so) */
     int full_kin;           /* every output of the cabin's kinematics (the linearisation reads them) */
 } plant_in;
 

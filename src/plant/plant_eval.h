@@ -105,8 +105,9 @@ static inline double wind_force_relative(const fss_plant *P, double F, const fss
 
 /* The wind's wrench of wind.model = field at time t (about O_C, global) on the platform at state p, R: the
  * drag of every cabin panel from the field with the relative wind (fss_wind_cabin_wrench; the field's
- * velocities at every point into P->wV, the lumped chains read theirs from there), or without a field the
- * aerodynamic damping about the mean wind (in->wind_lin) or none; its power on the platform in *power. */
+ * velocities at every point into P->wV, the lumped chains read theirs from there; the mean wind's with
+ * in->wind_mean), or without a field the aerodynamic damping about the mean wind (in->wind_lin) or none; its
+ * power on the platform in *power. */
 static inline void field_wind_wrench(const fss_plant *P, const plant_in *in, double t, const fss_platform_state *p,
                                      const double R[3][3], double W[6], double *power)
 {
@@ -115,8 +116,11 @@ static inline void field_wind_wrench(const fss_plant *P, const plant_in *in, dou
         memcpy(y + PY_V, p->v_mps, 3 * sizeof(double));
         memcpy(y + PY_W, p->w_radps, 3 * sizeof(double));
         plant_aero_damping_wrench(P, y, W);
-    } else if (P->field) {
-        fss_wind_field_velocity(P->field, t, P->wV);
+    } else if (in->wind_mean || P->field) {
+        if (in->wind_mean)
+            fss_wind_mean_velocity(P->m, P->wpts, P->npts, 1e30, P->wV); /* (ramp complete) */
+        else
+            fss_wind_field_velocity(P->field, t, P->wV);
         fss_wind_cabin_wrench(P->m, P->wpts, P->ncab, P->wV, R, p->v_mps, p->w_radps, W);
     } else {
         memset(W, 0, 6 * sizeof *W);
@@ -274,7 +278,7 @@ static inline int plant_eval(fss_plant *P, const plant_in *in, double t, const d
         if (!P->field_model)
             fss_lumped_set_wind(P->lumped, in->still_air ? -1.0 : t, in->still_air ? 0.0 : in->gust_mps);
         else /* the field's velocities at the nodes (just computed), or still air */
-            fss_lumped_set_wind_velocities(P->lumped, P->field && !in->wind_lin && !in->still_air
+            fss_lumped_set_wind_velocities(P->lumped, (in->wind_mean || P->field) && !in->wind_lin && !in->still_air
                                                           ? P->wV + 3 * (size_t)P->ncab : NULL);
         fss_lumped_forces(P->lumped, &p, yc, dyc, &o->cable);
         if (P->has_lcs) fss_lumped_damping(P->lumped, &p, yc, dyc, Wl, &Pl);

@@ -79,6 +79,12 @@ static int start_equilibrium(fss_sim *s, char *err, size_t errlen)
         st = fss_cable_equilibrium(m, &b, ext, &eq, NULL, NULL, err, errlen);
     }
     if (!st) fss_platform_state_pack(&eq, s->st.y + PY_T);
+    if (st && err) { /* the field that asked for it, then why */
+        char why[400];
+        snprintf(why, sizeof why, "%s", err);
+        snprintf(err, errlen, "sim.start=equilibrium: no static equilibrium under the mean wind at the nominal pose (%s); "
+                 "sim.start=rest starts the run at rest there instead", why);
+    }
     return st;
 }
 
@@ -280,6 +286,138 @@ static int drive_payout(const fss_sim *s, int n, const fss_track_point *p, fss_t
     return st;
 }
 
+/* The platform's acceleration (r: {a; eps}) at the pose offset q (position, rotation vector) from the state
+ * x0 of track_equilibrium: the chains (lumped) first in static equilibrium with that pose under their mean
+ * drag, then the plant's own evaluation with the mean wind. x: the evaluated state (and chains). */
+typedef struct {
+    fss_sim *s;
+    plant_in in;
+    double F;              /* the scalar model's mean force (N; 0 with the field) */
+    const double *x0;      /* the state on the plan's pose */
+    double *x, *dx;        /* PY_N + nc each */
+    eval_out *o;
+} track_eq;
+
+static int track_eq_residual(track_eq *c, const double q[6], double r[6], char *err, size_t errlen)
+{
+    fss_plant *P = &c->s->P;
+    memcpy(c->x, c->x0, PY_N * sizeof *c->x);
+    for (int i = 0; i < 3; i++) c->x[PY_T + i] += q[i], c->x[PY_PHI + i] += q[3 + i];
+    int st = FSS_OK;
+    if (P->lumped) {
+        fss_platform_state p;
+        fss_platform_state_unpack(c->x + PY_T, &p);
+        if (P->field_model) {
+            fss_wind_mean_velocity(P->m, P->wpts, P->npts, 1e30, P->wV);
+            fss_lumped_set_wind_velocities(P->lumped, P->wV + 3 * (size_t)P->ncab);
+        } else {
+            fss_lumped_set_wind(P->lumped, 1e30, 0.0);
+        }
+        st = fss_lumped_static(P->lumped, &p, c->x + PY_N, err, errlen);
+    }
+    fss_sas_command cmd;
+    memset(&cmd, 0, sizeof cmd);
+    if (!st && (st = fss_plant_derivative(P, &c->in, 1e30, c->x, &cmd, c->F, c->dx, c->o)))
+        snprintf(err, errlen, "the plant's evaluation: %s", fss_status_string(st));
+    if (!st)
+        for (int i = 0; i < 3; i++) r[i] = c->dx[PY_V + i], r[3 + i] = c->dx[PY_W + i];
+    for (int i = 0; i < 6 && !st; i++)
+        if (!isfinite(r[i])) st = FSS_ERR_SINGULAR, snprintf(err, errlen, "the platform's acceleration is not finite");
+    return st;
+}
+
+/* The merit of a residual: the largest acceleration, the angular ones at 10 m. */
+static double track_eq_merit(const double r[6])
+{
+    double f = 0;
+    for (int i = 0; i < 6; i++) f = fmax(f, fabs(r[i]) * (i < 3 ? 1.0 : 10.0));
+    return f;
+}
+
+/* sim.start = equilibrium on a track: the platform at rest where the mean wind (ramp complete, no turbulence:
+ * what start_equilibrium balances on a fixed target) balances the cables and the weights, with the winches at
+ * the plan's first lengths, the rotator at its first angles (at rest) and the SAS at nominal; with lumped
+ * cables the chains and the drive sides' pulley nodes in static equilibrium with it, carrying their own mean
+ * drag. Newton on the platform's pose from the plan's (where the model's statics put it without wind), on the
+ * plant's own evaluation (fss_plant_derivative: the full cabin at rest): the residual is the platform's
+ * acceleration, below 1e-9 g (a wrench of 1e-9 of the weight), the Jacobian by forward differences. The
+ * state s->st.y on the plan's pose in, the equilibrium out (and the chains' s->yc). */
+static int track_equilibrium(fss_sim *s, char *err, size_t errlen)
+{
+    const fss_model *m = s->m;
+    fss_plant *P = &s->P;
+    const size_t nx = PY_N + P->nc;
+    track_eq c = {.s = s, .in = s->st.in, .x0 = s->st.y};
+    c.x = calloc(2 * nx, sizeof *c.x);
+    c.o = calloc(1, sizeof *c.o); /* (its stage zeroed before the first evaluation) */
+    if (!c.x || !c.o) {
+        free(c.x);
+        free(c.o);
+        return FSS_ERR_NOMEM;
+    }
+    c.dx = c.x + nx;
+    c.in.ab[1] = c.in.ab[2] = c.in.ab[4] = c.in.ab[5] = 0.0; /* the rotator at rest */
+    memset(c.in.winch_a, 0, sizeof c.in.winch_a);
+    memset(c.in.ext_wrench, 0, sizeof c.in.ext_wrench);
+    c.in.gust_mps = 0.0;
+    c.in.still_air = c.in.wind_lin = 0;
+    c.in.wind_mean = 1;
+    c.F = P->field_model ? 0.0 : fss_wind_force(m, 1e30, 0.0); /* the mean force, ramp complete */
+    const double g = sqrt(m->def.gravity_mps2[0] * m->def.gravity_mps2[0] + m->def.gravity_mps2[1] * m->def.gravity_mps2[1] +
+                          m->def.gravity_mps2[2] * m->def.gravity_mps2[2]);
+    const double tol = 1e-9 * (g > 0 ? g : 9.81), hq = 1e-6; /* (m, rad: forward differences) */
+    double q[6] = {0}, r[6], f = INFINITY;
+    char why[400] = "";
+    int st = track_eq_residual(&c, q, r, why, sizeof why), it = 0;
+    if (!st) f = track_eq_merit(r);
+    for (; !st && f > tol && it < 40; it++) {
+        mat6 J;
+        for (int k = 0; k < 6 && !st; k++) {
+            double qk[6], rk[6];
+            memcpy(qk, q, sizeof qk);
+            qk[k] += hq;
+            st = track_eq_residual(&c, qk, rk, why, sizeof why);
+            for (int i = 0; i < 6; i++) J.a[i][k] = (rk[i] - r[i]) / hq;
+        }
+        double dq[6], mr[6];
+        for (int i = 0; i < 6; i++) mr[i] = -r[i];
+        if (!st && mat6_solve(&J, mr, dq)) {
+            snprintf(why, sizeof why, "the platform's stiffness is singular there (slack cables?)");
+            st = FSS_ERR_SINGULAR;
+        }
+        /* the full step, halved while the residual does not decrease */
+        double lam = 1.0, qn[6], rn[6], fn = INFINITY;
+        for (int k = 0; k < 30 && !st; k++, lam *= 0.5) {
+            for (int i = 0; i < 6; i++) qn[i] = q[i] + lam * dq[i];
+            st = track_eq_residual(&c, qn, rn, why, sizeof why);
+            if (!st && (fn = track_eq_merit(rn)) < f) break;
+        }
+        if (st) break;
+        if (!(fn < f)) break; /* no descent: reported below */
+        memcpy(q, qn, sizeof q);
+        memcpy(r, rn, sizeof r);
+        f = fn;
+    }
+    if (!st && !(f <= tol)) {
+        snprintf(why, sizeof why, "Newton on the platform's pose did not converge (acceleration %.3g m/s^2 after %d steps)",
+                 f, it);
+        st = FSS_ERR_NOCONV;
+    }
+    if (!st) st = track_eq_residual(&c, q, r, why, sizeof why); /* the chains at the solution */
+    if (st) {
+        if (err)
+            snprintf(err, errlen, "sim.start=equilibrium: no static equilibrium under the mean wind at the plan's first "
+                     "pose (%s); sim.start=rest starts the run at rest on that pose instead", why);
+    } else {
+        memcpy(s->st.y + PY_T, c.x + PY_T, 6 * sizeof(double)); /* (at rest: the velocities stay zero) */
+        if (P->nc) memcpy(s->yc, c.x + PY_N, P->nc * sizeof *s->yc);
+        if (P->lumped && !P->field_model) fss_lumped_set_wind(P->lumped, 0.0, 0.0); /* (each evaluation sets it again) */
+    }
+    free(c.x);
+    free(c.o);
+    return st;
+}
+
 int fss_sim_set_track(fss_sim *s, int n, const fss_track_point *p, char *err, size_t errlen)
 {
     const fss_model *m = s->m;
@@ -290,7 +428,6 @@ int fss_sim_set_track(fss_sim *s, int n, const fss_track_point *p, char *err, si
               "from it; tracking needs cable.convention=pretensioned (the physical preset)";
     else if (s->P.continuous) why = "control.kinematic_mode=continuous (the ideal compensation) does not follow a moving target";
     else if (s->ab.n) why = "a rotator trajectory is already set: the plan drives the rotator";
-    else if (m->def.sim.start != FSS_START_REST) why = "sim.start must be rest: a tracking run starts at rest on the plan's first pose";
     else if (n < 2) why = "a track needs at least 2 samples";
     else if (!s->P.lumped && fss_cable_has_drive(m))
         why = "cable.drive_length_m > 0 with straight cables: the winches' lengths are the spans' and the plan's inverse "
@@ -312,21 +449,24 @@ int fss_sim_set_track(fss_sim *s, int n, const fss_track_point *p, char *err, si
     s->st.in.tracking = 1;
     s->st.locked = 0; /* the rotator moves: the full cabin */
     rotator_at(s, 0.0);
-    /* at rest on the first pose, the winches at its lengths, the SAS at nominal */
+    /* at rest on the first pose, the winches at its lengths, the SAS at nominal (sim.start = rest), or from there
+     * at the mean wind's static equilibrium with the same lengths, angles and SAS (sim.start = equilibrium) */
     double *y = s->st.y;
     memset(y, 0, sizeof s->st.y);
     memcpy(y + PY_T, s->st.ref + FSS_TRK_T, 3 * sizeof(double));
     memcpy(y + PY_PHI, s->st.ref + FSS_TRK_PHI, 3 * sizeof(double));
     memcpy(y + PY_SAS_T, m->def.sas.nominal_position_m, 3 * sizeof(double));
     memcpy(y + PY_WINCH, s->st.ref + FSS_TRK_L0, 6 * sizeof(double));
-    for (int k = 0; k < s->hist_n; k++) memcpy(s->hist[k], y + PY_T, 6 * sizeof(double)); /* (t and phi) */
-    if (s->P.lumped) {
+    if (s->P.lumped) fss_lumped_set_lengths(s->P.lumped, s->st.y + PY_WINCH);
+    if (m->def.sim.start == FSS_START_EQUILIBRIUM) {
+        if ((st = track_equilibrium(s, err, errlen))) return st;
+    } else if (s->P.lumped) {
         fss_platform_state ps;
         fss_platform_state_unpack(s->st.y + PY_T, &ps);
-        fss_lumped_set_lengths(s->P.lumped, s->st.y + PY_WINCH);
         st = fss_lumped_static(s->P.lumped, &ps, s->yc, err, errlen);
         if (st) return st;
     }
+    for (int k = 0; k < s->hist_n; k++) memcpy(s->hist[k], y + PY_T, 6 * sizeof(double)); /* (t and phi) */
     return FSS_OK;
 }
 
