@@ -13,6 +13,7 @@
 #include "cli.h"
 #include "cli_sim_opts.h"
 #include "cli_wind_opts.h"
+#include "fss/lqg.h"
 #include "fss/robustness.h"
 #include "io/output_file.h"
 #include "io/outputs_json.h"
@@ -249,6 +250,11 @@ static int robustness_main(sweep_mpi *mp, int argc, char **argv)
                n, m->def.sim.duration_s, ufile, nf, (unsigned long long)dm->hash);
         printf("requirements (10 mm, 8 arcmin RMS, no limit exceeded) met: %lld of %d runs (%.1f %%); diverged %lld; a limit "
                "exceeded in %lld\n", met, n, 100.0 * met / n, nd, nl);
+        const fss_lqg_def *lw = fss_lqg_weights(&dm->def);
+        if (fss_control_model_based(dm->def.control.kind) && lw->leg_fault_detection) /* (the model-based controllers' leg monitor: docs/lqg.md, "A stuck leg") */
+            printf("leg monitor (control.%s.leg_fault_detection): a SAS leg declared limited in %lld of %d runs\n",
+                   fss_control_name(dm->def.control.kind),
+                   json_integer_value(json_object_get(o, "leg_fault_detections")), n);
         print_dist("terminal error RMS", json_object_get(o, "terminal_error_rms_m"), 1e3, "mm");
         print_dist("pointing error RMS", json_object_get(o, "pointing_error_rms_arcmin"), 1, "arcmin");
         printf("drivers (Spearman's rank correlation of the draw with the terminal error RMS; mean draw failing / meeting):\n");

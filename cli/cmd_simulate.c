@@ -354,6 +354,10 @@ int cmd_simulate(int argc, char **argv)
         if (sum.leg_saturated_steps)
             printf("; leg %d at its speed limit in %ld steps, %ld times (sas.leg_saturated)", m->def.sas.leg_saturated,
                    sum.leg_saturated_steps, sum.leg_saturation_events);
+        if (sum.leg_fault_detected)
+            printf("; controller: leg %d declared limited (%.2g mm/s) at t = %.2f s, held since (control.%s.leg_fault_detection)",
+                   sum.leg_fault_detected, sum.leg_fault_limit_mps * 1e3, sum.leg_fault_detected_at_s,
+                   fss_control_name(dm->def.control.kind));
         if (sum.pose_estimator && (sum.poses_late || sum.poses_dropped))
             printf("; estimator: %ld poses fused late, %ld dropped", sum.poses_late, sum.poses_dropped);
         if (sum.pose_estimator && sum.pose_fusion_lost_s > 0)

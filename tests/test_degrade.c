@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "cabin/cabin_eval.h"
+#include "control/lqg_internal.h"
 #include "fss/design.h"
 #include "fss/fss.h"
 #include "fss/sim.h"
@@ -313,17 +314,21 @@ static void on_leg(const fss_sim_record *r, void *user)
 
 /* lqg on the physical preset at v10 = 4 m/s with leg 1 limited to 2 mm/s and stuck, each response: the recorded
  * rate never beyond the limit (within the step's truncation), the run stable, the counts consistent. */
-static fss_sim_summary run_leg(double speed, int resp, leg_watch *w)
+static fss_model_def leg_fault_def(int kind, int leg, double speed, int resp, double T)
 {
     fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
-    d.control.kind = FSS_CONTROL_LQG;
+    d.control.kind = kind;
     d.wind.v10_mps = 4;
-    d.sim.duration_s = 100;
-    if (speed >= 0) {
-        d.sas.leg_saturated = 1;
-        d.sas.leg_saturation_speed_mps = speed;
-        d.sas.leg_saturation_response = resp;
-    }
+    d.sim.duration_s = T;
+    d.sas.leg_saturated = leg;
+    d.sas.leg_saturation_speed_mps = speed;
+    d.sas.leg_saturation_response = resp;
+    return d;
+}
+
+static fss_sim_summary run_leg(double speed, int resp, leg_watch *w)
+{
+    fss_model_def d = leg_fault_def(FSS_CONTROL_LQG, speed >= 0, fmax(speed, 0), resp, 100);
     fss_model *m = test_model(&d);
     *w = (leg_watch){0, 0, INFINITY, -INFINITY, 0, 0, fmax(speed, 0)};
     fss_sim_summary sum;
@@ -372,12 +377,124 @@ static void test_saturated_leg_lqg(void)
         }
 }
 
+/* The leg monitor's reconfiguration (lqg_leg_project) in closed form: the command changed along J alone, by the
+ * multiple that gives J . u = want; a J along one axis changes that axis only; J = 0 leaves u. */
+static void test_leg_project(void)
+{
+    double u[6] = {1, 2, 3, 4, 5, 6}, J1[6] = {0, 0, 2, 0, 0, 0};
+    lqg_leg_project(J1, 10, u);
+    const double want1[6] = {1, 2, 5, 4, 5, 6}; /* 2 u_z = 10 */
+    for (int k = 0; k < 6; k++) NEAR(u[k], want1[k], 1e-15);
+    const double J[6] = {0.31, -0.52, 0.8, 0.21, -0.13, 0.44}, u0[6] = {0.02, -0.01, 0.005, 0.003, 0.001, -0.002};
+    const double want = -0.0123;
+    double n2 = 0, ju0 = 0, ju = 0;
+    memcpy(u, u0, sizeof u);
+    lqg_leg_project(J, want, u);
+    for (int k = 0; k < 6; k++) n2 += J[k] * J[k], ju0 += J[k] * u0[k], ju += J[k] * u[k];
+    NEAR(ju, want, 1e-17);
+    for (int k = 0; k < 6; k++) NEAR(u[k] - u0[k], (want - ju0) / n2 * J[k], 1e-17);
+    const double zero[6] = {0};
+    memcpy(u, u0, sizeof u);
+    lqg_leg_project(zero, 1, u);
+    CHECK(!memcmp(u, u0, sizeof u));
+}
+
+/* robust on the physical preset at v10 = 4 m/s, T s, a leg (1..6; 0: none) limited to speed with the response legs
+ * (each leg servoed on its own, unaware of the limit), the leg monitor on or off */
+static fss_sim_summary run_monitor(int leg, double speed, int monitor, double T)
+{
+    fss_model_def d = leg_fault_def(FSS_CONTROL_ROBUST, leg, speed, FSS_LEG_SATURATION_LEGS, T);
+    d.control.robust.leg_fault_detection = monitor;
+    fss_model *m = test_model(&d);
+    fss_sim_summary sum;
+    char err[512];
+    CHECK_MSG(fss_model_sim_run(m, &sum, NULL, NULL, err, sizeof err) == FSS_OK, "%s", err);
+    free(m);
+    return sum;
+}
+
+/* The leg monitor (docs/lqg.md, "A stuck leg"): a stuck leg (1 and 4) and one limited to 2 mm/s are declared
+ * limited, the right one, within a second; the run then stays within the legs' stroke and meets the requirement with
+ * a margin (without the monitor the same stuck leg takes a leg to its stroke: the run stops); no detection in the
+ * nominal run. */
+static void test_leg_monitor(void)
+{
+    const fss_model_def d0 = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    const double tp = d0.control.robust.leg_fault_persistence_s, T = 120;
+    CHECK(d0.control.robust.leg_fault_detection && !d0.control.lqg.leg_fault_detection);
+    fss_sim_summary nom = run_monitor(0, 0, 1, T);
+    CHECK(!nom.diverged && nom.leg_fault_detected == 0 && isnan(nom.leg_fault_detected_at_s));
+    printf("robust, physical, v10 = 4 m/s, %g s, no fault: terminal %.3f mm RMS, pointing %.3f arcmin, no leg declared\n", T,
+           nom.terminal_error_rms_m * 1e3, nom.pointing_error_rms_arcmin);
+    const struct {
+        int leg;
+        double v;
+    } cases[3] = {{1, 0}, {4, 0}, {1, 0.002}};
+    for (int q = 0; q < 3; q++) {
+        fss_sim_summary sum = run_monitor(cases[q].leg, cases[q].v, 1, T);
+        double v = cases[q].v;
+        CHECK_MSG(sum.leg_fault_detected == cases[q].leg, "leg %d declared, %d limited", sum.leg_fault_detected, cases[q].leg);
+        CHECK_MSG(sum.leg_fault_detected_at_s >= tp && sum.leg_fault_detected_at_s < tp + (v > 0 ? 1.5 : 0.5), "at %g s",
+                  sum.leg_fault_detected_at_s);
+        /* its limit as measured: the leg's own rate while it fell short (stuck: the step's truncation, test above) */
+        CHECK_MSG(sum.leg_fault_limit_mps >= 0.9 * v && sum.leg_fault_limit_mps <= v + 1e-4, "limit %g m/s, truth %g",
+                  sum.leg_fault_limit_mps, v);
+        CHECK(!sum.diverged && sum.t_end_s == T && sum.limit_steps[1] == 0 && sum.workspace_violations == 0);
+        CHECK_MSG(sum.pointing_error_rms_arcmin < 1 && sum.terminal_error_rms_m < 1.5 * nom.terminal_error_rms_m,
+                  "%g arcmin, %g m", sum.pointing_error_rms_arcmin, sum.terminal_error_rms_m);
+        printf("robust, leg %d %s (legs): declared at %.2f s (limit %.3g mm/s); terminal %.3f mm RMS, pointing %.3f arcmin, "
+               "SAS max %.1f mm\n", cases[q].leg, v > 0 ? "limited to 2 mm/s" : "stuck", sum.leg_fault_detected_at_s,
+               sum.leg_fault_limit_mps * 1e3, sum.terminal_error_rms_m * 1e3, sum.pointing_error_rms_arcmin,
+               sum.sas_displacement_max_m * 1e3);
+    }
+    fss_sim_summary off = run_monitor(1, 0, 0, T);
+    CHECK_MSG(off.diverged && off.diverged_reason == FSS_DIVERGED_LEG_STROKE && off.leg_fault_detected == 0,
+              "without the monitor: diverged %d (%s)", off.diverged, fss_diverged_reason_name(off.diverged_reason));
+    printf("robust, leg 1 stuck (legs), no monitor: %s at %.1f s\n", fss_diverged_reason_name(off.diverged_reason),
+           off.diverged_at_s);
+}
+
+/* A run copied after the declaration continues bit for bit as the original (the monitor's state is the controller's
+ * run state), and its steps do not allocate. */
+static void test_leg_monitor_copy(void)
+{
+    fss_model_def d = leg_fault_def(FSS_CONTROL_ROBUST, 2, 0, FSS_LEG_SATURATION_LEGS, 10);
+    fss_model *m = test_model(&d);
+    fss_sim *a = NULL, *b = NULL;
+    char err[512];
+    CHECK_MSG(fss_model_sim_create(m, &a, err, sizeof err) == FSS_OK && fss_model_sim_create(m, &b, err, sizeof err) == FSS_OK,
+              "%s", err);
+    for (int k = 0; k < 200; k++) fss_sim_step(a);
+    CHECK(fss_sim_copy(b, a) == FSS_OK);
+#ifdef HAVE_ALLOC_COUNT
+    long a0 = alloc_count;
+#endif
+    int same = 1;
+    for (int k = 0; k < 300; k++) {
+        fss_sim_step(a);
+        fss_sim_step(b);
+        same &= !memcmp(fss_sim_last(a)->terminal_error_m, fss_sim_last(b)->terminal_error_m, 3 * sizeof(double));
+    }
+#ifdef HAVE_ALLOC_COUNT
+    CHECK_MSG(alloc_count == a0, "fss_sim_step allocated %ld times", alloc_count - a0);
+#endif
+    fss_sim_summary sa, sb;
+    fss_sim_get_summary(a, &sa);
+    fss_sim_get_summary(b, &sb);
+    CHECK(same && sa.leg_fault_detected == 2 && sb.leg_fault_detected == 2);
+    CHECK(sa.leg_fault_detected_at_s == sb.leg_fault_detected_at_s && sa.leg_fault_detected_at_s < 2);
+    fss_sim_free(a);
+    fss_sim_free(b);
+    free(m);
+}
+
 /* Bad values name the field; a fault the run cannot apply is refused. */
 static void test_fault_ranges(void)
 {
     static const char *const bad[][2] = {{"sensors.pose_outage_start_s", "-1"}, {"sensors.pose_outage_duration_s", "-0.5"},
                                          {"sas.leg_saturated", "7"},            {"sas.leg_saturated", "-1"},
-                                         {"sas.leg_saturated", "1.5"},          {"sas.leg_saturation_speed_mps", "-0.001"}};
+                                         {"sas.leg_saturated", "1.5"},          {"sas.leg_saturation_speed_mps", "-0.001"},
+                                         {"control.robust.leg_fault_accel_mps2", "0"}, {"control.lqg.leg_fault_persistence_s", "-1"}};
     char err[512];
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
         fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
@@ -401,6 +518,9 @@ int main(void)
     test_outage_lqg();
     test_leg_limit_step();
     test_saturated_leg_lqg();
+    test_leg_project();
+    test_leg_monitor();
+    test_leg_monitor_copy();
     test_fault_ranges();
     printf("%d passed, %d failed\n", test_passed_, test_failed_);
     return test_failed_ ? 1 : 0;

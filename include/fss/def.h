@@ -296,6 +296,13 @@ typedef struct {
     double latency_margin_s;         /* the estimator keeps its history for sensors.pose_latency_s plus this margin: a
                                         pose up to this much later than the design latency is still fused at its
                                         measurement time (older ones are counted as dropped), assumed 0.1 s */
+    /* the leg monitor (docs/lqg.md, "A stuck leg"): each SAS leg's length acceleration from the encoders against
+     * what the executed command should give it (A.16); a leg that executes less than half of it while that is
+     * above leg_fault_accel_mps2, for leg_fault_persistence_s more than it executes it, is declared limited, and
+     * the controller then commands only what the other five legs can execute with it held */
+    int leg_fault_detection;         /* 1: on (robust), 0: off (lqg) */
+    double leg_fault_accel_mps2;     /* the smallest expected leg acceleration that counts as evidence */
+    double leg_fault_persistence_s;  /* the net time it must fall short */
 } fss_lqg_def;
 
 /* Vibration controller (Sect. 8). */

@@ -77,6 +77,11 @@ typedef struct {
      * and the biases it found then */
     double alignment_s;
     double alignment_accel_bias_mps2[3], alignment_gyro_bias_radps[3];
+    /* the leg monitor (control.*.leg_fault_detection; docs/lqg.md, "A stuck leg"): the SAS leg it declared limited
+     * (1..6; 0: none), when (NAN: none), and that leg's speed limit as it measured it (NAN: none) */
+    int leg_fault_detected;
+    double leg_fault_detected_at_s;
+    double leg_fault_limit_mps;
 } fss_lqg_pose_stats;
 void fss_lqg_pose_stats_get(const fss_lqg *c, fss_lqg_pose_stats *out);
 

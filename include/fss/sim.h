@@ -114,6 +114,10 @@ typedef struct {
     /* ... and the saturated leg (sas.leg_saturated) */
     long leg_saturated_steps;           /* steps whose executed SAS acceleration its speed limit changed */
     long leg_saturation_events;         /* entries into the limit (a step limited after one that was not) */
+    /* ... and what the controller saw of it (lqg, robust: control.*.leg_fault_detection; docs/lqg.md, "A stuck leg") */
+    int leg_fault_detected;             /* the SAS leg it declared limited (1..6), 0: none (or no leg monitor) */
+    double leg_fault_detected_at_s;     /* when (NAN: none) */
+    double leg_fault_limit_mps;         /* that leg's speed limit as the controller measured it (NAN: none) */
 } fss_sim_summary;
 
 /* Why a run stopped early. A diverging simulation is a result, not an error. */

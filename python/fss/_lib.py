@@ -61,6 +61,9 @@ typedef struct {
     long poses_lost_outage;
     long leg_saturated_steps;
     long leg_saturation_events;
+    int leg_fault_detected;
+    double leg_fault_detected_at_s;
+    double leg_fault_limit_mps;
 } fss_sim_summary;
 
 typedef struct fss_stability fss_stability;

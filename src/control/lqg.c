@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cabin/cabin_eval.h"
 #include "fss/status.h"
 #include "math/rotation.h"
 
@@ -121,6 +122,14 @@ int fss_lqg_transfer(fss_lqg *dst, const fss_lqg *src)
     memcpy(dst->xi, src->xi, sizeof dst->xi);
     memcpy(dst->yp_held, src->yp_held, sizeof dst->yp_held);
     memcpy(dst->hist, src->hist, sizeof(kf_slot) * (size_t)(src->Lb + 1));
+    /* (the leg monitor: its run state; whether it runs is each design's own) */
+    dst->leg_have = src->leg_have, dst->leg_fault = src->leg_fault, dst->leg_fault_n = src->leg_fault_n;
+    dst->leg_limit_mps = src->leg_limit_mps;
+    memcpy(dst->leg_ld, src->leg_ld, sizeof dst->leg_ld);
+    memcpy(dst->leg_a, src->leg_a, sizeof dst->leg_a);
+    memcpy(dst->leg_e, src->leg_e, sizeof dst->leg_e);
+    memcpy(dst->leg_t, src->leg_t, sizeof dst->leg_t);
+    memcpy(dst->leg_vmax, src->leg_vmax, sizeof dst->leg_vmax);
     return FSS_OK;
 }
 
@@ -150,6 +159,9 @@ void fss_lqg_pose_stats_get(const fss_lqg *c, fss_lqg_pose_stats *out)
         out->alignment_accel_bias_mps2[k] = c->align_steps >= 0 ? c->align_b[k] : NAN;
         out->alignment_gyro_bias_radps[k] = c->align_steps >= 0 ? c->align_b[3 + k] : NAN;
     }
+    out->leg_fault_detected = c->leg_fault;
+    out->leg_fault_detected_at_s = c->leg_fault ? (double)c->leg_fault_n * c->T : NAN;
+    out->leg_fault_limit_mps = c->leg_fault ? c->leg_limit_mps : NAN;
 }
 
 int fss_lqg_state_size(const fss_lqg *c)
@@ -157,12 +169,14 @@ int fss_lqg_state_size(const fss_lqg *c)
     return NE + NU + NU * c->nd + (c->ni ? 3 + 6 : 0) + (c->L + 1) * (NE + NKNOWN + 6);
 }
 
-/* The steady-state controller from now on (ctrl_ops.steady): an initial alignment ended where it is, unrecorded. */
+/* The steady-state controller from now on (ctrl_ops.steady): an initial alignment ended where it is, unrecorded;
+ * the leg monitor off (the analysed loop is the nominal one: its memory is not loop state). */
 static void lqg_steady(void *ctx)
 {
     fss_lqg *c = ctx;
     c->aligning = 0;
     c->frozen = 1;
+    c->leg_mon = 0;
 }
 
 void fss_lqg_state_io(fss_lqg *c, double *x, int set)
@@ -311,6 +325,13 @@ static void lqg_init(void *ctx, const fss_model *m)
     memset(c->align_b, 0, sizeof c->align_b);
     c->aligning = c->align_max > 0;
     c->frozen = !c->aligning;
+    c->leg_mon = c->w->leg_fault_detection;
+    c->leg_have = c->leg_fault = 0;
+    c->leg_fault_n = -1;
+    c->leg_limit_mps = 0;
+    memset(c->leg_t, 0, sizeof c->leg_t);
+    memset(c->leg_vmax, 0, sizeof c->leg_vmax);
+    memset(c->leg_e, 0, sizeof c->leg_e);
     if (c->aligning) /* the time-varying filter from the steady state's covariances, the biases' widened */
         for (int k = 0; k < 3; k++) {
             double pa = c->w->alignment_accel_bias_prior_mps2, pg = c->w->alignment_gyro_bias_prior_radps;
@@ -443,12 +464,87 @@ static int saturate(const fss_lqg *c, const fss_measurement *meas, double u[NU])
     return sat;
 }
 
+/* ---- the leg monitor (docs/lqg.md, "A stuck leg") ---- */
+
+void lqg_leg_project(const double J[6], double want, double u[6])
+{
+    double n2 = 0, d = want;
+    for (int k = 0; k < 6; k++) n2 += J[k] * J[k], d -= J[k] * u[k];
+    if (!(n2 > 0)) return;
+    for (int k = 0; k < 6; k++) u[k] += J[k] * d / n2;
+}
+
+/* Each leg's length rate L_i' and the map of its length acceleration L_i'' = J_i . acc + c_i (A.16 in {B},
+ * cabin_sas_leg_rate) from the encoders (raw: in the SAS base's own frame) and the design's SAS geometry, J_i turned
+ * into the design's SAS frame of the command (tracking: acc = Q^T u, so J . acc = (Q J) . u). */
+static int leg_maps(fss_lqg *c, const fss_measurement *raw, const m3 *Q, int track)
+{
+    const fss_sas_def *sd = &c->m->def.sas;
+    double BRP[3][3], L;
+    m3_store(m3_mul(rot_exp(v3_load(raw->sas_rho_rad)), m3_load(CM33(c->leg_RP0))), BRP);
+    for (int i = 0; i < 6; i++) {
+        double *J = c->leg_J[i];
+        if (cabin_sas_leg_rate(sd, i, raw->sas_t_m, CM33(BRP), raw->sas_v_mps, raw->sas_w_radps, &L, &c->leg_L[i], J,
+                               &c->leg_c[i]))
+            return FSS_ERR_SINGULAR;
+        if (track) {
+            v3_store(m3_mulv(*Q, v3_load(J)), J);
+            v3_store(m3_mulv(*Q, v3_load(J + 3)), J + 3);
+        }
+    }
+    return FSS_OK;
+}
+
+/* Detection: each leg's measured length acceleration over the last step, (L'_n - L'_n-1) / T, against the one the
+ * command executed over it (e_prev) should have given, the mean of J . e + c at the step's two ends (the trapezoid:
+ * J and c move with the SAS; leg_e: the command executed with the design model's own delay control.delay_s and servo
+ * lag, not a longer delay the design assumes, which would put the expected motion steps late). A leg falls short when it executed less than half of that along it while that is
+ * above leg_fault_accel_mps2 (a leg at a speed limit executes nothing further; an actuator's gain error of the
+ * uncertainty set, 0.85-1.15, executes nearly all of it); its time falling short grows by T then, falls by T when
+ * it executed it, and the leg whose time first reaches leg_fault_persistence_s (the longest, when several do) is
+ * declared limited, its limit the largest |L'| it had while falling short. */
+static void leg_detect(fss_lqg *c)
+{
+    const double T = c->T, amin = c->w->leg_fault_accel_mps2, tp = c->w->leg_fault_persistence_s;
+    int best = -1;
+    for (int i = 0; i < 6; i++) {
+        double a1 = c->leg_c[i];
+        for (int k = 0; k < NU; k++) a1 += c->leg_J[i][k] * c->leg_e[k];
+        double ae = 0.5 * (c->leg_a[i] + a1), am = (c->leg_L[i] - c->leg_ld[i]) / T;
+        if (fabs(ae) > amin) {
+            int shortfall = am * ae < 0.5 * ae * ae;
+            c->leg_t[i] += shortfall ? T : -T;
+            if (shortfall) c->leg_vmax[i] = fmax(c->leg_vmax[i], fabs(c->leg_L[i]));
+            if (c->leg_t[i] <= 0) c->leg_t[i] = 0, c->leg_vmax[i] = 0;
+        }
+        if (c->leg_t[i] >= tp && (best < 0 || c->leg_t[i] > c->leg_t[best])) best = i;
+    }
+    if (best < 0) return;
+    c->leg_fault = best + 1;
+    c->leg_fault_n = c->n;
+    c->leg_limit_mps = c->leg_vmax[best];
+}
+
+/* Reconfiguration: the command u made one the other five legs can execute with the declared leg held, the
+ * minimum-norm change along its J (lqg_leg_project) that brings its length acceleration within what it can do:
+ * toward its measured limit +-v from its rate L' over the command's response time, (+-v - L') / t_resp (a stuck
+ * leg, v = 0: its rate kept at zero). */
+static void leg_hold(fss_lqg *c, double u[NU])
+{
+    int i = c->leg_fault - 1;
+    double v = c->leg_limit_mps, ld = c->leg_L[i], a = c->leg_c[i];
+    for (int k = 0; k < NU; k++) a += c->leg_J[i][k] * u[k];
+    double lo = (-v - ld) / c->t_resp, hi = (v - ld) / c->t_resp, want = a < lo ? lo : a > hi ? hi : a;
+    if (want != a) lqg_leg_project(c->leg_J[i], want - c->leg_c[i], u);
+}
+
 static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurement *meas, fss_sas_command *cmd)
 {
     (void)sim_model;
     fss_lqg *c = ctx;
     const fss_model *m = c->m; /* the design model: its nominal pose, SAS and limits */
     fss_measurement mt;
+    const fss_measurement *raw = meas;
     m3 Q = m3_identity();
     int track = meas->ref_active;
     if (track) {
@@ -562,10 +658,16 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
         for (int j = 0; j < nz; j++) a -= c->K[k * nz + j] * z[j];
         u[k] = a;
     }
+    /* the leg monitor: a leg declared limited held before and after the limits (its constraint the last word: what
+     * the SAS cannot execute otherwise) */
+    int legs = c->leg_mon && leg_maps(c, raw, &Q, track) == FSS_OK;
+    if (legs && !c->leg_fault && c->leg_have) leg_detect(c);
+    if (legs && c->leg_fault) leg_hold(c, u);
     /* the limits; the filter and the delay/servo model below get the command as applied (the
      * observer-based anti-windup: no estimate or model state winds up on commands never executed) */
     int sat = saturate(c, meas, u);
     if (sat) c->saturated++;
+    if (legs && c->leg_fault) leg_hold(c, u);
     /* the integral advances with this step's reading (x_{n+1} = x_n + T y_n), held while the command is limited
      * (conditional integration: no wind-up on commands never executed) */
     if (c->ni && !sat && age < c->Lb + c->pose_steps) /* (and while poses come: a lost pose's reading is stale) */
@@ -574,9 +676,20 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
     double cd[NU], e[NU];
     memcpy(cd, nd > 0 ? c->cbuf[nd - 1] : u, sizeof cd);
     for (int k = 0; k < NU; k++) e[k] = c->e_prev[k] + c->alpha * (cd[k] - c->e_prev[k]);
+    if (legs) { /* the leg monitor's: the design model's own delay (not a longer one the design assumes) */
+        const double *c0 = c->leg_d0 > 0 ? c->cbuf[c->leg_d0 - 1] : u;
+        for (int k = 0; k < NU; k++) c->leg_e[k] += c->alpha * (c0[k] - c->leg_e[k]);
+    }
     for (int s2 = nd - 1; s2 > 0; s2--) memcpy(c->cbuf[s2], c->cbuf[s2 - 1], sizeof c->cbuf[s2]);
     if (nd > 0) memcpy(c->cbuf[0], u, sizeof u);
     memcpy(c->e_prev, e, sizeof e);
+    c->leg_have = legs;
+    if (legs) /* each leg's rate now, and its acceleration expected from what is executed next */
+        for (int i = 0; i < 6; i++) {
+            double a = c->leg_c[i];
+            for (int k = 0; k < NU; k++) a += c->leg_J[i][k] * c->leg_e[k];
+            c->leg_a[i] = a, c->leg_ld[i] = c->leg_L[i];
+        }
     memcpy(slot->known, z + 12, 12 * sizeof(double));
     memcpy(slot->known + 12, e, sizeof e);
     memcpy(cmd->a_mps2, u, 3 * sizeof(double));

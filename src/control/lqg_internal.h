@@ -68,6 +68,21 @@ struct fss_lqg {
      * (-1: none), the counts, the steps its age reached the history plus a pose period, the largest age */
     long s_fused, n_received, n_fused, n_late, n_dropped, n_before, lost_steps, age_max;
     double t_resp;  /* the command's response time: one step, the delay, the servo's time constant */
+    /* the leg monitor (w->leg_fault_detection; docs/lqg.md, "A stuck leg"): each SAS leg's length rate from the
+     * encoders against what the executed command should give it; a leg declared limited is then held */
+    int leg_mon;                 /* 1: on */
+    double leg_RP0[3][3];        /* the design's nominal B R_P (sas.nominal_angles_rad) */
+    int leg_have;                /* the previous step's rates and expected accelerations are set */
+    double leg_ld[6];            /* each leg's length rate at the previous step (m/s) */
+    double leg_a[6];             /* its length acceleration expected there from the command executed since (m/s^2) */
+    double leg_e[NU];            /* the command executed over the coming step with the design model's own delay */
+    int leg_d0;                  /* that delay in steps (m->timing.delay_steps; at most nd) */
+    double leg_t[6];             /* how long it has fallen short (s; counts down while it does not) */
+    double leg_vmax[6];          /* the largest |rate| while it fell short (m/s): its limit when declared */
+    int leg_fault;               /* 0, or the leg declared limited (1..6) */
+    long leg_fault_n;            /* the step it was declared at */
+    double leg_limit_mps;        /* its speed limit as measured */
+    double leg_J[6][6], leg_c[6], leg_L[6]; /* this step's maps J_i, c_i (design frame) and rates (scratch) */
     double *Kf, *Kp, *Kr;
     double tmp[NE * NE];
 };
@@ -87,6 +102,9 @@ static inline int lqg_design_delay_steps(const fss_model *m, const fss_lqg_def *
 void lqg_precondition(fss_lqg *c);
 /* The pose counts of a fresh run (no pose fused yet). */
 void lqg_pose_stats_reset(fss_lqg *c);
+/* The minimum-norm change of u (6: [m/s^2; rad/s^2]) along J that makes J . u = want: u += J (want - J . u) / |J|^2
+ * (the leg monitor's reconfiguration, docs/lqg.md "A stuck leg"; J = 0: u unchanged). */
+void lqg_leg_project(const double J[6], double want, double u[6]);
 /* Its services to a simulation (set as c->ops by the design). */
 extern const ctrl_ops lqg_ctrl_ops;
 

@@ -14,6 +14,7 @@
 #include "design/design_internal.h"
 #include "design/riccati.h"
 #include "fss/status.h"
+#include "math/rotation.h"
 #include "plant/plant.h"
 
 /* The non-zero columns of each row of the n x n matrix F (for cov_predict). */
@@ -312,6 +313,9 @@ int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
     if (c->Lb < c->L) c->Lb = c->L;
     c->ni = w->integral_time_s > 0 ? 3 : 0;
     c->align_max = (long)floor(w->alignment_max_s / T + 0.5);
+    m3_store(rot_zyx(d->sas.nominal_angles_rad[0], d->sas.nominal_angles_rad[1], d->sas.nominal_angles_rad[2]),
+             c->leg_RP0); /* the leg monitor's nominal B R_P (as the plant's, src/plant/compensation.c) */
+    c->leg_d0 = m->timing.delay_steps < nd ? m->timing.delay_steps : nd;
     c->nz = NX + NU + NU * nd + 3 + c->ni;
     size_t nz = (size_t)c->nz;
     c->K = malloc(sizeof(double) * NU * nz);

@@ -115,13 +115,14 @@ json_t *fss_robustness_object(const fss_model *nominal, const fss_model *design,
         return NULL;
     }
     for (int i = 0; i < samples; i++) fss_uncertainty_sample(u, seed, i, NULL, draws + (size_t)i * nf, NULL, NULL, 0);
-    int met = 0, diverged = 0, limits = 0, failed = 0;
+    int met = 0, diverged = 0, limits = 0, failed = 0, leg_faults = 0;
     for (int i = 0; i < n; i++) {
         const fss_sweep_run *r = &runs[i];
         met += fss_run_meets_requirements(r);
         failed += r->status != 0;
         diverged += !r->status && r->summary.diverged;
         limits += !r->status && r->summary.workspace_violations > 0;
+        leg_faults += !r->status && r->summary.leg_fault_detected > 0;
         y[i] = err_of(r, 0);
         yp[i] = err_of(r, 1);
     }
@@ -142,6 +143,8 @@ json_t *fss_robustness_object(const fss_model *nominal, const fss_model *design,
     json_object_set_new(o, "diverged", json_integer(diverged));
     json_object_set_new(o, "limits_exceeded", json_integer(limits));
     json_object_set_new(o, "failed_to_start", json_integer(failed));
+    /* runs in which the controller's leg monitor declared a SAS leg limited (docs/lqg.md, "A stuck leg") */
+    json_object_set_new(o, "leg_fault_detections", json_integer(leg_faults));
     json_object_set_new(o, "terminal_error_rms_m", distribution(runs, n, 0, sorted));
     json_object_set_new(o, "pointing_error_rms_arcmin", distribution(runs, n, 1, sorted));
     /* the drivers: each field's rank correlation with the run's errors (a diverged run ranks last) and

@@ -79,6 +79,12 @@ json_t *fss_sim_stats_object(const fss_sim_summary *s)
     json_object_set_new(o, "poses_lost_outage", json_integer(s->poses_lost_outage));
     json_object_set_new(o, "leg_saturated_steps", json_integer(s->leg_saturated_steps));
     json_object_set_new(o, "leg_saturation_events", json_integer(s->leg_saturation_events));
+    /* the controller's leg monitor (docs/lqg.md, "A stuck leg"): the leg it declared limited (0: none), null without
+     * an estimator */
+    json_object_set_new(o, "leg_fault_detected", e ? json_integer(s->leg_fault_detected) : json_null());
+    json_object_set_new(o, "leg_fault_detected_at_s",
+                        e && s->leg_fault_detected ? json_real(s->leg_fault_detected_at_s) : json_null());
+    json_object_set_new(o, "leg_fault_limit_mps", e && s->leg_fault_detected ? json_real(s->leg_fault_limit_mps) : json_null());
     return o;
 }
 

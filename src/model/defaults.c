@@ -245,12 +245,17 @@ fss_model_def fss_default_model_def(fss_preset preset)
     /* assumed: a pose up to one 10 Hz measurement cycle later than the design latency is still fused at its
      * time (docs/lqg.md, "Late and lost poses") */
     d.control.lqg.latency_margin_s = 0.1;
+    /* the leg monitor (docs/lqg.md, "A stuck leg"): off for lqg (its published results as they were) */
+    d.control.lqg.leg_fault_detection = 0;
+    d.control.lqg.leg_fault_accel_mps2 = 2e-3;
+    d.control.lqg.leg_fault_persistence_s = 0.5;
     /* robust (docs/lqg.md, "The robust controller"): lqg's structure, designed for a plant it does not know exactly */
     d.control.robust = d.control.lqg;
     d.control.robust.integral_time_s = 10.0; /* the offset of a wrong model's statics, removed within ~a minute */
     d.control.robust.design_delay_s = 0.04;  /* a delay margin above 50 ms */
     d.control.robust.alignment_max_s = 60.0; /* the biases found at start (fast's statistics begin at 300 s) */
     d.control.robust.command_mps2 = 0.2;     /* with it, the input disk margin the longer delay costs */
+    d.control.robust.leg_fault_detection = 1; /* a robust controller survives a stuck leg */
     set3(d.control.robust.model_accel_noise_mps2_per_rthz, 1e-2, 1e-2, 1e-4); /* horizontal: cable modes */
     set3(d.control.robust.model_angular_accel_noise_radps2_per_rthz, 1e-4, 1e-4, 1e-4);
     /* assumed: the rotation of the dynamic law at the nominal state; the measured rotation adds a

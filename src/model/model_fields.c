@@ -33,7 +33,7 @@
 
 /* the weights and estimator settings of one LQG-type controller (control.lqg, control.robust):
  * the same fields, with the sources that differ between the two given by the caller */
-#define LQG_WEIGHTS(p, m, s_command, s_accel_noise, s_angular_noise, s_integral, s_alignment, s_delay)                   \
+#define LQG_WEIGHTS(p, m, s_command, s_accel_noise, s_angular_noise, s_integral, s_alignment, s_delay, s_leg_fault)      \
     NUM(p ".terminal_m", m.terminal_m, POS_TO, 0, 100, "m", "assumed: LQR terminal error scale (docs/lqg.md)"),          \
     NUM(p ".pointing_rad", m.pointing_rad, POS_TO, 0, M_PI, "rad", "assumed: LQR pointing error scale, 1 arcmin"),       \
     NUM(p ".sas_m", m.sas_m, POS_TO, 0, 100, "m", "assumed: LQR SAS displacement scale (the workspace radius)"),         \
@@ -67,7 +67,12 @@
     NUM(p ".workspace_fraction", m.workspace_fraction, POS_TO, 0, 100, "1",                                              \
         "assumed: the commanded SAS brakes to stay within this fraction of sas.workspace_radius_m (0.9)"),               \
     NUM(p ".latency_margin_s", m.latency_margin_s, BOUNDED, 0, 10, "s",                                                  \
-        "assumed: 0.1 s, the estimator's history beyond sensors.pose_latency_s (a later pose is fused; older: dropped)")
+        "assumed: 0.1 s, the estimator's history beyond sensors.pose_latency_s (a later pose is fused; older: dropped)"), \
+    BOOL(p ".leg_fault_detection", m.leg_fault_detection, s_leg_fault),                                                   \
+    NUM(p ".leg_fault_accel_mps2", m.leg_fault_accel_mps2, POS_TO, 0, 1e3, "m/s^2",                                      \
+        "assumed: 2e-3, the smallest expected leg acceleration that is evidence (docs/lqg.md, \"A stuck leg\")"),          \
+    NUM(p ".leg_fault_persistence_s", m.leg_fault_persistence_s, POS_TO, 0, 1e4, "s",                                    \
+        "assumed: 0.5 s, the net time a leg must fall short before it is declared limited (docs/lqg.md, \"A stuck leg\")")
 
 static const char *const preset_names[] = {"paper", "physical", "fast", NULL};
 static const char *const spectrum_names[] = {"davenport", "kaimal", "karman", NULL};
@@ -276,14 +281,16 @@ const model_field model_fields[] = {
                 "assumed: the same on the platform's angular acceleration (1e-5)",
                 "assumed: integral action on the measured terminal position, its LQR scale terminal_m x this (0: none)",
                 "assumed: 0, none (the steady-state filter from t = 0; docs/lqg.md, \"Initial alignment\")",
-                "assumed: the computation delay the design assumes (0, or below control.delay_s: control.delay_s)"),
+                "assumed: the computation delay the design assumes (0, or below control.delay_s: control.delay_s)",
+                "assumed: false (lqg's results as they were; docs/lqg.md, \"A stuck leg\")"),
     LQG_WEIGHTS("control.robust", control.robust,
                 "assumed: 0.2 (robust: a cheaper command than lqg's 1, for the input disk and delay margins; docs/lqg.md)",
                 "assumed: [1e-2, 1e-2, 1e-4] (robust: the horizontal accelerations from the accelerometer, not the model: cable modes; docs/lqg.md)",
                 "assumed: 1e-4 each (robust: as the translations, 10x lqg's; docs/lqg.md)",
                 "assumed: 10 s (robust: integral action on the measured terminal position against a wrong model's offset; docs/lqg.md)",
                 "assumed: 60 s (robust: initial alignment, the biases found at start; docs/lqg.md)",
-                "assumed: 0.04 s (robust: designed for 40 ms of delay, a delay margin above 50 ms; docs/lqg.md)"),
+                "assumed: 0.04 s (robust: designed for 40 ms of delay, a delay margin above 50 ms; docs/lqg.md)",
+                "assumed: true (robust: a leg declared limited is held, the command on the other five; docs/lqg.md, \"A stuck leg\")"),
 
     NUM("sim.dt_s", sim.dt_s, BOUNDED, 1e-6, 1, "s", "Sect. 6: h = 0.01 s"),
     NUM("sim.duration_s", sim.duration_s, POS_TO, 0, 1e6, "s", "assumed: 600 s (at most 1e8 steps of sim.dt_s)"),
