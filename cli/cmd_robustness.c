@@ -252,9 +252,10 @@ static int robustness_main(sweep_mpi *mp, int argc, char **argv)
                "exceeded in %lld\n", met, n, 100.0 * met / n, nd, nl);
         const fss_lqg_def *lw = fss_lqg_weights(&dm->def);
         if (fss_control_model_based(dm->def.control.kind) && lw->leg_fault_detection) /* (the model-based controllers' leg monitor: docs/lqg.md, "A stuck leg") */
-            printf("leg monitor (control.%s.leg_fault_detection): a SAS leg declared limited in %lld of %d runs\n",
-                   fss_control_name(dm->def.control.kind),
-                   json_integer_value(json_object_get(o, "leg_fault_detections")), n);
+            printf("leg monitor (control.%s.leg_fault_detection): a SAS leg declared limited in %lld of %d runs; the longest "
+                   "net shortfall %.2f s (declared at %g s)\n", fss_control_name(dm->def.control.kind),
+                   json_integer_value(json_object_get(o, "leg_fault_detections")), n,
+                   json_number_value(json_object_get(o, "leg_shortfall_max_s")), lw->leg_fault_persistence_s);
         print_dist("terminal error RMS", json_object_get(o, "terminal_error_rms_m"), 1e3, "mm");
         print_dist("pointing error RMS", json_object_get(o, "pointing_error_rms_arcmin"), 1, "arcmin");
         printf("drivers (Spearman's rank correlation of the draw with the terminal error RMS; mean draw failing / meeting):\n");

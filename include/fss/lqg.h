@@ -82,6 +82,7 @@ typedef struct {
     int leg_fault_detected;
     double leg_fault_detected_at_s;
     double leg_fault_limit_mps;
+    double leg_shortfall_max_s; /* the longest net time a leg fell short (declared at leg_fault_persistence_s; NAN: off) */
 } fss_lqg_pose_stats;
 void fss_lqg_pose_stats_get(const fss_lqg *c, fss_lqg_pose_stats *out);
 

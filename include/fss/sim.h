@@ -118,6 +118,8 @@ typedef struct {
     int leg_fault_detected;             /* the SAS leg it declared limited (1..6), 0: none (or no leg monitor) */
     double leg_fault_detected_at_s;     /* when (NAN: none) */
     double leg_fault_limit_mps;         /* that leg's speed limit as the controller measured it (NAN: none) */
+    double leg_shortfall_max_s;         /* the longest net time any leg fell short of its expected motion, how near a
+                                           declaration came (at control.*.leg_fault_persistence_s; NAN: no monitor) */
 } fss_sim_summary;
 
 /* Why a run stopped early. A diverging simulation is a result, not an error. */

@@ -64,6 +64,7 @@ typedef struct {
     int leg_fault_detected;
     double leg_fault_detected_at_s;
     double leg_fault_limit_mps;
+    double leg_shortfall_max_s;
 } fss_sim_summary;
 
 typedef struct fss_stability fss_stability;

@@ -12,6 +12,7 @@
 #include "fss/modelfile.h"
 #include "model/model_fields.h"
 #include "analysis/run_internal.h"
+#include "control/ctrl_ops.h"
 
 enum { D_UNIFORM, D_LOGUNIFORM, D_NORMAL };
 static const char *const dist_names[] = {"uniform", "loguniform", "normal"};
@@ -522,6 +523,16 @@ static void rb_one(rb_pool *p, fss_controller *ctrl, int i)
         fss_controller wrapped = {.name = ctrl->name, .init = gain_init, .update = gain_update, .ctx = &gc};
         if (!r->status) r->status = fss_sim_create(m, p->wrap ? &wrapped : ctrl, &s, NULL, 0);
         if (!r->status) r->status = analysis_run_to_end(s, stop, &r->summary);
+        const ctrl_ops *ops = ctrl_ops_of(ctrl);
+        if (!r->status && p->wrap && ops && ops->pose_stats) { /* (behind the gain the simulation sees a user's controller:
+                                                                  the leg monitor's counts from the designed one) */
+            fss_lqg_pose_stats ps;
+            ops->pose_stats(ctrl->ctx, &ps);
+            r->summary.leg_fault_detected = ps.leg_fault_detected;
+            r->summary.leg_fault_detected_at_s = ps.leg_fault_detected_at_s;
+            r->summary.leg_fault_limit_mps = ps.leg_fault_limit_mps;
+            r->summary.leg_shortfall_max_s = ps.leg_shortfall_max_s;
+        }
         fss_sim_free(s);
     }
     free(m);

@@ -124,7 +124,7 @@ int fss_lqg_transfer(fss_lqg *dst, const fss_lqg *src)
     memcpy(dst->hist, src->hist, sizeof(kf_slot) * (size_t)(src->Lb + 1));
     /* (the leg monitor: its run state; whether it runs is each design's own) */
     dst->leg_have = src->leg_have, dst->leg_fault = src->leg_fault, dst->leg_fault_n = src->leg_fault_n;
-    dst->leg_limit_mps = src->leg_limit_mps;
+    dst->leg_limit_mps = src->leg_limit_mps, dst->leg_tmax = src->leg_tmax;
     memcpy(dst->leg_ld, src->leg_ld, sizeof dst->leg_ld);
     memcpy(dst->leg_a, src->leg_a, sizeof dst->leg_a);
     memcpy(dst->leg_e, src->leg_e, sizeof dst->leg_e);
@@ -162,6 +162,7 @@ void fss_lqg_pose_stats_get(const fss_lqg *c, fss_lqg_pose_stats *out)
     out->leg_fault_detected = c->leg_fault;
     out->leg_fault_detected_at_s = c->leg_fault ? (double)c->leg_fault_n * c->T : NAN;
     out->leg_fault_limit_mps = c->leg_fault ? c->leg_limit_mps : NAN;
+    out->leg_shortfall_max_s = c->w->leg_fault_detection ? c->leg_tmax : NAN;
 }
 
 int fss_lqg_state_size(const fss_lqg *c)
@@ -328,7 +329,7 @@ static void lqg_init(void *ctx, const fss_model *m)
     c->leg_mon = c->w->leg_fault_detection;
     c->leg_have = c->leg_fault = 0;
     c->leg_fault_n = -1;
-    c->leg_limit_mps = 0;
+    c->leg_limit_mps = c->leg_tmax = 0;
     memset(c->leg_t, 0, sizeof c->leg_t);
     memset(c->leg_vmax, 0, sizeof c->leg_vmax);
     memset(c->leg_e, 0, sizeof c->leg_e);
@@ -517,6 +518,7 @@ static void leg_detect(fss_lqg *c)
             if (shortfall) c->leg_vmax[i] = fmax(c->leg_vmax[i], fabs(c->leg_L[i]));
             if (c->leg_t[i] <= 0) c->leg_t[i] = 0, c->leg_vmax[i] = 0;
         }
+        c->leg_tmax = fmax(c->leg_tmax, c->leg_t[i]);
         if (c->leg_t[i] >= tp && (best < 0 || c->leg_t[i] > c->leg_t[best])) best = i;
     }
     if (best < 0) return;

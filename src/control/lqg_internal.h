@@ -79,6 +79,7 @@ struct fss_lqg {
     int leg_d0;                  /* that delay in steps (m->timing.delay_steps; at most nd) */
     double leg_t[6];             /* how long it has fallen short (s; counts down while it does not) */
     double leg_vmax[6];          /* the largest |rate| while it fell short (m/s): its limit when declared */
+    double leg_tmax;             /* the largest leg_t of the run (s): how near a declaration came */
     int leg_fault;               /* 0, or the leg declared limited (1..6) */
     long leg_fault_n;            /* the step it was declared at */
     double leg_limit_mps;        /* its speed limit as measured */

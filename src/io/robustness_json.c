@@ -116,6 +116,7 @@ json_t *fss_robustness_object(const fss_model *nominal, const fss_model *design,
     }
     for (int i = 0; i < samples; i++) fss_uncertainty_sample(u, seed, i, NULL, draws + (size_t)i * nf, NULL, NULL, 0);
     int met = 0, diverged = 0, limits = 0, failed = 0, leg_faults = 0;
+    double shortfall = NAN;
     for (int i = 0; i < n; i++) {
         const fss_sweep_run *r = &runs[i];
         met += fss_run_meets_requirements(r);
@@ -123,6 +124,8 @@ json_t *fss_robustness_object(const fss_model *nominal, const fss_model *design,
         diverged += !r->status && r->summary.diverged;
         limits += !r->status && r->summary.workspace_violations > 0;
         leg_faults += !r->status && r->summary.leg_fault_detected > 0;
+        if (!r->status && isfinite(r->summary.leg_shortfall_max_s))
+            shortfall = isnan(shortfall) ? r->summary.leg_shortfall_max_s : fmax(shortfall, r->summary.leg_shortfall_max_s);
         y[i] = err_of(r, 0);
         yp[i] = err_of(r, 1);
     }
@@ -145,6 +148,7 @@ json_t *fss_robustness_object(const fss_model *nominal, const fss_model *design,
     json_object_set_new(o, "failed_to_start", json_integer(failed));
     /* runs in which the controller's leg monitor declared a SAS leg limited (docs/lqg.md, "A stuck leg") */
     json_object_set_new(o, "leg_fault_detections", json_integer(leg_faults));
+    json_object_set_new(o, "leg_shortfall_max_s", isfinite(shortfall) ? json_real(shortfall) : json_null());
     json_object_set_new(o, "terminal_error_rms_m", distribution(runs, n, 0, sorted));
     json_object_set_new(o, "pointing_error_rms_arcmin", distribution(runs, n, 1, sorted));
     /* the drivers: each field's rank correlation with the run's errors (a diverged run ranks last) and

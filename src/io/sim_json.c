@@ -85,6 +85,7 @@ json_t *fss_sim_stats_object(const fss_sim_summary *s)
     json_object_set_new(o, "leg_fault_detected_at_s",
                         e && s->leg_fault_detected ? json_real(s->leg_fault_detected_at_s) : json_null());
     json_object_set_new(o, "leg_fault_limit_mps", e && s->leg_fault_detected ? json_real(s->leg_fault_limit_mps) : json_null());
+    json_object_set_new(o, "leg_shortfall_max_s", e && isfinite(s->leg_shortfall_max_s) ? json_real(s->leg_shortfall_max_s) : json_null());
     return o;
 }
 

@@ -396,7 +396,8 @@ void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *o)
     o->poses_sampled = s->st.poses_sampled;
     o->poses_lost = s->st.poses_lost;
     o->poses_delivered = s->st.poses_delivered;
-    o->pose_fusion_lost_s = o->pose_fusion_gap_max_s = o->alignment_s = o->leg_fault_detected_at_s = o->leg_fault_limit_mps = NAN;
+    o->pose_fusion_lost_s = o->pose_fusion_gap_max_s = o->alignment_s = o->leg_fault_detected_at_s = o->leg_fault_limit_mps =
+        o->leg_shortfall_max_s = NAN;
     for (int k = 0; k < 3; k++) o->alignment_accel_bias_mps2[k] = o->alignment_gyro_bias_radps[k] = NAN;
     if (s->ctrl_ops && s->ctrl_ops->pose_stats) {
         fss_lqg_pose_stats ps;
@@ -414,6 +415,7 @@ void fss_sim_get_summary(const fss_sim *s, fss_sim_summary *o)
         o->leg_fault_detected = ps.leg_fault_detected;
         o->leg_fault_detected_at_s = ps.leg_fault_detected_at_s;
         o->leg_fault_limit_mps = ps.leg_fault_limit_mps;
+        o->leg_shortfall_max_s = ps.leg_shortfall_max_s;
     }
     /* the truth's faults */
     o->pose_outage_events = s->st.pose_outage_events;
