@@ -355,7 +355,7 @@ int cmd_simulate(int argc, char **argv)
             printf("; leg %d at its speed limit in %ld steps, %ld times (sas.leg_saturated)", m->def.sas.leg_saturated,
                    sum.leg_saturated_steps, sum.leg_saturation_events);
         if (sum.leg_fault_detected)
-            printf("; controller: leg %d declared limited (%.2g mm/s) at t = %.2f s, held since (control.%s.leg_fault_detection)",
+            printf("; controller: leg %d declared limited (at most %.2f mm/s) at t = %.2f s, held since (control.%s.leg_fault_detection)",
                    sum.leg_fault_detected, sum.leg_fault_limit_mps * 1e3, sum.leg_fault_detected_at_s,
                    fss_control_name(dm->def.control.kind));
         if (sum.pose_estimator && (sum.poses_late || sum.poses_dropped))

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The truth's faults from the command line (docs/sim.md, "Faults"): a pose outage and a saturated SAS leg through
 # `fss simulate --set`, their counts in the JSON summary and the summary line; a run without them says nothing of
-# them; bad values name the field.
+# them; robust's leg monitor declares the stuck leg (also across a tracking run's hand-overs); bad values name the field.
 set -uo pipefail
 source "$(dirname "$0")/cli_test_lib.sh"
 py() { python3 -c "$@"; }
@@ -33,6 +33,31 @@ grep -q "leg 3 at its speed limit in [0-9]* steps, 1 times (sas.leg_saturated)" 
 # no fault: nothing said of them, zero counts
 "$FSS_BIN" simulate --preset physical --control lqg --duration 10 >"$tmp/n.txt" 2>&1 && ok || bad "nominal run"
 grep -q "outage\|speed limit" "$tmp/n.txt" && bad "the nominal run speaks of faults: $(cat "$tmp/n.txt")" || ok
+
+# robust's leg monitor (docs/lqg.md, "A stuck leg"): leg 3 stuck under legs servoed each on its own is declared
+# limited within a second and held, the run stays well inside the requirement; said in the summary line; nothing
+# declared without a fault
+rob=(simulate --preset physical --control robust --duration 120 --set sas.leg_saturated=3 --set sas.leg_saturation_response=legs)
+"$FSS_BIN" "${rob[@]}" --json >"$tmp/r.json" 2>/dev/null && ok || bad "robust leg run"
+py 'import json,sys; d=json.load(open(sys.argv[1]))
+assert d["leg_fault_detected"] == 3 and 0.5 <= d["leg_fault_detected_at_s"] < 1 and d["leg_fault_limit_mps"] < 1e-4, d
+assert not d["diverged"] and d["pointing_error_rms_arcmin"] < 1 and d["limits"]["leg_stroke"]["steps"] == 0, d' "$tmp/r.json" \
+  && ok || bad "robust leg keys: $(cat "$tmp/r.json")"
+"$FSS_BIN" "${rob[@]}" --duration 5 >"$tmp/r.txt" 2>/dev/null && ok || bad "robust leg summary"
+grep -q "controller: leg 3 declared limited (at most 0.00 mm/s) at t = 0.5[0-9] s, held since (control.robust.leg_fault_detection)" "$tmp/r.txt" \
+  && ok || bad "robust leg summary line: $(cat "$tmp/r.txt")"
+"$FSS_BIN" simulate --preset physical --control robust --duration 20 --json >"$tmp/rn.json" 2>/dev/null && ok || bad "robust nominal"
+py 'import json,sys; d=json.load(open(sys.argv[1]))
+assert d["leg_fault_detected"] == 0 and d["leg_fault_detected_at_s"] is None and d["leg_shortfall_max_s"] < 0.5, d' "$tmp/rn.json" \
+  && ok || bad "robust nominal keys: $(cat "$tmp/rn.json")"
+# ... and through a tracking run's hand-overs from one scheduled design to the next (every 10 s here)
+"$FSS_BIN" plan --preset physical --dec-deg 30 --ha-from-h -0.05 --ha-to-h 0.05 --dt 10 --csv "$tmp/p.csv" >/dev/null 2>&1 \
+  && ok || bad "plan"
+"$FSS_BIN" "${rob[@]}" --path "$tmp/p.csv" --duration 100 --set sim.start=rest --set control.robust.track_interval_s=10 --json \
+  >"$tmp/t.json" 2>/dev/null && ok || bad "robust tracking leg run"
+py 'import json,sys; d=json.load(open(sys.argv[1]))
+assert d["tracking"] and d["leg_fault_detected"] == 3 and not d["diverged"] and d["pointing_error_rms_arcmin"] < 1, d' "$tmp/t.json" \
+  && ok || bad "robust tracking leg keys: $(cat "$tmp/t.json")"
 
 # bad values name the field
 expect_fail "sensors.pose_outage_start_s" "$FSS_BIN" simulate --duration 1 --set sensors.pose_outage_start_s=-5

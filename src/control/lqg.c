@@ -122,8 +122,8 @@ int fss_lqg_transfer(fss_lqg *dst, const fss_lqg *src)
     memcpy(dst->xi, src->xi, sizeof dst->xi);
     memcpy(dst->yp_held, src->yp_held, sizeof dst->yp_held);
     memcpy(dst->hist, src->hist, sizeof(kf_slot) * (size_t)(src->Lb + 1));
-    /* (the leg monitor: its run state; whether it runs is each design's own) */
-    dst->leg_have = src->leg_have, dst->leg_fault = src->leg_fault, dst->leg_fault_n = src->leg_fault_n;
+    /* (the leg monitor: whether it runs, the run's as the alignment's mode above, and its state) */
+    dst->leg_mon = src->leg_mon, dst->leg_have = src->leg_have, dst->leg_fault = src->leg_fault, dst->leg_fault_n = src->leg_fault_n;
     dst->leg_limit_mps = src->leg_limit_mps, dst->leg_tmax = src->leg_tmax;
     memcpy(dst->leg_ld, src->leg_ld, sizeof dst->leg_ld);
     memcpy(dst->leg_a, src->leg_a, sizeof dst->leg_a);
