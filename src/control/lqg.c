@@ -123,7 +123,8 @@ int fss_lqg_transfer(fss_lqg *dst, const fss_lqg *src)
     memcpy(dst->yp_held, src->yp_held, sizeof dst->yp_held);
     memcpy(dst->hist, src->hist, sizeof(kf_slot) * (size_t)(src->Lb + 1));
     /* (the leg monitor: whether it runs, the run's as the alignment's mode above, and its state) */
-    dst->leg_mon = src->leg_mon, dst->leg_have = src->leg_have, dst->leg_fault = src->leg_fault, dst->leg_fault_n = src->leg_fault_n;
+    dst->leg_mon = src->leg_mon, dst->leg_have = src->leg_have;
+    dst->leg_fault = src->leg_fault, dst->leg_fault_n = src->leg_fault_n;
     dst->leg_limit_mps = src->leg_limit_mps, dst->leg_tmax = src->leg_tmax;
     memcpy(dst->leg_ld, src->leg_ld, sizeof dst->leg_ld);
     memcpy(dst->leg_a, src->leg_a, sizeof dst->leg_a);
@@ -497,13 +498,14 @@ static int leg_maps(fss_lqg *c, const fss_measurement *raw, const m3 *Q, int tra
 }
 
 /* Detection: each leg's measured length acceleration over the last step, (L'_n - L'_n-1) / T, against the one the
- * command executed over it (e_prev) should have given, the mean of J . e + c at the step's two ends (the trapezoid:
- * J and c move with the SAS; leg_e: the command executed with the design model's own delay control.delay_s and servo
- * lag, not a longer delay the design assumes, which would put the expected motion steps late). A leg falls short when it executed less than half of that along it while that is
- * above leg_fault_accel_mps2 (a leg at a speed limit executes nothing further; an actuator's gain error of the
- * uncertainty set, 0.85-1.15, executes nearly all of it); its time falling short grows by T then, falls by T when
- * it executed it, and the leg whose time first reaches leg_fault_persistence_s (the longest, when several do) is
- * declared limited, its limit the largest |L'| it had while falling short. */
+ * command executed over it (leg_e) should have given, the mean of J . e + c at the step's two ends (the trapezoid:
+ * J and c move with the SAS). leg_e is the command executed with the design model's own delay control.delay_s and
+ * servo lag, not a longer delay the design assumes (which would put the expected motion steps late). A leg falls
+ * short when it executed less than half of that along it while that is above leg_fault_accel_mps2 (a leg at a
+ * speed limit executes nothing further; an actuator's gain error of the uncertainty set, 0.85-1.15, executes nearly
+ * all of it); its time falling short grows by T then, falls by T when it executed it, and the leg whose time first
+ * reaches leg_fault_persistence_s (the longest, when several do) is declared limited, its limit the largest |L'| it
+ * had while falling short. */
 static void leg_detect(fss_lqg *c)
 {
     const double T = c->T, amin = c->w->leg_fault_accel_mps2, tp = c->w->leg_fault_persistence_s;
