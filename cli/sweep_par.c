@@ -360,7 +360,7 @@ char *sweep_stream_header(const sweep_stream_spec *sp)
 #define SUMMARY_DOUBLES(X)                                                                                             \
     X(t_end_s) X(terminal_error_rms_m) X(terminal_error_max_m) X(pointing_error_rms_arcmin)                            \
     X(pointing_error_max_arcmin) X(platform_offset_max_m) X(sas_displacement_max_m) X(leg_force_max_N)                 \
-    X(leg_force_deviation_max_N) X(diverged_at_s)
+    X(leg_force_deviation_max_N) X(diverged_at_s) X(leg_shortfall_max_s)
 #define SUMMARY_LONGS(X) X(steps) X(cable_slack_steps) X(workspace_violations) X(command_saturated_steps)
 
 char *sweep_stream_line(const sweep_stream_spec *sp, int i, const fss_sweep_run *r)
@@ -390,6 +390,7 @@ char *sweep_stream_line(const sweep_stream_spec *sp, int i, const fss_sweep_run 
     json_object_set_new(o, "terminal_error_rms_xyz_m", a);
     json_object_set_new(o, "platform_offset_max_xyz_m", b);
     json_object_set_new(o, "diverged", json_integer(s->diverged));
+    json_object_set_new(o, "leg_fault_detected", json_integer(s->leg_fault_detected));
     return dump_line(o, 1);
 }
 
@@ -446,6 +447,7 @@ static int parse_run(const char *line, size_t len, const sweep_stream_spec *sp, 
     SUMMARY_LONGS(GETL)
 #undef GETL
     s->diverged = (int)get_int(o, "diverged", &bad);
+    s->leg_fault_detected = (int)get_int(o, "leg_fault_detected", &bad);
     const json_t *a = json_object_get(o, "terminal_error_rms_xyz_m"), *b = json_object_get(o, "platform_offset_max_xyz_m");
     if (json_array_size(a) != 3 || json_array_size(b) != 3) bad = 1;
     for (int q = 0; q < 3 && !bad; q++) {
@@ -454,7 +456,7 @@ static int parse_run(const char *line, size_t len, const sweep_stream_spec *sp, 
     }
     const char *mh = json_string_value(json_object_get(o, "model_hash"));
     /* exactly these members: none missing (no silent 0), none unknown */
-    size_t members = 1 + (sp->field != NULL) + 5 + 10 + 4 + 2 + 1;
+    size_t members = 1 + (sp->field != NULL) + 5 + 11 + 4 + 2 + 1 + 1; /* (... doubles, longs, arrays, diverged, leg) */
     if (bad || !mh || json_object_size(o) != members) {
         snprintf(why, whylen, "a member is missing, of the wrong type or unknown");
         json_decref(o);

@@ -80,12 +80,12 @@ json_t *fss_sim_stats_object(const fss_sim_summary *s)
     json_object_set_new(o, "leg_saturated_steps", json_integer(s->leg_saturated_steps));
     json_object_set_new(o, "leg_saturation_events", json_integer(s->leg_saturation_events));
     /* the controller's leg monitor (docs/lqg.md, "A stuck leg"): the leg it declared limited (0: none), null without
-     * an estimator */
-    json_object_set_new(o, "leg_fault_detected", e ? json_integer(s->leg_fault_detected) : json_null());
-    json_object_set_new(o, "leg_fault_detected_at_s",
-                        e && s->leg_fault_detected ? json_real(s->leg_fault_detected_at_s) : json_null());
-    json_object_set_new(o, "leg_fault_limit_mps", e && s->leg_fault_detected ? json_real(s->leg_fault_limit_mps) : json_null());
-    json_object_set_new(o, "leg_shortfall_max_s", e && isfinite(s->leg_shortfall_max_s) ? json_real(s->leg_shortfall_max_s) : json_null());
+     * a monitor (off, or a controller without one) */
+    int lm = e && isfinite(s->leg_shortfall_max_s), lf = lm && s->leg_fault_detected;
+    json_object_set_new(o, "leg_fault_detected", lm ? json_integer(s->leg_fault_detected) : json_null());
+    json_object_set_new(o, "leg_fault_detected_at_s", lf ? json_real(s->leg_fault_detected_at_s) : json_null());
+    json_object_set_new(o, "leg_fault_limit_mps", lf ? json_real(s->leg_fault_limit_mps) : json_null());
+    json_object_set_new(o, "leg_shortfall_max_s", lm ? json_real(s->leg_shortfall_max_s) : json_null());
     return o;
 }
 
