@@ -246,6 +246,10 @@ fss_model_def fss_default_model_def(fss_preset preset)
     /* assumed: a pose up to one 10 Hz measurement cycle later than the design latency is still fused at its
      * time (docs/lqg.md, "Late and lost poses") */
     d.control.lqg.latency_margin_s = 0.1;
+    /* the leg monitor (docs/lqg.md, "A stuck leg"): off for lqg (its published results as they were) */
+    d.control.lqg.leg_fault_detection = 0;
+    d.control.lqg.leg_fault_accel_mps2 = 2e-3;
+    d.control.lqg.leg_fault_persistence_s = 0.5;
     /* robust (docs/lqg.md, "The robust controller"): lqg's structure, designed for a plant it does not know exactly */
     d.control.robust = d.control.lqg;
     d.control.robust.integral_time_s = 10.0; /* the offset of a wrong model's statics, removed within ~a minute */
@@ -256,6 +260,7 @@ fss_model_def fss_default_model_def(fss_preset preset)
     /* the cabin's velocity at 3 cm/s weighed: the LQR adds damping to the cabin's 0.36-0.95 Hz modes (damping
      * ratio ~0.005), whose resonances set the input disk margin (docs/lqg.md, "Margins") */
     d.control.robust.platform_velocity_mps = 0.03;
+    d.control.robust.leg_fault_detection = 1; /* a robust controller survives a stuck leg */
     set3(d.control.robust.model_accel_noise_mps2_per_rthz, 1e-2, 1e-2, 1e-4); /* horizontal: cable modes */
     set3(d.control.robust.model_angular_accel_noise_radps2_per_rthz, 1e-4, 1e-4, 1e-4);
     /* assumed: the rotation of the dynamic law at the nominal state; the measured rotation adds a
