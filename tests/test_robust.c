@@ -16,6 +16,9 @@
 #include "fss/fss.h"
 #include "fss/linear.h"
 #include "fss/lqg.h"
+#include "fss/margins.h"
+#include "control/lqg_internal.h"
+#include <gsl/gsl_eigen.h>
 #include "fss/sim.h"
 #include "test.h"
 
@@ -149,12 +152,69 @@ static void test_analysis_sees_the_steady_loop(void)
     free(ma), free(mb), free(mc);
 }
 
+/* the least damping ratio of the LQR's closed-loop poles (eig of PhiCl = Phi - Gam K, the design model under state
+ * feedback, period T) between f0 and f1 Hz */
+static double regulator_damping(const fss_model *m, double f0, double f1)
+{
+    char err[512];
+    fss_lqg *c;
+    CHECK_MSG(fss_lqg_create(m, &c, err, sizeof err) == FSS_OK, "%s", err);
+    int n = c->nz;
+    gsl_matrix *A = gsl_matrix_alloc(n, n);
+    gsl_vector_complex *ev = gsl_vector_complex_alloc(n);
+    gsl_eigen_nonsymm_workspace *w = gsl_eigen_nonsymm_alloc(n);
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++) gsl_matrix_set(A, i, j, c->PhiCl[i * n + j]);
+    gsl_eigen_nonsymm(A, ev, w);
+    double z = INFINITY;
+    for (int i = 0; i < n; i++) {
+        gsl_complex e = gsl_vector_complex_get(ev, i);
+        double r = log(hypot(GSL_REAL(e), GSL_IMAG(e))), th = fabs(atan2(GSL_IMAG(e), GSL_REAL(e)));
+        double f = th / (2 * M_PI * c->T), zeta = -r / hypot(r, th);
+        if (f >= f0 && f <= f1 && zeta < z) z = zeta;
+    }
+    gsl_eigen_nonsymm_free(w);
+    gsl_vector_complex_free(ev);
+    gsl_matrix_free(A);
+    fss_lqg_free(c);
+    return z;
+}
+
+/* The cabin's velocity in the LQR's cost (platform_velocity_mps): the loop damps the cabin's own x and y modes
+ * (0.94 Hz, damping ratio 0.0054 open loop, fss modes) more than without it, and the input disk margin is no
+ * longer set by them: alpha rises to at least 2/3 (gain 0.5..2 with +-36.9 deg). A weight on the wrong states
+ * (or none) leaves both as they were. */
+static void test_velocity_weight_damps_the_cabin(void)
+{
+    fss_model_def a = fss_default_model_def(FSS_PRESET_PHYSICAL), b;
+    a.control.kind = FSS_CONTROL_ROBUST;
+    a.control.robust.alignment_max_s = 0;
+    b = a;
+    b.control.robust.platform_velocity_mps = 0;
+    fss_model *ma = test_model(&a), *mb = test_model(&b);
+    char err[512];
+    double za = regulator_damping(ma, 0.9, 1.0), zb = regulator_damping(mb, 0.9, 1.0);
+    printf("least damping ratio of the LQR's closed-loop poles in 0.9-1.0 Hz (the x and y modes): %.4g with the velocity weight %g m/s, "
+           "%.4g without\n", za, a.control.robust.platform_velocity_mps, zb);
+    CHECK(za > 1.5 * zb);
+    fss_margins ga, gb;
+    CHECK_MSG(fss_model_margins(ma, &ga, err, sizeof err) == FSS_OK, "%s", err);
+    CHECK_MSG(fss_model_margins(mb, &gb, err, sizeof err) == FSS_OK, "%s", err);
+    printf("input disk margin alpha %.4g at %.3g Hz (without: %.4g at %.3g Hz); input delay margin %.4g ms\n",
+           ga.input.alpha, ga.input.frequency_hz, gb.input.alpha, gb.input.frequency_hz, 1e3 * ga.input_delay_margin_s);
+    CHECK(ga.input.alpha >= 2.0 / 3.0);
+    CHECK(gb.input.alpha < ga.input.alpha);
+    CHECK(ga.input_delay_margin_s >= 0.05);
+    free(ma), free(mb);
+}
+
 int main(void)
 {
     test_robust_is_lqg_with_its_weights();
     test_integral_removes_the_offset();
     test_alignment();
     test_analysis_sees_the_steady_loop();
+    test_velocity_weight_damps_the_cabin();
     printf("%d passed, %d failed\n", test_passed_, test_failed_);
     return test_failed_ ? 1 : 0;
 }
