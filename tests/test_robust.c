@@ -20,6 +20,7 @@
 #include "control/lqg_internal.h"
 #include <gsl/gsl_eigen.h>
 #include "fss/sim.h"
+#include "fss/modelfile.h"
 #include "test.h"
 
 typedef struct {
@@ -180,6 +181,29 @@ static double regulator_damping(const fss_model *m, double f0, double f1)
     return z;
 }
 
+/* A weight's effect on the LQR and the loop: the least damping ratio of the regulator's poles in f0..f1 Hz with the
+ * weight (model ma) is at least `ratio` times that without (mb), and the input disk margin reaches alpha 2/3 (gain
+ * 0.5..2 with +-36.9 deg) with it, the delay margin staying above 50 ms, and is smaller without. Frees both;
+ * returns the alpha without. */
+static double check_weight(fss_model *ma, fss_model *mb, const char *what, double f0, double f1, double ratio)
+{
+    char err[512];
+    double za = regulator_damping(ma, f0, f1), zb = regulator_damping(mb, f0, f1);
+    printf("least damping ratio of the LQR's closed-loop poles in %g-%g Hz (%s): %.4g with the weight, %.4g without\n", f0,
+           f1, what, za, zb);
+    CHECK(za > ratio * zb);
+    fss_margins ga, gb;
+    CHECK_MSG(fss_model_margins(ma, &ga, err, sizeof err) == FSS_OK, "%s", err);
+    CHECK_MSG(fss_model_margins(mb, &gb, err, sizeof err) == FSS_OK, "%s", err);
+    printf("input disk margin alpha %.4g at %.3g Hz (without: %.4g at %.3g Hz); input delay margin %.4g ms\n",
+           ga.input.alpha, ga.input.frequency_hz, gb.input.alpha, gb.input.frequency_hz, 1e3 * ga.input_delay_margin_s);
+    CHECK(ga.input.alpha >= 2.0 / 3.0);
+    CHECK(gb.input.alpha < ga.input.alpha);
+    CHECK(ga.input_delay_margin_s >= 0.05);
+    free(ma), free(mb);
+    return gb.input.alpha;
+}
+
 /* The cabin's velocity in the LQR's cost (platform_velocity_mps): the loop damps the cabin's own x and y modes
  * (0.94 Hz, damping ratio 0.0054 open loop, fss modes) more than without it, and the input disk margin is no
  * longer set by them: alpha rises to at least 2/3 (gain 0.5..2 with +-36.9 deg). A weight on the wrong states
@@ -191,21 +215,26 @@ static void test_velocity_weight_damps_the_cabin(void)
     a.control.robust.alignment_max_s = 0;
     b = a;
     b.control.robust.platform_velocity_mps = 0;
-    fss_model *ma = test_model(&a), *mb = test_model(&b);
-    char err[512];
-    double za = regulator_damping(ma, 0.9, 1.0), zb = regulator_damping(mb, 0.9, 1.0);
-    printf("least damping ratio of the LQR's closed-loop poles in 0.9-1.0 Hz (the x and y modes): %.4g with the velocity weight %g m/s, "
-           "%.4g without\n", za, a.control.robust.platform_velocity_mps, zb);
-    CHECK(za > 1.5 * zb);
-    fss_margins ga, gb;
-    CHECK_MSG(fss_model_margins(ma, &ga, err, sizeof err) == FSS_OK, "%s", err);
-    CHECK_MSG(fss_model_margins(mb, &gb, err, sizeof err) == FSS_OK, "%s", err);
-    printf("input disk margin alpha %.4g at %.3g Hz (without: %.4g at %.3g Hz); input delay margin %.4g ms\n",
-           ga.input.alpha, ga.input.frequency_hz, gb.input.alpha, gb.input.frequency_hz, 1e3 * ga.input_delay_margin_s);
-    CHECK(ga.input.alpha >= 2.0 / 3.0);
-    CHECK(gb.input.alpha < ga.input.alpha);
-    CHECK(ga.input_delay_margin_s >= 0.05);
-    free(ma), free(mb);
+    check_weight(test_model(&a), test_model(&b), "the x and y modes, velocity weight", 0.9, 1.0, 1.5);
+}
+
+/* The platform's angular velocity in the LQR's cost (platform_angular_velocity_radps), on the weights of
+ * examples/robust-right-model.json (robust for a design model that is right: no integral, a model trusted): the
+ * LQR's poles at the cabin's rocking modes (0.36-0.45 Hz, fss modes) are damped more with the weight than without,
+ * and the input disk margin reaches alpha 2/3 with it (the delay margin staying above 50 ms) and not without. */
+static void test_angular_velocity_weight_damps_the_rocking(void)
+{
+    char path[1024], err[512];
+    const char *src = getenv("FSS_SOURCE_DIR");
+    snprintf(path, sizeof path, "%s/examples/robust-right-model.json", src ? src : ".");
+    fss_model_def a = fss_default_model_def(FSS_PRESET_PHYSICAL), b;
+    CHECK_MSG(fss_model_def_load_file(&a, path, err, sizeof err) == FSS_OK, "%s", err);
+    a.control.robust.alignment_max_s = 0;
+    CHECK(a.control.kind == FSS_CONTROL_ROBUST && a.control.robust.platform_angular_velocity_radps > 0);
+    b = a;
+    b.control.robust.platform_angular_velocity_radps = 0;
+    /* without it the disk margin is below 2/3 (at the rocking modes) */
+    CHECK(check_weight(test_model(&a), test_model(&b), "the rocking modes, angular velocity weight", 0.3, 0.45, 1.3) < 2.0 / 3.0);
 }
 
 int main(void)
@@ -215,6 +244,7 @@ int main(void)
     test_alignment();
     test_analysis_sees_the_steady_loop();
     test_velocity_weight_damps_the_cabin();
+    test_angular_velocity_weight_damps_the_rocking();
     printf("%d passed, %d failed\n", test_passed_, test_failed_);
     return test_failed_ ? 1 : 0;
 }

@@ -268,6 +268,7 @@ typedef struct {
     double command_radps2;           /* commanded SAS angular acceleration scale, 0.2 rad/s^2 */
     double platform_velocity_mps;    /* the platform's (cabin's) velocity scale: the LQR damps the cabin's own lightly
                                         damped modes with the SAS's reaction, not only compensates them; 0: none */
+    double platform_angular_velocity_radps; /* the same for the platform's angular velocity (its rocking modes); 0: none */
     double wind_force_walk_n_per_rts; /* estimator: wind force random walk, std of its change over 1 s, 300 N */
     double wind_force_tau_s;         /* wind force correlation time (first-order Gauss-Markov), 100 s */
     double wind_force_walk_vertical; /* the vertical wind force's walk as a fraction of the horizontal's: 1 (lqg) */

@@ -109,6 +109,9 @@ static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, con
         R[(3 + k) * NU + 3 + k] = 1.0 / (w->command_radps2 * w->command_radps2);
         if (w->platform_velocity_mps > 0) /* the cabin's velocity: damping of its own modes */
             Qz[(FSS_LIN_X_V + k) * nz + FSS_LIN_X_V + k] += 1.0 / (w->platform_velocity_mps * w->platform_velocity_mps);
+        if (w->platform_angular_velocity_radps > 0) /* its angular velocity: damping of its rocking modes */
+            Qz[(FSS_LIN_X_W + k) * nz + FSS_LIN_X_W + k] +=
+                1.0 / (w->platform_angular_velocity_radps * w->platform_angular_velocity_radps);
         if (c->ni) {
             double si = w->terminal_m * w->integral_time_s;
             Qz[(ii + k) * nz + ii + k] = 1.0 / (si * si);

@@ -224,6 +224,7 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.control.lqg.command_mps2 = 1.0;
     d.control.lqg.command_radps2 = 0.2;
     d.control.lqg.platform_velocity_mps = 0.0; /* the cabin's velocity not weighed */
+    d.control.lqg.platform_angular_velocity_radps = 0.0; /* nor its angular velocity */
     d.control.lqg.wind_force_walk_n_per_rts = 300.0;
     d.control.lqg.wind_force_tau_s = 100.0;
     d.control.lqg.wind_force_walk_vertical = 1.0; /* the same walk on every axis */

@@ -42,6 +42,8 @@
     NUM(p ".command_mps2", m.command_mps2, POS_TO, 0, 1e4, "m/s^2", s_command),                                          \
     NUM(p ".command_radps2", m.command_radps2, POS_TO, 0, 1e4, "rad/s^2", s_command_rad),                                \
     NUM(p ".platform_velocity_mps", m.platform_velocity_mps, BOUNDED, 0, 100, "m/s", s_velocity),                       \
+    NUM(p ".platform_angular_velocity_radps", m.platform_angular_velocity_radps, BOUNDED, 0, 100, "rad/s",               \
+        "assumed: LQR platform angular velocity scale, damping of the cabin's rocking modes (0: none; docs/lqg.md)"),      \
     NUM(p ".wind_force_walk_n_per_rts", m.wind_force_walk_n_per_rts, POS_TO, 0, 1e9, "N/sqrt(s)",                        \
         "assumed: Kalman filter wind-force random walk"),                                                                \
     NUM(p ".wind_force_tau_s", m.wind_force_tau_s, POS_TO, 0, 1e6, "s", "assumed: wind-force correlation time"),         \
