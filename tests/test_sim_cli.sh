@@ -41,7 +41,8 @@ printf 't_s,thetaA_rad,thetaB_rad\n0,0,0\n10,0.01,0.02\n' >"$tmp/ab.csv"
 printf 't_s,thetaA_rad\n0,0\n' >"$tmp/ab2.csv"; expect_fail "thetaB_rad" "$FSS_BIN" simulate --duration 5 --ab "$tmp/ab2.csv"
 
 # bad options; no half-written CSV
-expect_fail "control.kind=robust is designed on a model with straight or catenary cables: give one with --design-model" "$FSS_BIN" simulate --preset fast --control robust --duration 1 --stats-from 0
+# a model with lumped cables is designed on with its chains condensed (docs/lqg.md, "Design model")
+"$FSS_BIN" simulate --preset fast --control robust --duration 1 --stats-from 0 --json >"$tmp/fast_robust.json" && ok || bad "robust designed on fast"
 expect_fail "--control 'magic': must be one of none|kinematic|dynamic|lqg|robust (the model field control.kind)" "$FSS_BIN" simulate --control magic
 expect_fail "--gain-rot 'x'" "$FSS_BIN" sweep --gain-rot x
 expect_fail "--every 0" "$FSS_BIN" simulate --every 0 --duration 1

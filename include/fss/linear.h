@@ -60,6 +60,12 @@ extern const char *const fss_lin_output_names[FSS_LIN_NY];
  * this fixed-size model: fss_linearize_system has them). */
 int fss_linearize(const fss_model *m, fss_linear_model *out, char *err, size_t errlen);
 
+/* The 24-state model of a plant with lumped cables, their chains condensed (Guyan's reduction: the chains follow
+ * the platform's pose quasi-statically, with their inertia added to the platform's; no cable modes): the model a
+ * controller is designed on when its design model has lumped cables (docs/lqg.md). For straight and catenary
+ * cables it is fss_linearize's. */
+int fss_linearize_condensed(const fss_model *m, fss_linear_model *out, char *err, size_t errlen);
+
 /* A linear system of any size: x' = A x + B u, y = C x + D u, row-major (A[i * nx + j]), SI. */
 enum { FSS_LIN_NAME_LEN = 40 };
 typedef struct {
@@ -81,6 +87,9 @@ int fss_linearize_system(const fss_model *m, fss_linear_system *out, char *err, 
 /* Allocate a zero system (names empty, chain_nodes 0); FSS_OK or FSS_ERR_NOMEM. */
 int fss_linear_system_alloc(fss_linear_system *s, int nx, int nu, int ny);
 void fss_linear_system_free(fss_linear_system *s);
+/* The lumped chains of s (fss_linearize_system's layout: the 24 states, then the chains' positions and velocities)
+ * condensed into the 24-state model (fss_linearize_condensed). FSS_ERR_INVALID if s has no chains. */
+int fss_linear_condense_chains(const fss_linear_system *s, fss_linear_model *out);
 
 /* The frequency response G(j omega) = C (j omega I - A)^-1 B + D at omega (rad/s): ny x nu complex,
  * row-major, real and imaginary parts in re and im. Returns FSS_OK, FSS_ERR_SINGULAR (omega an

@@ -1,5 +1,5 @@
 /* The lqg controller's offline design (fss_lqg_create; docs/lqg.md): the coupled plant linearised
- * (fss_linearize: a function of the plant, no simulation), sampled with a zero-order hold, extended by
+ * (fss_linearize_condensed: a function of the plant, no simulation; lumped chains condensed), sampled with a zero-order hold, extended by
  * the servo lag, the computation delay and a wind-force state; the LQR gain from the discrete Riccati
  * equation (SLICOT SB02OD, riccati.c) with the weights control.lqg.*; the Kalman filter's model of the
  * platform, the wind force, the biases and the anti-alias filters; then the filter's periodic steady
@@ -284,14 +284,7 @@ int lqg_design_check(const fss_model *m, char *err, size_t errlen)
                                   "every step (1/sim.dt_s = %g Hz)", d->sensors.accel_rate_hz, 1.0 / T);
         return FSS_ERR_INVALID;
     }
-    int st = fss_linearize_supported_(m, err, errlen);
-    if (st && err && m->def.cable.model == FSS_CABLE_LUMPED) { /* what to do about it */
-        size_t n = strlen(err);
-        snprintf(err + n, errlen > n ? errlen - n : 0, "; control.kind=%s is designed on a model with straight or catenary "
-                 "cables: give one with --design-model (e.g. {\"preset\": \"physical\"}; docs/lqg.md)",
-                 fss_control_name(m->def.control.kind));
-    }
-    return st;
+    return FSS_OK; /* lumped cables: their chains condensed (fss_linearize_condensed) */
 }
 
 int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
@@ -338,7 +331,7 @@ int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
     int st = (c->K && c->Phi && c->Gam && c->PhiCl && c->hist && c->hist0 && c->Kf && c->Kp && c->Kr && lin && Ad && Bd)
                  ? FSS_OK
                  : FSS_ERR_NOMEM;
-    if (!st) st = fss_linearize(m, lin, err, errlen);
+    if (!st) st = fss_linearize_condensed(m, lin, err, errlen);
     if (!st) {
         st = sample_zoh(NX, FSS_LIN_NU, &lin->A[0][0], &lin->B[0][0], T, Ad, Bd);
         if (st && err) snprintf(err, errlen, "control.kind=lqg: sampling the linearised plant failed");

@@ -1,6 +1,7 @@
 /* The coupled plant linearised about its unloaded equilibrium (fss/linear.h): central differences of
  * the plant's derivative (plant.h), no simulation. */
 #include <gsl/gsl_eigen.h>
+#include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -241,4 +242,157 @@ int fss_linear_eigenvalues(const double *a, int n, double *re, double *im)
     gsl_vector_complex_free(ev);
     gsl_matrix_free(A);
     return rc;
+}
+
+/* ---- the lumped chains condensed into the 24-state model (fss_linearize_condensed) ----
+ * Guyan's reduction in first-order form. The chains follow the platform's pose quasi-statically, x_c = T x_p with
+ * T = -A_cx^-1 A_cp (the chains' velocity rows: A_cx on the chains' positions, A_cp on the platform's pose), and
+ * carry their inertia: with v_c = T_v v_p (T_v = T A_pv, A_pv the pose rows on the velocity) and v_c' = T_v v_p',
+ * the chains' rows give x_c = T x_p + G v_p' + H v_p + J u, G = A_cx^-1 T_v, H = -A_cx^-1 (A_cv + A_cc T_v),
+ * J = -A_cx^-1 B_c. Substituted into every row of the 24 states and the outputs; the platform's velocity rows are
+ * implicit in v_p' (E v_p' = ..., E = I - A_vx G: the chains' mass added to the platform's, T^T M_c T). */
+static int lu_solve_cols(int n, const double *M, int ncols, double *X) /* X <- M^-1 X (X n x ncols, row-major) */
+{
+    gsl_matrix *A = gsl_matrix_alloc((size_t)n, (size_t)n);
+    gsl_permutation *p = gsl_permutation_alloc((size_t)n);
+    gsl_vector *b = gsl_vector_alloc((size_t)n);
+    int s, st = (A && p && b) ? FSS_OK : FSS_ERR_NOMEM;
+    if (!st) {
+        for (int i = 0; i < n; i++)
+            for (int j = 0; j < n; j++) gsl_matrix_set(A, (size_t)i, (size_t)j, M[(size_t)i * n + j]);
+        if (gsl_linalg_LU_decomp(A, p, &s)) st = FSS_ERR_SINGULAR;
+    }
+    for (int c = 0; c < ncols && !st; c++) {
+        for (int i = 0; i < n; i++) gsl_vector_set(b, (size_t)i, X[(size_t)i * ncols + c]);
+        if (gsl_linalg_LU_svx(A, p, b)) st = FSS_ERR_SINGULAR;
+        for (int i = 0; i < n; i++) X[(size_t)i * ncols + c] = gsl_vector_get(b, (size_t)i);
+    }
+    gsl_matrix_free(A);
+    gsl_permutation_free(p);
+    gsl_vector_free(b);
+    return st;
+}
+
+int fss_linear_condense_chains(const fss_linear_system *s, fss_linear_model *out)
+{
+    memset(out, 0, sizeof *out);
+    const int N = FSS_LIN_NX, nu = FSS_LIN_NU, nx = s->nx, nq = (s->nx - N) / 2, q0 = N, v0 = N + nq;
+    if (nq <= 0 || nx != N + 2 * nq) return FSS_ERR_INVALID;
+    const double *A = s->A, *B = s->B;
+#define AT(i, j) A[(size_t)(i) * nx + (j)]
+    /* the chains' velocity rows: A_cx (nq x nq), and the columns they are solved for: T (6), T_v (6), H (6), J (nu) */
+    double *Acx = malloc(sizeof(double) * (size_t)nq * nq), *R = malloc(sizeof(double) * (size_t)nq * (18 + nu));
+    double *G = malloc(sizeof(double) * (size_t)nq * 6);
+    if (!Acx || !R || !G) {
+        free(Acx), free(R), free(G);
+        return FSS_ERR_NOMEM;
+    }
+    const int W = 18 + nu; /* R's columns: 0-5 T, 6-11 T_v (then G), 12-17 H, 18.. J */
+    for (int i = 0; i < nq; i++) {
+        for (int j = 0; j < nq; j++) Acx[(size_t)i * nq + j] = AT(v0 + i, q0 + j);
+        for (int k = 0; k < 6; k++) R[(size_t)i * W + k] = -AT(v0 + i, FSS_LIN_X_T + k);
+        for (int k = 0; k < nu; k++) R[(size_t)i * W + 18 + k] = -B[(size_t)(v0 + i) * nu + k];
+    }
+    int st = lu_solve_cols(nq, Acx, W, R); /* T = -A_cx^-1 A_cp; J = -A_cx^-1 B_c (T_v and H columns still 0) */
+    if (!st) {
+        /* T_v = T A_pv; H's right side -(A_cv + A_cc T_v); G's right side T_v */
+        double *rhs = malloc(sizeof(double) * (size_t)nq * 12);
+        if (!rhs) st = FSS_ERR_NOMEM;
+        for (int i = 0; i < nq && !st; i++)
+            for (int k = 0; k < 6; k++) {
+                double tv = 0;
+                for (int l = 0; l < 6; l++) tv += R[(size_t)i * W + l] * AT(FSS_LIN_X_T + l, FSS_LIN_X_V + k);
+                R[(size_t)i * W + 6 + k] = tv;
+            }
+        for (int i = 0; i < nq && !st; i++)
+            for (int k = 0; k < 6; k++) {
+                double h = -AT(v0 + i, FSS_LIN_X_V + k);
+                for (int l = 0; l < nq; l++) h -= AT(v0 + i, v0 + l) * R[(size_t)l * W + 6 + k];
+                rhs[(size_t)i * 12 + k] = R[(size_t)i * W + 6 + k];
+                rhs[(size_t)i * 12 + 6 + k] = h;
+            }
+        if (!st) st = lu_solve_cols(nq, Acx, 12, rhs);
+        for (int i = 0; i < nq && !st; i++)
+            for (int k = 0; k < 6; k++) {
+                G[(size_t)i * 6 + k] = rhs[(size_t)i * 12 + k];
+                R[(size_t)i * W + 12 + k] = rhs[(size_t)i * 12 + 6 + k];
+            }
+        free(rhs);
+    }
+    if (!st) {
+        /* a row r (of A or C, its chain columns ax, av and its 24-state and input parts) with the chains substituted:
+         * r_x x + r_u u + (ax T) x_p + (ax H + av T_v) v_p + (ax J) u + (ax G) v_p' */
+        double Ar[FSS_LIN_NX][FSS_LIN_NX], Br[FSS_LIN_NX][FSS_LIN_NU], Gv[FSS_LIN_NX][6];
+        double Cr[FSS_LIN_NY][FSS_LIN_NX], Dr[FSS_LIN_NY][FSS_LIN_NU], Gy[FSS_LIN_NY][6];
+        for (int pass = 0; pass < 2; pass++) {
+            int nr = pass ? FSS_LIN_NY : N;
+            for (int r = 0; r < nr; r++) {
+                const double *row = pass ? s->C + (size_t)r * nx : A + (size_t)r * nx;
+                const double *rowu = pass ? s->D + (size_t)r * nu : B + (size_t)r * nu;
+                double *ox = pass ? Cr[r] : Ar[r], *ou = pass ? Dr[r] : Br[r], *og = pass ? Gy[r] : Gv[r];
+                for (int j = 0; j < N; j++) ox[j] = row[j];
+                for (int k = 0; k < nu; k++) ou[k] = rowu[k];
+                for (int k = 0; k < 6; k++) og[k] = 0;
+                for (int i = 0; i < nq; i++) {
+                    double ax = row[q0 + i], av = row[v0 + i];
+                    if (ax == 0 && av == 0) continue;
+                    const double *Ri = R + (size_t)i * W;
+                    for (int k = 0; k < 6; k++) {
+                        ox[FSS_LIN_X_T + k] += ax * Ri[k];
+                        ox[FSS_LIN_X_V + k] += ax * Ri[12 + k] + av * Ri[6 + k];
+                        og[k] += ax * G[(size_t)i * 6 + k];
+                    }
+                    for (int k = 0; k < nu; k++) ou[k] += ax * Ri[18 + k];
+                }
+            }
+        }
+        /* the platform's velocity rows: (I - Gv_v) v_p' = Ar_v x + Br_v u */
+        double E[36], X[6 * (FSS_LIN_NX + FSS_LIN_NU)];
+        const int WX = N + nu;
+        for (int a = 0; a < 6; a++) {
+            for (int b = 0; b < 6; b++) E[a * 6 + b] = (a == b) - Gv[FSS_LIN_X_V + a][b];
+            for (int j = 0; j < N; j++) X[a * WX + j] = Ar[FSS_LIN_X_V + a][j];
+            for (int k = 0; k < nu; k++) X[a * WX + N + k] = Br[FSS_LIN_X_V + a][k];
+        }
+        st = lu_solve_cols(6, E, WX, X);
+        /* every row: its v_p' term with v_p' = X [x; u] */
+        for (int pass = 0; pass < 2 && !st; pass++) {
+            int nr = pass ? FSS_LIN_NY : N;
+            for (int r = 0; r < nr; r++) {
+                double *ox = pass ? Cr[r] : Ar[r], *ou = pass ? Dr[r] : Br[r], *og = pass ? Gy[r] : Gv[r];
+                if (!pass && r >= FSS_LIN_X_V && r < FSS_LIN_X_V + 6) { /* v_p' itself */
+                    for (int j = 0; j < N; j++) ox[j] = X[(r - FSS_LIN_X_V) * WX + j];
+                    for (int k = 0; k < nu; k++) ou[k] = X[(r - FSS_LIN_X_V) * WX + N + k];
+                    continue;
+                }
+                for (int a = 0; a < 6; a++) {
+                    if (og[a] == 0) continue;
+                    for (int j = 0; j < N; j++) ox[j] += og[a] * X[a * WX + j];
+                    for (int k = 0; k < nu; k++) ou[k] += og[a] * X[a * WX + N + k];
+                }
+            }
+        }
+        if (!st) {
+            memcpy(out->A, Ar, sizeof Ar);
+            memcpy(out->B, Br, sizeof Br);
+            memcpy(out->C, Cr, sizeof Cr);
+            memcpy(out->D, Dr, sizeof Dr);
+            memcpy(out->x0, s->x0, sizeof out->x0);
+        }
+    }
+#undef AT
+    free(Acx), free(R), free(G);
+    return st;
+}
+
+int fss_linearize_condensed(const fss_model *m, fss_linear_model *out, char *err, size_t errlen)
+{
+    if (m->def.cable.model != FSS_CABLE_LUMPED) return fss_linearize(m, out, err, errlen);
+    fss_linear_system s;
+    int st = fss_linearize_system(m, &s, err, errlen);
+    if (st) return st;
+    st = fss_linear_condense_chains(&s, out);
+    if (st && err) snprintf(err, errlen, "condensing the lumped chains: %s", fss_status_string(st));
+    fss_linear_system_free(&s);
+    return st;
 }
