@@ -320,10 +320,23 @@ int cli_resolve_model(const cli_model_opts *mo, fss_model *m)
 
 int cli_design_given(const cli_model_opts *mo) { return mo->design_model != NULL || mo->design_n > 0; }
 
+/* A model-based controller designed on lumped cables is designed on them condensed: say so (the cable modes are not in
+ * its model; docs/lqg.md, "Design model"). */
+static void note_condensed_design(const fss_model *design)
+{
+    int k = design->def.control.kind;
+    if ((k == FSS_CONTROL_LQG || k == FSS_CONTROL_ROBUST) && design->def.cable.model == FSS_CABLE_LUMPED)
+        fprintf(stderr, "fss: note: control.kind=%s is designed on the design model's lumped cables condensed (their "
+                        "statics and mass, no cable modes; docs/lqg.md, \"Design model\")\n", fss_control_name(k));
+}
+
 int cli_resolve_design(const cli_model_opts *mo, const fss_model *truth, fss_model **design)
 {
     *design = (fss_model *)truth;
-    if (!cli_design_given(mo)) return 0;
+    if (!cli_design_given(mo)) {
+        note_condensed_design(truth);
+        return 0;
+    }
     cli_model_opts d = *mo;
     if (mo->design_model) d.model = mo->design_model;
     for (int i = 0; i < mo->design_n; i++) {
@@ -356,9 +369,11 @@ int cli_resolve_design(const cli_model_opts *mo, const fss_model *truth, fss_mod
     }
     if (m->hash == truth->hash) { /* the same model: the truth itself (the same bits as without the options) */
         free(m);
+        note_condensed_design(truth);
         return 0;
     }
     *design = m;
+    note_condensed_design(m);
     return 0;
 }
 

@@ -42,7 +42,9 @@ printf 't_s,thetaA_rad\n0,0\n' >"$tmp/ab2.csv"; expect_fail "thetaB_rad" "$FSS_B
 
 # bad options; no half-written CSV
 # a model with lumped cables is designed on with its chains condensed (docs/lqg.md, "Design model")
-"$FSS_BIN" simulate --preset fast --control robust --duration 1 --stats-from 0 --json >"$tmp/fast_robust.json" && ok || bad "robust designed on fast"
+"$FSS_BIN" simulate --preset fast --control robust --duration 1 --stats-from 0 --json >"$tmp/fast_robust.json" 2>"$tmp/fast_robust.err" &&
+  grep -q "control.kind=robust is designed on the design model's lumped cables condensed" "$tmp/fast_robust.err" && ok ||
+  bad "robust designed on fast, with a note that its cables are condensed"
 expect_fail "--control 'magic': must be one of none|kinematic|dynamic|lqg|robust (the model field control.kind)" "$FSS_BIN" simulate --control magic
 expect_fail "--gain-rot 'x'" "$FSS_BIN" sweep --gain-rot x
 expect_fail "--every 0" "$FSS_BIN" simulate --every 0 --duration 1
