@@ -330,13 +330,10 @@ static void note_condensed_design(const fss_model *design)
                         "statics and mass, no cable modes; docs/lqg.md, \"Design model\")\n", fss_control_name(k));
 }
 
-int cli_resolve_design(const cli_model_opts *mo, const fss_model *truth, fss_model **design)
+static int resolve_design(const cli_model_opts *mo, const fss_model *truth, fss_model **design)
 {
     *design = (fss_model *)truth;
-    if (!cli_design_given(mo)) {
-        note_condensed_design(truth);
-        return 0;
-    }
+    if (!cli_design_given(mo)) return 0;
     cli_model_opts d = *mo;
     if (mo->design_model) d.model = mo->design_model;
     for (int i = 0; i < mo->design_n; i++) {
@@ -369,12 +366,17 @@ int cli_resolve_design(const cli_model_opts *mo, const fss_model *truth, fss_mod
     }
     if (m->hash == truth->hash) { /* the same model: the truth itself (the same bits as without the options) */
         free(m);
-        note_condensed_design(truth);
         return 0;
     }
     *design = m;
-    note_condensed_design(m);
     return 0;
+}
+
+int cli_resolve_design(const cli_model_opts *mo, const fss_model *truth, fss_model **design)
+{
+    int rc = resolve_design(mo, truth, design);
+    if (!rc) note_condensed_design(*design);
+    return rc;
 }
 
 int cli_resolve_models(const char *cmd, cli_model_opts *mo, const char *gain, const char *gain_rot, fss_model **truth,

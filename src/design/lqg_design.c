@@ -1,7 +1,7 @@
 /* The lqg controller's offline design (fss_lqg_create; docs/lqg.md): the coupled plant linearised
- * (fss_linearize_condensed: a function of the plant, no simulation; lumped chains condensed), sampled with a zero-order hold, extended by
- * the servo lag, the computation delay and a wind-force state; the LQR gain from the discrete Riccati
- * equation (SLICOT SB02OD, riccati.c) with the weights control.lqg.*; the Kalman filter's model of the
+ * (fss_linearize_condensed: a function of the plant, no simulation; lumped chains condensed), sampled with a
+ * zero-order hold, extended by the servo lag, the computation delay and a wind-force state; the LQR gain from the
+ * discrete Riccati equation (SLICOT SB02OD, riccati.c) with the weights control.lqg.*; the Kalman filter's model of the
  * platform, the wind force, the biases and the anti-alias filters; then the filter's periodic steady
  * state (lqg_precondition). The runtime it fills: src/control/lqg.c. */
 #include <gsl/gsl_linalg.h>

@@ -41,7 +41,8 @@ static void wrench_of(const fss_model *m, const double R[3][3], const double u[6
     W[5] = u[5] + r[0] * u[1] - r[1] * u[0];
 }
 
-int fss_linearize_supported_(const fss_model *m, char *err, size_t errlen)
+/* FSS_OK when fss_linearize can linearise m's plant, else its message */
+static int linearize_supported(const fss_model *m, char *err, size_t errlen)
 {
     if (m->def.cable.model == FSS_CABLE_LUMPED) {
         if (err) snprintf(err, errlen, "cable.model=lumped: the chains' node states are not states of the 24-state "
@@ -188,7 +189,7 @@ int fss_linearize_system(const fss_model *m0, fss_linear_system *out, char *err,
 int fss_linearize(const fss_model *m0, fss_linear_model *out, char *err, size_t errlen)
 {
     memset(out, 0, sizeof *out);
-    int st = fss_linearize_supported_(m0, err, errlen);
+    int st = linearize_supported(m0, err, errlen);
     if (st) return st;
     fss_linear_system s;
     if ((st = fss_linearize_system(m0, &s, err, errlen))) return st;

@@ -170,7 +170,4 @@ int fss_plant_derivative(fss_plant *P, const plant_in *in, double t, const doubl
 int fss_plant_eval(fss_plant *P, const plant_in *in, const double *y, const double sas_acc[6], const double W[6],
                    double *dy, double *out);
 
-/* FSS_OK when fss_linearize can linearise m's plant, else its message (linearize.c). */
-int fss_linearize_supported_(const fss_model *m, char *err, size_t errlen);
-
 #endif
