@@ -120,11 +120,60 @@ static void test_designed_on_fast(void)
     }
 }
 
+/* Craig-Bampton: K of the chains' fixed-interface modes kept, the rest quasi-static (fss_linear_condense_chains_modes).
+ * Every mode kept, the reduction is a change of coordinates (x_c = T x_p + Phi q, no residual): the full model's
+ * response at every frequency, through the cable modes. Fewer, it converges to it as modes are added, in the band of
+ * the cables' lowest modes (0.25 Hz) where the 24-state Guyan model is wrong by its whole size; and K = 0 is that
+ * model, bit for bit. */
+static void test_cable_modes_kept(void)
+{
+    fss_model *m = fast_model();
+    char err[512];
+    fss_linear_system full, g0;
+    CHECK_MSG(fss_linearize_system(m, &full, err, sizeof err) == FSS_OK, "%s", err);
+    const int nq = (full.nx - FSS_LIN_NX) / 2;
+    fss_linear_model *c = malloc(sizeof *c);
+    CHECK(fss_linear_condense_chains(&full, c) == FSS_OK);
+    CHECK(fss_linear_condense_chains_modes(&full, 0, &g0, NULL) == FSS_OK);
+    CHECK(g0.nx == FSS_LIN_NX && !memcmp(g0.A, c->A, sizeof c->A) && !memcmp(g0.C, c->C, sizeof c->C));
+    fss_freqresp *ff;
+    CHECK(fss_freqresp_create(&full, &ff) == FSS_OK);
+    const int Ks[4] = {0, 12, 24, nq};
+    double e25[4], e1[4], fq[1024];
+    CHECK(nq <= 1024);
+    for (int i = 0; i < 4; i++) {
+        fss_linear_system r;
+        CHECK(fss_linear_condense_chains_modes(&full, Ks[i], &r, fq) == FSS_OK);
+        CHECK(r.nx == FSS_LIN_NX + 2 * Ks[i]);
+        for (int k = 1; k < Ks[i] && Ks[i] < nq; k++) CHECK(fq[k] >= fq[k - 1] && fq[k] <= 2.0); /* the band, ascending */
+        fss_freqresp *fr;
+        CHECK(fss_freqresp_create(&r, &fr) == FSS_OK);
+        e25[i] = wind_response_difference(ff, fr, 0.25);
+        e1[i] = wind_response_difference(ff, fr, 1.0);
+        fss_freqresp_free(fr);
+        fss_linear_system_free(&r);
+    }
+    printf("fast, cable modes kept 0 / 12 / 24 / all %d: the wind's response against the full model's at 0.25 Hz "
+           "%.3g / %.3g / %.3g / %.3g, at 1 Hz %.3g / %.3g / %.3g / %.3g\n",
+           nq, e25[0], e25[1], e25[2], e25[3], e1[0], e1[1], e1[2], e1[3]);
+    CHECK(e25[3] < 1e-6 && e1[3] < 1e-6); /* every mode kept: exact */
+    CHECK(e25[0] > 0.5);                  /* Guyan at the cables' modes: wrong by its size */
+    CHECK(e25[1] < e25[0] / 10 && e25[2] < e25[1] && e25[2] < 0.01);
+    CHECK(e1[2] < e1[0] / 5);
+    /* more modes than the chains have: refused */
+    fss_linear_system bad;
+    CHECK(fss_linear_condense_chains_modes(&full, nq + 1, &bad, NULL) == FSS_ERR_INVALID);
+    fss_freqresp_free(ff);
+    fss_linear_system_free(&full), fss_linear_system_free(&g0);
+    free(c), free(m);
+}
+
 int main(void)
 {
     test_condensed_against_the_full_model();
     test_straight_cables_unchanged();
     test_designed_on_fast();
+    test_cable_modes_kept();
     printf("%d passed, %d failed\n", test_passed_, test_failed_);
     return test_failed_ ? 1 : 0;
 }

@@ -90,6 +90,17 @@ void fss_linear_system_free(fss_linear_system *s);
 /* The lumped chains of s (fss_linearize_system's layout: the 24 states, then the chains' positions and velocities)
  * condensed into the 24-state model (fss_linearize_condensed). FSS_ERR_INVALID if s has no chains. */
 int fss_linear_condense_chains(const fss_linear_system *s, fss_linear_model *out);
+/* The same with K of the chains' fixed-interface modes kept (Craig-Bampton with the other modes' quasi-static
+ * response, docs/lqg.md "Design model"): a system of 24 + 2K states, the 24 of fss_linear_model, then the modes'
+ * amplitudes cable_modeJ_m (each shape scaled to a largest node displacement of 1 m) and their rates cable_modeJ_mps.
+ * The K kept are those that most change the chains' static compliance seen by the platform, ordered by frequency
+ * (freq_hz: K values, the platform held, or NULL). K = 0: fss_linear_condense_chains's model. Allocates
+ * (fss_linear_system_free); FSS_ERR_INVALID if s has no chains or K is more than their degrees of freedom. */
+int fss_linear_condense_chains_modes(const fss_linear_system *s, int K, fss_linear_system *out, double *freq_hz);
+/* m linearised with its lumped chains condensed and K of their modes kept (fss_linear_condense_chains_modes); for
+ * straight and catenary cables the 24-state model (K ignored). */
+int fss_linearize_condensed_modes(const fss_model *m, int K, fss_linear_system *out, double *freq_hz, char *err,
+                                  size_t errlen);
 
 /* The frequency response G(j omega) = C (j omega I - A)^-1 B + D at omega (rad/s): ny x nu complex,
  * row-major, real and imaginary parts in re and im. Returns FSS_OK, FSS_ERR_SINGULAR (omega an

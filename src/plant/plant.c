@@ -7,9 +7,10 @@
 #include "fss/linear.h"
 #include "plant/plant_eval.h"
 
-int plant_init(fss_plant *P, const fss_model *m, int continuous, char *err, size_t errlen)
+static int plant_init_(fss_plant *P, const fss_model *m, int continuous, int linear_only, char *err, size_t errlen)
 {
     memset(P, 0, sizeof *P);
+    P->linear_only = linear_only;
     P->m = m;
     P->mc = *m;
     P->perturbation = m->def.cable.convention == FSS_CABLE_PERTURBATION;
@@ -56,7 +57,7 @@ int plant_init(fss_plant *P, const fss_model *m, int continuous, char *err, size
         int st = fss_lumped_create(m, &P->lumped, err, errlen);
         if (st) return st;
         double h = m->def.sim.dt_s, hw = 0.5 * h * fss_lumped_substeps(P->lumped, 1.0); /* h omega_max */
-        if (hw > 2.5) {
+        if (hw > 2.5 && !P->linear_only) {
             if (err)
                 snprintf(err, errlen, "cable.lumped_elements=%d with sim.dt_s=%g: the chains' axial modes need h omega_max <= 2.5 "
                          "in the simulation's RK4 (here about %.2g); use fewer elements or sim.dt_s <= %.3g s",
@@ -84,6 +85,16 @@ int plant_init(fss_plant *P, const fss_model *m, int continuous, char *err, size
         if (P->lumped) fss_lumped_set_wind_velocities(P->lumped, NULL); /* until a field is set: still air */
     }
     return FSS_OK;
+}
+
+int plant_init(fss_plant *P, const fss_model *m, int continuous, char *err, size_t errlen)
+{
+    return plant_init_(P, m, continuous, 0, err, errlen);
+}
+
+int plant_init_linear(fss_plant *P, const fss_model *m, char *err, size_t errlen)
+{
+    return plant_init_(P, m, 0, 1, err, errlen);
 }
 
 void plant_free(fss_plant *P)

@@ -98,6 +98,7 @@ typedef struct {
     int coupling_gravity;    /* gravity acts in the coupling's cabin dynamics (mc) */
     double w_static[6];      /* subtracted from the cabin's reaction (perturbation, minus-static) */
     int continuous;          /* the ideal kinematic compensation: the SAS pose follows the platform exactly */
+    int linear_only;         /* made for a linearisation (plant_init_linear): never stepped */
     fss_rigid_body platform; /* the cable platform alone, about O_C in {C} */
     int platform_gravity;    /* gravity acts on the platform (fss_cable_gravity_acts) */
     double Rnom[3][3];       /* exp(cable.nominal_rotation_rad) */
@@ -137,6 +138,10 @@ typedef struct {
  * follows the platform; the simulation's control.kinematic_mode = continuous). Allocates the lumped
  * chains' scratch. Returns FSS_OK or an error with a message in err. */
 int plant_init(fss_plant *P, const fss_model *m, int continuous, char *err, size_t errlen);
+/* The same for a linearisation (fss_linearize_system): no simulation step integrates it, so the lumped chains' axial
+ * modes are not checked against the RK4 step (a tracking design about a pose whose short cables a simulation
+ * integrates in sub-steps, src/sim/step.c). */
+int plant_init_linear(fss_plant *P, const fss_model *m, char *err, size_t errlen);
 void plant_free(fss_plant *P);
 /* The field the plant's wind comes from (wind.model = field): generated for the plant's points P->wpts (not
  * owned: it must outlive the plant's evaluations). */
