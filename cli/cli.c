@@ -325,9 +325,16 @@ int cli_design_given(const cli_model_opts *mo) { return mo->design_model != NULL
 static void note_condensed_design(const fss_model *design)
 {
     int k = design->def.control.kind;
-    if ((k == FSS_CONTROL_LQG || k == FSS_CONTROL_ROBUST) && design->def.cable.model == FSS_CABLE_LUMPED)
+    if ((k != FSS_CONTROL_LQG && k != FSS_CONTROL_ROBUST) || design->def.cable.model != FSS_CABLE_LUMPED) return;
+    int nm = fss_lqg_weights(&design->def)->design_cable_modes;
+    if (nm > 0)
+        fprintf(stderr, "fss: note: control.kind=%s is designed on the design model's lumped cables condensed with %d of "
+                        "their modes kept (design_cable_modes; the other modes' statics and mass; docs/lqg.md, \"Design "
+                        "model\")\n", fss_control_name(k), nm);
+    else
         fprintf(stderr, "fss: note: control.kind=%s is designed on the design model's lumped cables condensed (their "
-                        "statics and mass, no cable modes; docs/lqg.md, \"Design model\")\n", fss_control_name(k));
+                        "statics and mass, no cable modes: design_cable_modes 0; docs/lqg.md, \"Design model\")\n",
+                fss_control_name(k));
 }
 
 static int resolve_design(const cli_model_opts *mo, const fss_model *truth, fss_model **design)

@@ -218,23 +218,68 @@ static void test_velocity_weight_damps_the_cabin(void)
     check_weight(test_model(&a), test_model(&b), "the x and y modes, velocity weight", 0.9, 1.0, 1.5);
 }
 
+/* examples/robust-right-model.json over the preset */
+static fss_model_def right_model(fss_preset preset)
+{
+    char path[1024], err[512];
+    const char *src = getenv("FSS_SOURCE_DIR");
+    snprintf(path, sizeof path, "%s/examples/robust-right-model.json", src ? src : ".");
+    fss_model_def d = fss_default_model_def(preset);
+    CHECK_MSG(fss_model_def_load_file(&d, path, err, sizeof err) == FSS_OK, "%s", err);
+    return d;
+}
+
 /* The platform's angular velocity in the LQR's cost (platform_angular_velocity_radps), on the weights of
  * examples/robust-right-model.json (robust for a design model that is right: no integral, a model trusted): the
  * LQR's poles at the cabin's rocking modes (0.36-0.45 Hz, fss modes) are damped more with the weight than without,
  * and the input disk margin reaches alpha 2/3 with it (the delay margin staying above 50 ms) and not without. */
 static void test_angular_velocity_weight_damps_the_rocking(void)
 {
-    char path[1024], err[512];
-    const char *src = getenv("FSS_SOURCE_DIR");
-    snprintf(path, sizeof path, "%s/examples/robust-right-model.json", src ? src : ".");
-    fss_model_def a = fss_default_model_def(FSS_PRESET_PHYSICAL), b;
-    CHECK_MSG(fss_model_def_load_file(&a, path, err, sizeof err) == FSS_OK, "%s", err);
+    fss_model_def a = right_model(FSS_PRESET_PHYSICAL), b;
     a.control.robust.alignment_max_s = 0;
     CHECK(a.control.kind == FSS_CONTROL_ROBUST && a.control.robust.platform_angular_velocity_radps > 0);
     b = a;
     b.control.robust.platform_angular_velocity_radps = 0;
     /* without it the disk margin is below 2/3 (at the rocking modes) */
     CHECK(check_weight(test_model(&a), test_model(&b), "the rocking modes, angular velocity weight", 0.3, 0.45, 1.3) < 2.0 / 3.0);
+}
+
+/* A design that trusts its model (examples/robust-right-model.json) on fast, designed on fast itself: with the lumped
+ * chains condensed whole (design_cable_modes 0: no cable modes) its sampled loop is unstable, with the file's 12
+ * modes kept it is stable (docs/lqg.md, "Design model"). The cable modes are what its model lacked. */
+static void test_cable_modes_stabilise_a_trusting_design_on_fast(void)
+{
+    char err[512];
+    fss_model_def a = right_model(FSS_PRESET_FAST), b;
+    CHECK(a.cable.model == FSS_CABLE_LUMPED && a.control.robust.design_cable_modes == 12);
+    a.control.robust.alignment_max_s = 0;
+    b = a;
+    b.control.robust.design_cable_modes = 0;
+    double g[2];
+    for (int k = 0; k < 2; k++) {
+        fss_model *m = test_model(k ? &b : &a);
+        fss_stability st;
+        CHECK_MSG(fss_closed_loop_stability(m, &st, err, sizeof err) == FSS_OK, "%s", err);
+        g[k] = st.max_growth_rate_per_s;
+        fss_stability_free(&st);
+        free(m);
+    }
+    printf("trusting weights on fast designed on fast: growth rate %.3g 1/s with 12 cable modes, %.3g 1/s without\n",
+           g[0], g[1]);
+    CHECK(g[0] < 0 && g[1] > 0);
+}
+
+/* examples/robust-right-model.json sets what fss_robust_right_model_weights sets (the report's study uses the
+ * function): the file over the physical preset equals robust's defaults with the function applied, field by field */
+static void test_right_model_file_is_the_library_set(void)
+{
+    fss_model_def a = right_model(FSS_PRESET_PHYSICAL), b = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    fss_robust_right_model_weights(&b.control.robust);
+    b.control.kind = FSS_CONTROL_ROBUST;
+    CHECK(!memcmp(&a.control.robust, &b.control.robust, sizeof a.control.robust));
+    CHECK(a.control.kind == b.control.kind);
+    b.control.robust.design_cable_modes = 0; /* (the comparison can fail) */
+    CHECK(memcmp(&a.control.robust, &b.control.robust, sizeof a.control.robust) != 0);
 }
 
 int main(void)
@@ -245,6 +290,8 @@ int main(void)
     test_analysis_sees_the_steady_loop();
     test_velocity_weight_damps_the_cabin();
     test_angular_velocity_weight_damps_the_rocking();
+    test_cable_modes_stabilise_a_trusting_design_on_fast();
+    test_right_model_file_is_the_library_set();
     printf("%d passed, %d failed\n", test_passed_, test_failed_);
     return test_failed_ ? 1 : 0;
 }

@@ -45,6 +45,12 @@ printf 't_s,thetaA_rad\n0,0\n' >"$tmp/ab2.csv"; expect_fail "thetaB_rad" "$FSS_B
 "$FSS_BIN" simulate --preset fast --control robust --duration 1 --stats-from 0 --json >"$tmp/fast_robust.json" 2>"$tmp/fast_robust.err" &&
   grep -q "control.kind=robust is designed on the design model's lumped cables condensed" "$tmp/fast_robust.err" && ok ||
   bad "robust designed on fast, with a note that its cables are condensed"
+# with cable modes kept, the note says how many; more than the maximum is refused, naming the field
+"$FSS_BIN" simulate --preset fast --control robust --set control.robust.design_cable_modes=6 --duration 1 --stats-from 0 \
+  --json >"$tmp/fast_modes.json" 2>"$tmp/fast_modes.err" &&
+  grep -q "condensed with 6 of their modes kept" "$tmp/fast_modes.err" && ok ||
+  bad "robust designed on fast with 6 cable modes, with a note that says so"
+expect_fail "control.robust.design_cable_modes" "$FSS_BIN" simulate --preset fast --control robust --set control.robust.design_cable_modes=37
 expect_fail "--control 'magic': must be one of none|kinematic|dynamic|lqg|robust (the model field control.kind)" "$FSS_BIN" simulate --control magic
 expect_fail "--gain-rot 'x'" "$FSS_BIN" sweep --gain-rot x
 expect_fail "--every 0" "$FSS_BIN" simulate --every 0 --duration 1

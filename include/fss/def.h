@@ -257,6 +257,9 @@ typedef struct {
     double pose_outage_duration_s;     /* its duration; 0: none */
 } fss_sensor_def;
 
+/* The most cable modes a model-based controller's design model keeps (fss_lqg_def.design_cable_modes). */
+enum { FSS_LQG_MAX_CABLE_MODES = 36 };
+
 /* The lqg controller's design weights (Bryson's rule: each a scale whose square's inverse is the
  * weight) and its estimator's wind model (docs/lqg.md). */
 typedef struct {
@@ -306,6 +309,11 @@ typedef struct {
     int leg_fault_detection;         /* 1: on (robust), 0: off (lqg) */
     double leg_fault_accel_mps2;     /* the smallest expected leg acceleration that counts as evidence */
     double leg_fault_persistence_s;  /* the net time it must fall short */
+    /* a design model with lumped cables (docs/lqg.md, "Design model"): the chains' fixed-interface modes kept in the
+     * estimator and the LQR, the rest condensed (fss_linear_condense_chains_modes); 0: all condensed (Guyan) */
+    int design_cable_modes;          /* how many, 0 .. FSS_LQG_MAX_CABLE_MODES; ignored for straight cables */
+    double cable_mode_accel_noise_mps2_per_rthz; /* the estimator's process noise on each kept mode's acceleration
+                                                    (the wind on the cables, which the design model leaves out) */
 } fss_lqg_def;
 
 /* Vibration controller (Sect. 8). */
@@ -390,6 +398,10 @@ typedef struct {
 
 /* The FAST prototype of Appendix B with the preset's choices. */
 fss_model_def fss_default_model_def(fss_preset preset);
+/* Robust's weights for a design model that is right (examples/robust-right-model.json, which sets the same values:
+ * tests/test_robust.c compares them): set in w, the other fields left as they are (robust's defaults). Physical
+ * designed on itself, fast designed on fast with 12 of its cable modes (docs/lqg.md, "With fast's cable modes"). */
+void fss_robust_right_model_weights(fss_lqg_def *w);
 
 /* Name <-> enum helpers for presets and other named choices; NULL / -1 when unknown. */
 const char *fss_preset_name(int preset);

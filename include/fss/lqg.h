@@ -36,7 +36,7 @@ static inline const fss_lqg_def *fss_lqg_weights(const fss_model_def *d)
 }
 
 /* estimator state: platform 12, wind force 3, accel bias 3, gyro bias 3, previous v 3, the
- * accelerometer's and the gyro's anti-alias filter states 3 + 3 */
+ * accelerometer's and the gyro's anti-alias filter states 3 + 3 (then any cable modes of the design model) */
 enum { FSS_LQG_NE = 30 };
 
 /* Design the controller for m (linearise, sample, solve the Riccati equation) and allocate its
@@ -54,8 +54,10 @@ fss_controller fss_lqg_controller(fss_lqg *c);
 /* The design: LQR state dimension nz, the gain K (6 x nz, row-major), and the closed loop
  * Phi - Gamma K of the sampled design model (nz x nz). Pointers into c. */
 int fss_lqg_design(const fss_lqg *c, const double **K, const double **Phi, const double **Gamma);
-/* The estimator's current state (FSS_LQG_NE values, see above). */
+/* The estimator's current state (FSS_LQG_NE values, see above; with a design model's cable modes kept,
+ * control.*.design_cable_modes = K, then the K modes' amplitudes and the K rates: fss_lqg_estimate_size). */
 const double *fss_lqg_estimate(const fss_lqg *c);
+int fss_lqg_estimate_size(const fss_lqg *c);
 /* Steps of this run whose command the limits (saturation, workspace braking) changed. */
 long fss_lqg_saturated_steps(const fss_lqg *c);
 

@@ -84,6 +84,8 @@ void fss_lqg_free(fss_lqg *c)
     free(c->PhiCl);
     free(c->hist);
     free(c->hist0);
+    free(c->histP);
+    free(c->hist0P);
     free(c->Kf);
     free(c->Kp);
     free(c->Kr);
@@ -105,7 +107,7 @@ void lqg_pose_stats_reset(fss_lqg *c)
 
 int fss_lqg_transfer(fss_lqg *dst, const fss_lqg *src)
 {
-    if (dst->L != src->L || dst->Lb != src->Lb || dst->nz != src->nz) return FSS_ERR_INVALID;
+    if (dst->L != src->L || dst->Lb != src->Lb || dst->nz != src->nz || dst->ne != src->ne) return FSS_ERR_INVALID;
     dst->n = src->n;
     dst->saturated = src->saturated;
     dst->s_fused = src->s_fused;
@@ -116,12 +118,12 @@ int fss_lqg_transfer(fss_lqg *dst, const fss_lqg *src)
     dst->aligning = src->aligning, dst->frozen = src->frozen, dst->align_steps = src->align_steps;
     memcpy(dst->align_b, src->align_b, sizeof dst->align_b);
     memcpy(dst->xh, src->xh, sizeof dst->xh);
-    memcpy(dst->P, src->P, sizeof dst->P);
+    memcpy(dst->P, src->P, sizeof(double) * (size_t)src->ne * (size_t)src->ne);
     memcpy(dst->e_prev, src->e_prev, sizeof dst->e_prev);
     memcpy(dst->cbuf, src->cbuf, sizeof dst->cbuf);
     memcpy(dst->xi, src->xi, sizeof dst->xi);
     memcpy(dst->yp_held, src->yp_held, sizeof dst->yp_held);
-    memcpy(dst->hist, src->hist, sizeof(kf_slot) * (size_t)(src->Lb + 1));
+    kf_slots_copy(dst->hist, src->hist, src->Lb + 1, src->ne);
     /* (the leg monitor: whether it runs, the run's as the alignment's mode above, and its state) */
     dst->leg_mon = src->leg_mon, dst->leg_have = src->leg_have;
     dst->leg_fault = src->leg_fault, dst->leg_fault_n = src->leg_fault_n;
@@ -143,6 +145,8 @@ int fss_lqg_design(const fss_lqg *c, const double **K, const double **Phi, const
 }
 
 const double *fss_lqg_estimate(const fss_lqg *c) { return c->xh; }
+
+int fss_lqg_estimate_size(const fss_lqg *c) { return c->ne; }
 
 long fss_lqg_saturated_steps(const fss_lqg *c) { return c->saturated; }
 
@@ -168,7 +172,7 @@ void fss_lqg_pose_stats_get(const fss_lqg *c, fss_lqg_pose_stats *out)
 
 int fss_lqg_state_size(const fss_lqg *c)
 {
-    return NE + NU + NU * c->nd + (c->ni ? 3 + 6 : 0) + (c->L + 1) * (NE + NKNOWN + 6);
+    return c->ne + NU + NU * c->nd + (c->ni ? 3 + 6 : 0) + (c->L + 1) * (c->ne + NKNOWN + 6);
 }
 
 /* The steady-state controller from now on (ctrl_ops.steady): an initial alignment ended where it is, unrecorded;
@@ -190,7 +194,7 @@ void fss_lqg_state_io(fss_lqg *c, double *x, int set)
         int n;
     } part[4 + MAX_DELAY_STEPS];
     int np = 0;
-    part[np].p = c->xh, part[np++].n = NE;
+    part[np].p = c->xh, part[np++].n = c->ne;
     part[np].p = c->e_prev, part[np++].n = NU;
     for (int k = 0; k < c->nd; k++) part[np].p = c->cbuf[k], part[np++].n = NU;
     if (c->ni) {
@@ -208,7 +212,7 @@ void fss_lqg_state_io(fss_lqg *c, double *x, int set)
     for (int k = 0; k < S; k++) { /* newest first: the layout is the same at every period */
         kf_slot *h = &c->hist[(((c->n - 1 - k) % Sb) + Sb) % Sb];
         double *v[4] = {h->xh, h->known, h->ya, h->yg};
-        const int len[4] = {NE, NKNOWN, 3, 3};
+        const int len[4] = {c->ne, NKNOWN, 3, 3};
         for (int q = 0; q < 4; q++) {
             if (set)
                 memcpy(v[q], x, sizeof(double) * (size_t)len[q]);
@@ -229,20 +233,21 @@ static void filter_step(fss_lqg *c, double *x, double *P, const kf_slot *prev, c
                         double *kout)
 {
     if (prev) {
+        const int ne = c->ne;
         double xn[NE];
-        for (int i = 0; i < NE; i++) {
+        for (int i = 0; i < ne; i++) {
             double a = 0;
-            for (int k = 0; k < NE; k++) a += c->F[i * NE + k] * x[k];
+            for (int k = 0; k < ne; k++) a += c->F[i * ne + k] * x[k];
             for (int k = 0; k < NKNOWN; k++) a += c->G[i * NKNOWN + k] * prev->known[k];
             xn[i] = a;
         }
-        memcpy(x, xn, sizeof xn);
-        if (!kin) cov_predict(NE, c->F, c->f_nzn, c->f_nz, P, c->Q, c->tmp);
+        memcpy(x, xn, sizeof(double) * (size_t)ne);
+        if (!kin) cov_predict(ne, c->F, c->f_nzn, c->f_nz, P, c->Q, c->tmp);
     }
     if (slot->accel_new && prev) {
         for (int i = 0; i < 6; i++)
-            scalar_update(NE, x, P, i < 3 ? c->Ha[i] : c->Hg[i - 3], i < 3 ? slot->ya[i] : slot->yg[i - 3],
-                          i < 3 ? c->ra : c->rg, kin ? kin + i * NE : NULL, kout ? kout + i * NE : NULL);
+            scalar_update(c->ne, x, P, i < 3 ? c->Ha[i] : c->Hg[i - 3], i < 3 ? slot->ya[i] : slot->yg[i - 3],
+                          i < 3 ? c->ra : c->rg, kin ? kin + i * c->ne : NULL, kout ? kout + i * c->ne : NULL);
     }
 }
 
@@ -253,7 +258,7 @@ static void pose_update(fss_lqg *c, double *x, const double y[6], const double *
     for (int i = 0; i < 6; i++) {
         memset(h, 0, sizeof h);
         h[E_POSE + i] = 1;
-        scalar_update(NE, x, c->P, h, y[i], c->rp[i], kin ? kin + i * NE : NULL, kout ? kout + i * NE : NULL);
+        scalar_update(c->ne, x, c->P, h, y[i], c->rp[i], kin ? kin + i * c->ne : NULL, kout ? kout + i * c->ne : NULL);
     }
 }
 
@@ -304,7 +309,7 @@ void lqg_precondition(fss_lqg *c)
         c->hist[k].accel_new = c->hist[k].pose_in = 0;
     }
     memcpy(c->P0, c->P, sizeof c->P);
-    memcpy(c->hist0, c->hist, sizeof(kf_slot) * (size_t)Sb);
+    kf_slots_copy(c->hist0, c->hist, Sb, c->ne);
     lqg_pose_stats_reset(c);
 }
 
@@ -321,8 +326,8 @@ static void lqg_init(void *ctx, const fss_model *m)
     memset(c->cbuf, 0, sizeof c->cbuf);
     memset(c->xi, 0, sizeof c->xi);
     memset(c->yp_held, 0, sizeof c->yp_held);
-    memcpy(c->P, c->P0, sizeof c->P);
-    memcpy(c->hist, c->hist0, sizeof(kf_slot) * (size_t)(c->Lb + 1));
+    memcpy(c->P, c->P0, sizeof(double) * (size_t)c->ne * (size_t)c->ne);
+    kf_slots_copy(c->hist, c->hist0, c->Lb + 1, c->ne);
     c->align_steps = -1;
     memset(c->align_b, 0, sizeof c->align_b);
     c->aligning = c->align_max > 0;
@@ -337,12 +342,13 @@ static void lqg_init(void *ctx, const fss_model *m)
     if (c->aligning) /* the time-varying filter from the steady state's covariances, the biases' widened */
         for (int k = 0; k < 3; k++) {
             double pa = c->w->alignment_accel_bias_prior_mps2, pg = c->w->alignment_gyro_bias_prior_radps;
-            for (int j = 0; j < NE; j++) {
-                c->P[(E_BA + k) * NE + j] = c->P[j * NE + E_BA + k] = 0;
-                c->P[(E_BG + k) * NE + j] = c->P[j * NE + E_BG + k] = 0;
+            const int ne = c->ne;
+            for (int j = 0; j < ne; j++) {
+                c->P[(E_BA + k) * ne + j] = c->P[j * ne + E_BA + k] = 0;
+                c->P[(E_BG + k) * ne + j] = c->P[j * ne + E_BG + k] = 0;
             }
-            c->P[(E_BA + k) * NE + E_BA + k] = pa * pa;
-            c->P[(E_BG + k) * NE + E_BG + k] = pg * pg;
+            c->P[(E_BA + k) * ne + E_BA + k] = pa * pa;
+            c->P[(E_BG + k) * ne + E_BG + k] = pg * pg;
         }
 }
 
@@ -354,8 +360,8 @@ static void alignment_check(fss_lqg *c)
     if (!done) {
         done = 1;
         for (int k = 0; k < 3 && done; k++)
-            done = c->P[(E_BA + k) * NE + E_BA + k] <= 4 * c->P0[(E_BA + k) * NE + E_BA + k] &&
-                   c->P[(E_BG + k) * NE + E_BG + k] <= 4 * c->P0[(E_BG + k) * NE + E_BG + k];
+            done = c->P[(E_BA + k) * c->ne + E_BA + k] <= 4 * c->P0[(E_BA + k) * c->ne + E_BA + k] &&
+                   c->P[(E_BG + k) * c->ne + E_BG + k] <= 4 * c->P0[(E_BG + k) * c->ne + E_BG + k];
     }
     if (!done) return;
     c->aligning = 0;
@@ -574,10 +580,11 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
     /* the gains: frozen (the periodic steady state, by phase of the pose period) or computed, and
      * then recorded during the preconditioning's last period */
     int ph = (int)(n % c->pose_steps);
-    double *kf = c->Kf + (size_t)ph * 6 * NE;
+    double *kf = c->Kf + (size_t)ph * 6 * c->ne;
     filter_step(c, c->xh, c->P, prev, slot, c->frozen ? kf : NULL, c->recording ? kf : NULL);
     memcpy(slot->xh, c->xh, sizeof c->xh);
-    if (!c->frozen) memcpy(slot->P, c->P, sizeof c->P);
+    const size_t Pbytes = sizeof(double) * (size_t)c->ne * (size_t)c->ne;
+    if (!c->frozen) memcpy(slot->P, c->P, Pbytes);
     /* a pose taken at step s (nominally L steps ago): fused there when the history still holds it, then the
      * filter run forward again to now, re-fusing every newer pose already fused on the way (one that came
      * earlier, out of order); otherwise counted (docs/lqg.md, "Late and lost poses"). Its age in steps from
@@ -606,24 +613,25 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
         ms->pose_in = 1;
         if (newest) memcpy(c->yp_held, ms->yp, sizeof c->yp_held); /* the newest pose: the integral's */
         memcpy(x, ms->xh, sizeof x);
-        if (!c->frozen) memcpy(c->P, ms->P, sizeof c->P);
+        if (!c->frozen) memcpy(c->P, ms->P, Pbytes);
         pose_update(c, x, ms->yp, c->frozen ? c->Kp : NULL, c->recording ? c->Kp : NULL);
         memcpy(ms->xh, x, sizeof x);
-        if (!c->frozen) memcpy(ms->P, c->P, sizeof c->P);
+        if (!c->frozen) memcpy(ms->P, c->P, Pbytes);
         long last = s; /* the newest pose of the re-run */
         for (long j = s + 1; j <= n; j++) {
             kf_slot *sj = &c->hist[j % S];
             /* the frozen gains of the nominal pattern at this age of the newest pose: the re-run's up to the
              * design latency, then the forward steps' by the phase after an on-time arrival (a late pose) */
             long k = j - last;
-            double *kr = k <= c->L ? c->Kr + (size_t)(k - 1) * 6 * NE : c->Kf + (size_t)((k - c->L) % c->pose_steps) * 6 * NE;
+            double *kr = k <= c->L ? c->Kr + (size_t)(k - 1) * 6 * c->ne
+                                   : c->Kf + (size_t)((k - c->L) % c->pose_steps) * 6 * c->ne;
             filter_step(c, x, c->P, &c->hist[(j - 1) % S], sj, c->frozen ? kr : NULL, c->recording && k <= c->L ? kr : NULL);
             if (sj->pose_in) { /* a newer pose fused before this one came */
                 pose_update(c, x, sj->yp, c->frozen ? c->Kp : NULL, NULL);
                 last = j;
             }
             memcpy(sj->xh, x, sizeof x);
-            if (!c->frozen) memcpy(sj->P, c->P, sizeof c->P);
+            if (!c->frozen) memcpy(sj->P, c->P, Pbytes);
         }
         memcpy(c->xh, x, sizeof x);
     }
@@ -632,24 +640,26 @@ static void lqg_update(void *ctx, const fss_model *sim_model, const fss_measurem
     long age = n - (c->s_fused > 0 ? c->s_fused : 0);
     if (age >= c->Lb + c->pose_steps) c->lost_steps++;
     if (age > c->age_max) c->age_max = age;
-    /* LQR on z = [platform 12, SAS 12 (encoders), executed command, delayed commands, wind force, integral] */
-    int nz = c->nz, nd = c->nd;
-    double z[FSS_LIN_NX + NU + NU * MAX_DELAY_STEPS + 3 + 3];
+    /* LQR on z = [platform 12, SAS 12 (encoders), cable modes 2 nm, executed command, delayed commands, wind force,
+     * integral] */
+    int nz = c->nz, nd = c->nd, nx = c->nx;
+    double z[NXM + NU + NU * MAX_DELAY_STEPS + 3 + 3];
     memcpy(z, c->xh, 12 * sizeof(double));
+    memcpy(z + NX, c->xh + E_Q, sizeof(double) * 2 * (size_t)c->nm);
     for (int i = 0; i < 3; i++) {
         z[FSS_LIN_X_SAS_T + i] = meas->sas_t_m[i] - m->def.sas.nominal_position_m[i];
         z[FSS_LIN_X_SAS_RHO + i] = meas->sas_rho_rad[i];
         z[FSS_LIN_X_SAS_V + i] = meas->sas_v_mps[i];
         z[FSS_LIN_X_SAS_W + i] = meas->sas_w_radps[i];
     }
-    memcpy(z + NX, c->e_prev, sizeof c->e_prev);
-    for (int s2 = 0; s2 < nd; s2++) memcpy(z + NX + NU + NU * s2, c->cbuf[s2], sizeof c->cbuf[s2]);
-    memcpy(z + NX + NU + NU * nd, c->xh + E_F, 3 * sizeof(double));
+    memcpy(z + nx, c->e_prev, sizeof c->e_prev);
+    for (int s2 = 0; s2 < nd; s2++) memcpy(z + nx + NU + NU * s2, c->cbuf[s2], sizeof c->cbuf[s2]);
+    memcpy(z + nx + NU + NU * nd, c->xh + E_F, 3 * sizeof(double));
     /* integral action (docs/lqg.md, "Integral action"): the terminal position as measured, the newest pose and the
      * encoders (not the estimate, whose mean a wrong design model biases) */
     double yt[3] = {0, 0, 0};
     if (c->ni) {
-        memcpy(z + NX + NU + NU * nd + 3, c->xi, sizeof c->xi);
+        memcpy(z + nx + NU + NU * nd + 3, c->xi, sizeof c->xi);
         for (int k = 0; k < 3; k++) {
             double a = 0;
             for (int j = 0; j < 6; j++) a += c->Ct[k][j] * c->yp_held[j] + c->Ct[k][12 + j] * z[12 + j];

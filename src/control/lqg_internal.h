@@ -6,18 +6,23 @@
 #define FSS_CONTROL_LQG_INTERNAL_H
 
 #include <math.h>
+#include <string.h>
 
 #include "control/ctrl_ops.h"
 #include "fss/linear.h"
 #include "fss/lqg.h"
 #include "fss/model.h"
 
-enum { NX = FSS_LIN_NX, NE = FSS_LQG_NE, NU = 6, NKNOWN = 18, MAX_DELAY_STEPS = 10 };
-/* estimator state layout */
-enum { E_POSE = 0, E_V = 6, E_W = 9, E_F = 12, E_BA = 15, E_BG = 18, E_VPREV = 21, E_FA = 24, E_FG = 27, E_CORE = 24 };
+/* NE, NXM: the storage for the largest estimator and LQR plant state (c->ne, c->nx: this design's) */
+enum { NX = FSS_LIN_NX, NM_MAX = FSS_LQG_MAX_CABLE_MODES, NE = FSS_LQG_NE + 2 * NM_MAX, NXM = NX + 2 * NM_MAX };
+enum { NU = 6, NKNOWN = 18, MAX_DELAY_STEPS = 10 };
+/* estimator state layout: the 30 of fss/lqg.h, then the design model's cable modes (c->nm) and their rates */
+enum { E_POSE = 0, E_V = 6, E_W = 9, E_F = 12, E_BA = 15, E_BG = 18, E_VPREV = 21, E_FA = 24, E_FG = 27, E_CORE = 24,
+       E_Q = FSS_LQG_NE };
 
 typedef struct {
-    double xh[NE], P[NE * NE]; /* posterior after this step's inertial samples (and earlier poses) */
+    double xh[NE], *P; /* posterior after this step's inertial samples (and earlier poses); P: ne x ne, the slot's
+                          own block of its ring's pool (kf_slots_copy keeps it so) */
     double known[NKNOWN];      /* SAS state (12) and the acceleration it executed over this step (6) */
     double ya[3], yg[3];
     int accel_new;
@@ -34,9 +39,12 @@ struct fss_lqg {
     double alpha;      /* servo lag per step: e <- e + alpha (c - e) */
     int L;             /* pose latency in steps (the design's) */
     int Lb;            /* the history's length in steps: the latency and control.lqg.latency_margin_s */
-    int nz;            /* LQR state: plant 24, executed command 6, delayed commands 6 nd, wind force 3, and with
+    int nz;            /* LQR state: plant nx, executed command 6, delayed commands 6 nd, wind force 3, and with
                           integral action (ni = 3) the integral of the measured terminal position 3 */
     int ni;            /* integral states: 3 (w->integral_time_s > 0) or 0 */
+    int nm;            /* the design model's cable modes (w->design_cable_modes for lumped cables, else 0) */
+    int nx;            /* the design model's states: 24 + 2 nm (the modes' amplitudes, then their rates) */
+    int ne;            /* the estimator's states: FSS_LQG_NE + 2 nm */
     double Ct[3][NX];  /* the terminal position's rows of the linear model (over the platform and SAS poses) */
     double *K, *Phi, *Gam, *PhiCl; /* LQR gain (6 x nz), design model, closed loop */
     /* estimator model */
@@ -59,6 +67,7 @@ struct fss_lqg {
     kf_slot *hist; /* Lb + 1 slots (a ring; the sampled-loop analysis sees the newest L + 1, the only ones
                       on-time poses reach) */
     kf_slot *hist0; /* the preconditioned history (covariances) a run starts from */
+    double *histP, *hist0P; /* their covariances' pools: (Lb + 1) ne x ne each */
     double P0[NE * NE];
     /* the filter's periodic steady-state gains (6 scalar updates of NE each): forward steps by phase
      * of the pose period, the pose update, the re-run steps after it */
@@ -87,6 +96,27 @@ struct fss_lqg {
     double *Kf, *Kp, *Kr;
     double tmp[NE * NE];
 };
+
+/* n slots of src into dst, each with its covariance (ne x ne) copied into dst's own block */
+static inline void kf_slots_copy(kf_slot *dst, const kf_slot *src, int n, int ne)
+{
+    for (int k = 0; k < n; k++) {
+        double *P = dst[k].P;
+        dst[k] = src[k];
+        dst[k].P = P;
+        memcpy(P, src[k].P, sizeof(double) * (size_t)ne * (size_t)ne);
+    }
+}
+/* n slots zeroed, their covariances too */
+static inline void kf_slots_clear(kf_slot *h, int n, int ne)
+{
+    for (int k = 0; k < n; k++) {
+        double *P = h[k].P;
+        memset(&h[k], 0, sizeof h[k]);
+        h[k].P = P;
+        memset(P, 0, sizeof(double) * (size_t)ne * (size_t)ne);
+    }
+}
 
 /* The weights of the model's model-based controller (fss_lqg_weights of fss/lqg.h). */
 static inline const fss_lqg_def *lqg_weights_of(const fss_model_def *d) { return fss_lqg_weights(d); }

@@ -51,17 +51,18 @@ static int sample_zoh(int n, int p, const double *A, const double *B, double T, 
     return st;
 }
 
-static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, const double *Bd, char *err, size_t errlen)
+static int design(fss_lqg *c, const fss_linear_system *lin, const double *Ad, const double *Bd, char *err, size_t errlen)
 {
     const fss_lqg_def *w = c->w;
-    int nz = c->nz, nd = c->nd, ie = NX, ic = NX + NU, id = NX + NU + NU * nd, ii = id + 3;
+    const int nx = c->nx;
+    int nz = c->nz, nd = c->nd, ie = nx, ic = nx + NU, id = nx + NU + NU * nd, ii = id + 3;
     double *Phi = c->Phi, *Gam = c->Gam;
     double rho = exp(-c->T / w->wind_force_tau_s), a = c->alpha;
     memset(Phi, 0, sizeof(double) * (size_t)nz * nz);
     memset(Gam, 0, sizeof(double) * (size_t)nz * NU);
     /* e_n = (1 - a) e_{n-1} + a c_{n-nd}; x' = Ad x + Bd_sas e_n + Bd_force d */
-    for (int i = 0; i < NX; i++) {
-        for (int j = 0; j < NX; j++) Phi[i * nz + j] = Ad[i * NX + j];
+    for (int i = 0; i < nx; i++) {
+        for (int j = 0; j < nx; j++) Phi[i * nz + j] = Ad[i * nx + j];
         for (int k = 0; k < 3; k++) Phi[i * nz + id + k] = Bd[i * FSS_LIN_NU + k];
         for (int k = 0; k < NU; k++) {
             double b = Bd[i * FSS_LIN_NU + 6 + k];
@@ -83,8 +84,8 @@ static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, con
     }
     for (int k = 0; k < 3; k++) Phi[(id + k) * nz + id + k] = rho;
     /* integral action: i_{n+1} = i_n + T y_n, y the terminal position (rows Ct of the linear model) */
-    for (int k = 0; k < 3 && c->ni; k++) {
-        for (int j = 0; j < NX; j++) c->Ct[k][j] = lin->C[FSS_LIN_Y_TERMINAL + k][j];
+    for (int k = 0; k < 3 && c->ni; k++) { /* (the terminal's rows have no cable-mode columns: pose and SAS alone) */
+        for (int j = 0; j < NX; j++) c->Ct[k][j] = lin->C[(FSS_LIN_Y_TERMINAL + k) * nx + j];
         Phi[(ii + k) * nz + ii + k] = 1;
         for (int j = 0; j < NX; j++) Phi[(ii + k) * nz + j] = c->T * c->Ct[k][j];
     }
@@ -96,10 +97,10 @@ static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, con
         wy[i] = 1.0 / (w->terminal_m * w->terminal_m);
         wy[3 + i] = 1.0 / (w->pointing_rad * w->pointing_rad);
     }
-    for (int i = 0; i < NX; i++)
-        for (int j = 0; j < NX; j++) {
+    for (int i = 0; i < nx; i++)
+        for (int j = 0; j < nx; j++) {
             double q = 0;
-            for (int k = 0; k < 6; k++) q += lin->C[k][i] * wy[k] * lin->C[k][j];
+            for (int k = 0; k < 6; k++) q += lin->C[k * nx + i] * wy[k] * lin->C[k * nx + j];
             Qz[i * nz + j] = q;
         }
     for (int k = 0; k < 3; k++) {
@@ -135,27 +136,33 @@ static int design(fss_lqg *c, const fss_linear_model *lin, const double *Ad, con
     return FSS_OK;
 }
 
-/* The estimator's sampled model: platform rows of the plant, wind force, biases, previous v. */
+/* The estimator's sampled model: platform rows of the plant (and the design model's cable modes), wind force,
+ * biases, previous v. */
 static void estimator_model(fss_lqg *c, const double *Ad, const double *Bd)
 {
     const fss_model *m = c->m;
     const fss_sensor_def *sd = &m->def.sensors;
     const fss_lqg_def *w = c->w;
     double T = c->T, rho = exp(-T / w->wind_force_tau_s);
+    const int ne = c->ne, nx = c->nx, nm2 = 2 * c->nm;
     memset(c->F, 0, sizeof c->F);
     memset(c->G, 0, sizeof c->G);
     memset(c->Q, 0, sizeof c->Q);
-    for (int i = 0; i < 12; i++) {
-        for (int j = 0; j < 12; j++) c->F[i * NE + j] = Ad[i * NX + j];
-        for (int k = 0; k < 3; k++) c->F[i * NE + E_F + k] = Bd[i * FSS_LIN_NU + k];
-        for (int j = 0; j < 12; j++) c->G[i * NKNOWN + j] = Ad[i * NX + 12 + j];
-        for (int k = 0; k < 6; k++) c->G[i * NKNOWN + 12 + k] = Bd[i * FSS_LIN_NU + 6 + k];
+    /* the plant's rows: the platform's 12 (estimator rows 0-11, design-model rows 0-11) and the modes' (E_Q.., NX..);
+     * the SAS's states (design-model 12-23) and its executed command are known inputs */
+    for (int r = 0; r < 12 + nm2; r++) {
+        int i = r < 12 ? r : NX + r - 12, e = r < 12 ? r : E_Q + r - 12;
+        for (int j = 0; j < 12; j++) c->F[e * ne + j] = Ad[i * nx + j];
+        for (int j = 0; j < nm2; j++) c->F[e * ne + E_Q + j] = Ad[i * nx + NX + j];
+        for (int k = 0; k < 3; k++) c->F[e * ne + E_F + k] = Bd[i * FSS_LIN_NU + k];
+        for (int j = 0; j < 12; j++) c->G[e * NKNOWN + j] = Ad[i * nx + 12 + j];
+        for (int k = 0; k < 6; k++) c->G[e * NKNOWN + 12 + k] = Bd[i * FSS_LIN_NU + 6 + k];
     }
     for (int k = 0; k < 3; k++) {
-        c->F[(E_F + k) * NE + E_F + k] = rho;
-        c->F[(E_BA + k) * NE + E_BA + k] = 1;
-        c->F[(E_BG + k) * NE + E_BG + k] = 1;
-        c->F[(E_VPREV + k) * NE + E_V + k] = 1;
+        c->F[(E_F + k) * ne + E_F + k] = rho;
+        c->F[(E_BA + k) * ne + E_BA + k] = 1;
+        c->F[(E_BG + k) * ne + E_BG + k] = 1;
+        c->F[(E_VPREV + k) * ne + E_V + k] = 1;
     }
     /* process noise: the wind force's walk, the biases' walks (floors keep them observable-but-slow),
      * and a small model error on the platform's accelerations (linearisation, cabin flexibility) */
@@ -164,11 +171,17 @@ static void estimator_model(fss_lqg *c, const double *Ad, const double *Bd)
     const double *qv = w->model_accel_noise_mps2_per_rthz, *qw = w->model_angular_accel_noise_radps2_per_rthz;
     for (int k = 0; k < 3; k++) {
         double qfk = k == 2 ? qf * w->wind_force_walk_vertical : qf; /* (z: the vertical) */
-        c->Q[(E_F + k) * NE + E_F + k] = qfk * qfk * T;
-        c->Q[(E_BA + k) * NE + E_BA + k] = qa * qa * T;
-        c->Q[(E_BG + k) * NE + E_BG + k] = qg * qg * T;
-        c->Q[(E_V + k) * NE + E_V + k] = qv[k] * qv[k] * T;
-        c->Q[(E_W + k) * NE + E_W + k] = qw[k] * qw[k] * T;
+        c->Q[(E_F + k) * ne + E_F + k] = qfk * qfk * T;
+        c->Q[(E_BA + k) * ne + E_BA + k] = qa * qa * T;
+        c->Q[(E_BG + k) * ne + E_BG + k] = qg * qg * T;
+        c->Q[(E_V + k) * ne + E_V + k] = qv[k] * qv[k] * T;
+        c->Q[(E_W + k) * ne + E_W + k] = qw[k] * qw[k] * T;
+    }
+    /* the kept cable modes' accelerations: the wind on the cables, which the design model's wind force (on the cabin)
+     * leaves out */
+    for (int j = 0; j < c->nm; j++) {
+        double qm = w->cable_mode_accel_noise_mps2_per_rthz;
+        c->Q[(E_Q + c->nm + j) * ne + E_Q + c->nm + j] = qm * qm * T;
     }
     /* what the instruments sense before their anti-alias filter (rows over the core states): the
      * accelerometer (average sampling) (v_n - v_{n-1}) / T + [phi x g], the gyro w */
@@ -196,13 +209,13 @@ static void estimator_model(fss_lqg *c, const double *Ad, const double *Bd)
     double al = sd->accel_bandwidth_hz > 0 ? 1.0 - exp(-2.0 * M_PI * sd->accel_bandwidth_hz * Ta) : 1.0, hq[6][NE];
     for (int r = 0; r < 6; r++) {
         int fr = r < 3 ? E_FA + r : E_FG + r - 3;
-        for (int j = 0; j < NE; j++) {
+        for (int j = 0; j < ne; j++) {
             double a = 0, q = 0;
-            for (int k = 0; k < E_CORE; k++) a += hs[r][k] * c->F[k * NE + j], q += hs[r][k] * c->Q[k * NE + j];
-            c->F[fr * NE + j] = al * a;
+            for (int k = 0; k < E_CORE; k++) a += hs[r][k] * c->F[k * ne + j], q += hs[r][k] * c->Q[k * ne + j];
+            c->F[fr * ne + j] = al * a;
             hq[r][j] = al * q; /* al h Q: the filtered rows' covariance with the core noise */
         }
-        c->F[fr * NE + fr] += 1 - al;
+        c->F[fr * ne + fr] += 1 - al;
         for (int j = 0; j < NKNOWN; j++) {
             double a = 0;
             for (int k = 0; k < E_CORE; k++) a += hs[r][k] * c->G[k * NKNOWN + j];
@@ -211,15 +224,15 @@ static void estimator_model(fss_lqg *c, const double *Ad, const double *Bd)
     }
     for (int r = 0; r < 6; r++) {
         int fr = r < 3 ? E_FA + r : E_FG + r - 3;
-        for (int j = 0; j < E_CORE; j++) c->Q[fr * NE + j] = c->Q[j * NE + fr] = hq[r][j];
+        for (int j = 0; j < E_CORE; j++) c->Q[fr * ne + j] = c->Q[j * ne + fr] = hq[r][j];
         for (int q = 0; q < 6; q++) {
             int fq = q < 3 ? E_FA + q : E_FG + q - 3;
             double a = 0;
             for (int k = 0; k < E_CORE; k++) a += hq[r][k] * hs[q][k];
-            c->Q[fr * NE + fq] = al * a;
+            c->Q[fr * ne + fq] = al * a;
         }
     }
-    f_sparsity(NE, c->F, c->f_nzn, c->f_nz);
+    f_sparsity(ne, c->F, c->f_nzn, c->f_nz);
     /* the readings: filtered value + bias */
     memset(c->Ha, 0, sizeof c->Ha);
     memset(c->Hg, 0, sizeof c->Hg);
@@ -244,6 +257,7 @@ static void estimator_model(fss_lqg *c, const double *Ad, const double *Bd)
 static void reset_state(fss_lqg *c)
 {
     const fss_sensor_def *sd = &c->m->def.sensors;
+    const int ne = c->ne;
     c->n = 0;
     memset(c->xh, 0, sizeof c->xh);
     memset(c->P, 0, sizeof c->P);
@@ -251,20 +265,21 @@ static void reset_state(fss_lqg *c)
     memset(c->cbuf, 0, sizeof c->cbuf);
     /* initial uncertainty: at rest at the nominal pose; the wind force and biases unknown */
     for (int k = 0; k < 3; k++) {
-        c->P[(E_POSE + k) * NE + E_POSE + k] = 1e-6;
-        c->P[(E_POSE + 3 + k) * NE + E_POSE + 3 + k] = 1e-8;
-        c->P[(E_V + k) * NE + E_V + k] = 1e-8;
-        c->P[(E_W + k) * NE + E_W + k] = 1e-10;
-        c->P[(E_VPREV + k) * NE + E_VPREV + k] = 1e-8;
-        c->P[(E_FA + k) * NE + E_FA + k] = 1e-6;
-        c->P[(E_FG + k) * NE + E_FG + k] = 1e-10;
-        c->P[(E_F + k) * NE + E_F + k] = 1e8; /* (10 kN)^2 */
+        c->P[(E_POSE + k) * ne + E_POSE + k] = 1e-6;
+        c->P[(E_POSE + 3 + k) * ne + E_POSE + 3 + k] = 1e-8;
+        c->P[(E_V + k) * ne + E_V + k] = 1e-8;
+        c->P[(E_W + k) * ne + E_W + k] = 1e-10;
+        c->P[(E_VPREV + k) * ne + E_VPREV + k] = 1e-8;
+        c->P[(E_FA + k) * ne + E_FA + k] = 1e-6;
+        c->P[(E_FG + k) * ne + E_FG + k] = 1e-10;
+        c->P[(E_F + k) * ne + E_F + k] = 1e8; /* (10 kN)^2 */
         double ba = fmax(fmax(fabs(sd->accel_bias_mps2[k]), 1e-5), 1e-4);
         double bg = fmax(fmax(fabs(sd->gyro_bias_radps[k]), 1e-7), 1e-6);
-        c->P[(E_BA + k) * NE + E_BA + k] = 4 * ba * ba;
-        c->P[(E_BG + k) * NE + E_BG + k] = 4 * bg * bg;
+        c->P[(E_BA + k) * ne + E_BA + k] = 4 * ba * ba;
+        c->P[(E_BG + k) * ne + E_BG + k] = 4 * bg * bg;
     }
-    memset(c->hist, 0, sizeof(kf_slot) * (size_t)(c->Lb + 1));
+    for (int j = 0; j < 2 * c->nm; j++) c->P[(E_Q + j) * ne + E_Q + j] = 1e-6; /* the cable modes: at rest, 1 mm */
+    kf_slots_clear(c->hist, c->Lb + 1, ne);
     lqg_pose_stats_reset(c);
 }
 
@@ -314,7 +329,10 @@ int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
     m3_store(rot_zyx(d->sas.nominal_angles_rad[0], d->sas.nominal_angles_rad[1], d->sas.nominal_angles_rad[2]),
              c->leg_RP0); /* the leg monitor's nominal B R_P (as the plant's, src/plant/compensation.c) */
     c->leg_d0 = m->timing.delay_steps < nd ? m->timing.delay_steps : nd;
-    c->nz = NX + NU + NU * nd + 3 + c->ni;
+    c->nm = d->cable.model == FSS_CABLE_LUMPED ? w->design_cable_modes : 0;
+    c->nx = NX + 2 * c->nm;
+    c->ne = FSS_LQG_NE + 2 * c->nm;
+    c->nz = c->nx + NU + NU * nd + 3 + c->ni;
     size_t nz = (size_t)c->nz;
     c->K = malloc(sizeof(double) * NU * nz);
     c->Phi = malloc(sizeof(double) * nz * nz);
@@ -322,23 +340,33 @@ int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
     c->PhiCl = malloc(sizeof(double) * nz * nz);
     c->hist = calloc((size_t)c->Lb + 1, sizeof *c->hist);
     c->hist0 = calloc((size_t)c->Lb + 1, sizeof *c->hist0);
+    c->histP = calloc(((size_t)c->Lb + 1) * (size_t)c->ne * (size_t)c->ne, sizeof(double));
+    c->hist0P = calloc(((size_t)c->Lb + 1) * (size_t)c->ne * (size_t)c->ne, sizeof(double));
+    for (int k = 0; c->hist && c->hist0 && c->histP && c->hist0P && k <= c->Lb; k++) {
+        c->hist[k].P = c->histP + (size_t)k * (size_t)c->ne * (size_t)c->ne;
+        c->hist0[k].P = c->hist0P + (size_t)k * (size_t)c->ne * (size_t)c->ne;
+    }
     c->pose_steps = m->timing.pose_period_steps;
-    c->Kf = calloc((size_t)c->pose_steps * 6 * NE, sizeof(double));
-    c->Kp = calloc(6 * NE, sizeof(double));
-    c->Kr = calloc((size_t)(c->L + 1) * 6 * NE, sizeof(double));
-    fss_linear_model *lin = malloc(sizeof *lin);
-    double *Ad = malloc(sizeof(double) * NX * NX), *Bd = malloc(sizeof(double) * NX * FSS_LIN_NU);
-    int st = (c->K && c->Phi && c->Gam && c->PhiCl && c->hist && c->hist0 && c->Kf && c->Kp && c->Kr && lin && Ad && Bd)
+    const size_t ne = (size_t)c->ne, nx = (size_t)c->nx;
+    c->Kf = calloc((size_t)c->pose_steps * 6 * ne, sizeof(double));
+    c->Kp = calloc(6 * ne, sizeof(double));
+    c->Kr = calloc((size_t)(c->L + 1) * 6 * ne, sizeof(double));
+    fss_linear_system lin;
+    memset(&lin, 0, sizeof lin);
+    double *Ad = malloc(sizeof(double) * nx * nx), *Bd = malloc(sizeof(double) * nx * FSS_LIN_NU);
+    int st = (c->K && c->Phi && c->Gam && c->PhiCl && c->hist && c->hist0 && c->histP && c->hist0P && c->Kf && c->Kp && c->Kr && Ad && Bd)
                  ? FSS_OK
                  : FSS_ERR_NOMEM;
-    if (!st) st = fss_linearize_condensed(m, lin, err, errlen);
+    /* the design model: lumped chains condensed, c->nm of their modes kept (fss_linearize_condensed_modes) */
+    if (!st) st = fss_linearize_condensed_modes(m, c->nm, &lin, NULL, err, errlen);
+    if (!st && lin.nx != c->nx) st = FSS_ERR_INVALID;
     if (!st) {
-        st = sample_zoh(NX, FSS_LIN_NU, &lin->A[0][0], &lin->B[0][0], T, Ad, Bd);
+        st = sample_zoh(c->nx, FSS_LIN_NU, lin.A, lin.B, T, Ad, Bd);
         if (st && err) snprintf(err, errlen, "control.kind=lqg: sampling the linearised plant failed");
     }
-    if (!st) st = design(c, lin, Ad, Bd, err, errlen);
+    if (!st) st = design(c, &lin, Ad, Bd, err, errlen);
     if (!st) estimator_model(c, Ad, Bd);
-    free(lin);
+    fss_linear_system_free(&lin);
     free(Ad);
     free(Bd);
     if (st) {

@@ -191,6 +191,24 @@ static fss_sas_def default_sas(void)
     return s;
 }
 
+void fss_robust_right_model_weights(fss_lqg_def *w)
+{
+    /* docs/lqg.md, "On physical alone" and "With fast's cable modes"; docs/assumptions.md */
+    w->command_mps2 = 0.35;
+    w->command_radps2 = 0.09;
+    w->design_delay_s = 0.03;
+    w->terminal_m = 0.001;
+    w->integral_time_s = 0; /* a right model leaves no offset; the integral takes in the pose's noise */
+    set3(w->model_accel_noise_mps2_per_rthz, 9e-4, 9e-4, 1e-3); /* the model's accelerations trusted */
+    set3(w->model_angular_accel_noise_radps2_per_rthz, 4e-5, 4e-5, 4e-5);
+    w->wind_force_walk_n_per_rts = 500;
+    w->wind_force_walk_vertical = 0.005; /* the vertical wind force on the cabin is small */
+    w->platform_velocity_mps = 0.045;    /* the cabin's modes damped: the input disk margin */
+    w->platform_angular_velocity_radps = 0.0065;
+    w->design_cable_modes = 12; /* a lumped design model's cable modes below 2 Hz that couple most */
+    w->cable_mode_accel_noise_mps2_per_rthz = 0.1; /* the wind on the cables */
+}
+
 fss_model_def fss_default_model_def(fss_preset preset)
 {
     fss_model_def d;
@@ -225,6 +243,8 @@ fss_model_def fss_default_model_def(fss_preset preset)
     d.control.lqg.command_radps2 = 0.2;
     d.control.lqg.platform_velocity_mps = 0.0; /* the cabin's velocity not weighed */
     d.control.lqg.platform_angular_velocity_radps = 0.0; /* nor its angular velocity */
+    d.control.lqg.design_cable_modes = 0; /* a lumped design model's chains condensed whole (Guyan) */
+    d.control.lqg.cable_mode_accel_noise_mps2_per_rthz = 1e-3; /* (with modes kept) the wind on the cables */
     d.control.lqg.wind_force_walk_n_per_rts = 300.0;
     d.control.lqg.wind_force_tau_s = 100.0;
     d.control.lqg.wind_force_walk_vertical = 1.0; /* the same walk on every axis */

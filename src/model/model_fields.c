@@ -73,6 +73,10 @@
     NUM(p ".latency_margin_s", m.latency_margin_s, BOUNDED, 0, 10, "s",                                                  \
         "assumed: 0.1 s, the estimator's history beyond sensors.pose_latency_s (a later pose is fused; older: dropped)"), \
     BOOL(p ".leg_fault_detection", m.leg_fault_detection, s_leg_fault),                                                   \
+    INT(p ".design_cable_modes", m.design_cable_modes, 0, FSS_LQG_MAX_CABLE_MODES, "1",                                   \
+        "assumed: 0, the lumped chains of a design model condensed; N: N of their modes kept (docs/lqg.md)"),              \
+    NUM(p ".cable_mode_accel_noise_mps2_per_rthz", m.cable_mode_accel_noise_mps2_per_rthz, BOUNDED, 0, 1e3,               \
+        "m/s^2/sqrt(Hz)", "assumed: the estimator's noise on each kept cable mode (the wind on the cables)"),              \
     NUM(p ".leg_fault_accel_mps2", m.leg_fault_accel_mps2, POS_TO, 0, 1e3, "m/s^2",                                      \
         "assumed: 2e-3, the smallest expected leg acceleration that is evidence (docs/lqg.md, \"A stuck leg\")"),          \
     NUM(p ".leg_fault_persistence_s", m.leg_fault_persistence_s, POS_TO, 0, 1e4, "s",                                    \
