@@ -9,9 +9,11 @@
  *    truth pose latency (third argument, s) other than the design's 0.24 s, the poses arrive late (0.34 s:
  *    the oldest still fused, the longest re-run). The design's cost (fss_lqg_create, as
  *    fss_model_controller makes it): CPU seconds of the process and wall seconds.
- *   build/bench_control [updates_per_batch [lqg_seconds [truth_pose_latency_s [controllers]]]]
- *   (controllers: lqg, robust or lqg,robust, the default). Under callgrind the instructions per update are
- *   the inclusive count of the wrapped update (bench/control-insn).
+ *   build/bench_control [updates_per_batch [lqg_seconds [truth_pose_latency_s [controllers [MODEL [PRESET]]]]]]
+ *   (controllers: lqg, robust or lqg,robust, the default; MODEL: a model file over the preset PRESET, physical by
+ *   default, e.g. examples/robust-right-model.json fast: robust designed on fast with 12 cable modes; latency -1:
+ *   the design's). Under callgrind the instructions per update are the inclusive count of the wrapped update
+ *   (bench/control-insn).
  */
 #include <math.h>
 #include <stdio.h>
@@ -80,16 +82,22 @@ static void percentiles(double *v, long n, const char *what)
            v[(long)(0.99 * (double)(n - 1))], v[n - 1]);
 }
 
-/* the lqg controller of kind (lqg or robust), designed on the physical preset, each update timed */
-static int bench_lqg(int kind, double seconds, double truth_latency_s)
+/* the lqg controller of kind (lqg or robust), designed on the preset (physical) with the model file (NULL: none),
+ * each update timed */
+static int bench_lqg(int kind, double seconds, double truth_latency_s, int preset, const char *file)
 {
-    fss_model_def d = fss_default_model_def(FSS_PRESET_PHYSICAL);
+    fss_model_def d = fss_default_model_def((fss_preset)preset);
+    char err[512];
+    if (file && fss_model_def_load_file(&d, file, err, sizeof err)) {
+        fprintf(stderr, "bench_control: %s\n", err);
+        return 1;
+    }
     d.control.kind = kind;
+    if (d.sim.stats_from_s >= seconds) d.sim.stats_from_s = 0; /* (fast's 300 s start-up: a shorter run) */
     d.sim.duration_s = seconds;
     fss_model_def dt = d;
     if (truth_latency_s >= 0) dt.sensors.pose_latency_s = truth_latency_s;
     fss_model *m = malloc(sizeof *m), *mt = malloc(sizeof *mt);
-    char err[512];
     if (!m || !mt || fss_model_init(m, &d, err, sizeof err) || fss_model_init(mt, &dt, err, sizeof err)) {
         fprintf(stderr, "bench_control: %s\n", m && mt ? err : "out of memory");
         return 1;
@@ -117,8 +125,9 @@ static int bench_lqg(int kind, double seconds, double truth_latency_s)
     fss_lqg_pose_stats ps;
     fss_lqg_pose_stats_get(c, &ps);
     const char *name = fss_control_name(kind);
-    printf("%s controller (physical preset, %.0f s of Davenport wind at %.0f Hz, poses %.3g s late (design %.3g s, "
-           "%ld fused, %ld of them late); design %.3f CPU-s, %.3f s wall; terminal error %.3f mm RMS):\n", name, seconds,
+    printf("%s controller (%s preset%s%s, %.0f s of wind at %.0f Hz, poses %.3g s late (design %.3g s, "
+           "%ld fused, %ld of them late); design %.3f CPU-s, %.3f s wall; terminal error %.3f mm RMS):\n", name,
+           fss_preset_name(preset), file ? " with " : "", file ? file : "", seconds,
            1.0 / d.sim.dt_s, dt.sensors.pose_latency_s, d.sensors.pose_latency_s, ps.fused, ps.late, design_cpu_s, design_s,
            1e3 * sum.terminal_error_rms_m);
     /* the initial alignment (robust): its time-varying filter propagates covariances at every update */
@@ -187,7 +196,13 @@ int main(int argc, char **argv)
     printf("dynamic controller update: %.1f ns per call (median of 7 x %ld; checksum %g)\n", t[3] * 1e9, n, sink);
     free(m);
     int st = 0;
-    if (lqg_s > 0 && strstr(which, "lqg")) st = bench_lqg(FSS_CONTROL_LQG, lqg_s, lat);
-    if (!st && lqg_s > 0 && strstr(which, "robust")) st = bench_lqg(FSS_CONTROL_ROBUST, lqg_s, lat);
+    const char *file = argc > 5 ? argv[5] : NULL;
+    int preset = argc > 6 ? fss_preset_from_name(argv[6]) : FSS_PRESET_PHYSICAL;
+    if (preset < 0) {
+        fprintf(stderr, "bench_control: preset '%s': paper, physical or fast\n", argv[6]);
+        return 2;
+    }
+    if (lqg_s > 0 && strstr(which, "lqg")) st = bench_lqg(FSS_CONTROL_LQG, lqg_s, lat, preset, file);
+    if (!st && lqg_s > 0 && strstr(which, "robust")) st = bench_lqg(FSS_CONTROL_ROBUST, lqg_s, lat, preset, file);
     return st;
 }

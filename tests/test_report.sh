@@ -193,9 +193,10 @@ print(f"report rows = their own runs: terminal RMS {rows['terminal_rms_none']['f
       f"lowest mode {rows['freq_lowest']['fss']:.4f} Hz")
 PY
 
-# the study section: every controller on every plant, each once (none, the dynamic law, lqg, robust x nominal
-# physical, nominal fast, the Monte Carlo around fast), and its Monte Carlo of lqg and robust = fss robustness
-# run on its own (designed on physical, truth models around fast: the quick report's samples of 30 s from t = 0)
+# the study section: every controller on every plant, each once (none, the dynamic law, lqg, robust, robust with the
+# right-model weights x nominal physical, nominal fast, the Monte Carlo around fast), and its Monte Carlo of lqg and
+# robust = fss robustness run on its own (designed on physical, truth models around fast: the quick report's samples of
+# 30 s from t = 0), and that of the right-model weights (examples/robust-right-model.json, designed on nominal fast)
 if [ -z "${FSS_SANITIZED:-}" ]; then
   echo '{"preset": "fast"}' >"$tmp/F.json"
   echo '{"preset": "physical"}' >"$tmp/P.json"
@@ -207,17 +208,21 @@ print(t["rows"][2][2])' "$out/summary.json") || bad "the study table"
     "$FSS_BIN" robustness --model "$tmp/F.json" --design-model "$tmp/P.json" --control "$c" --uncertainty default \
       --samples "$S" --duration 30 --stats-from 0 --jobs 1 --json >"$tmp/mc_$c.json" 2>/dev/null || bad "robustness --control $c"
   done
+  /usr/bin/python3 -c 'import json, sys; json.dump({"preset": "fast", "control": json.load(open(sys.argv[1]))["control"]},
+    open(sys.argv[2], "w"))' "$FSS_SOURCE_DIR/examples/robust-right-model.json" "$tmp/FR.json"
+  "$FSS_BIN" robustness --model "$tmp/FR.json" --design-model "$tmp/FR.json" --control robust --uncertainty default \
+    --samples "$S" --duration 30 --stats-from 0 --jobs 1 --json >"$tmp/mc_right.json" 2>/dev/null || bad "robustness, right-model weights"
   /usr/bin/python3 - "$out/summary.json" "$tmp" <<'PY' && ok || bad "the study section's Monte Carlo differs from fss robustness run on its own"
 import json, sys
 s, d = json.load(open(sys.argv[1])), sys.argv[2]
 t = {t["id"]: t for t in s["tables"]}["study"]
 col = {c: i for i, c in enumerate(t["columns"])}
 ctl = [r[0] for r in t["rows"]]
-assert len(t["rows"]) == 12 and len(set(ctl)) == 4 and all(ctl.count(c) == 3 for c in set(ctl)), ctl
+assert len(t["rows"]) == 15 and len(set(ctl)) == 5 and all(ctl.count(c) == 3 for c in set(ctl)), ctl
 assert all(len(r) == len(t["columns"]) for r in t["rows"]), "ragged rows"
 rows = {r["id"]: r for r in s["rows"]}
-for c in ("lqg", "robust"):
-    r = [r for r in t["rows"] if r[0] == c and r[1].startswith("Monte Carlo")]
+for c, name in (("lqg", "lqg"), ("robust", "robust"), ("right", "robust, right-model weights")):
+    r = [r for r in t["rows"] if r[0] == name and r[1].startswith("Monte Carlo")]
     assert len(r) == 1, (c, r)
     r = r[0]
     j = json.load(open(f"{d}/mc_{c}.json"))
@@ -230,10 +235,12 @@ for c in ("lqg", "robust"):
             "pointing RMS median / 95th percentile / worst (arcmin)": three(pe, am)}
     for k, v in want.items():
         assert r[col[k]] == v, (c, k, r[col[k]], "fss robustness:", v)
+    if c == "right":
+        continue  # (no summary rows of its own)
     assert rows[f"study_{c}_met_fraction"]["fss"] == j["met_fraction"], (rows[f"study_{c}_met_fraction"], j["met_fraction"])
     if te["median"] is not None:
         assert abs(rows[f"study_{c}_terminal_median"]["fss"] - te["median"] * 1e3) <= 1e-9 * te["median"] * 1e3
-print("study: the Monte Carlo of lqg and robust = fss robustness's")
+print("study: the Monte Carlo of lqg, robust and the right-model weights = fss robustness's")
 PY
 fi
 

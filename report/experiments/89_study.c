@@ -2,14 +2,16 @@
  * none, the paper's dynamic law (lambda = 2.6), lqg and robust, each on the nominal physical preset (its own
  * design), on the nominal truth plant fast (lqg and robust designed on physical: the engineer's design model)
  * and over truth models drawn around fast from the default uncertainty set (designed on the nominal physical
- * preset): the requirements met, the terminal and pointing RMS (median, 95th percentile, worst; a diverged run
+ * preset); and robust with the weights for a right design model (examples/robust-right-model.json,
+ * fss_robust_right_model_weights) designed on each plant's own nominal model (fast's with 12 of its cable modes,
+ * the Monte Carlo's on nominal fast): the requirements met, the terminal and pointing RMS (median, 95th percentile, worst; a diverged run
  * counts as infinite), the SAS travel and leg force, the margins of the nominal physical loop, and the Monte
  * Carlo's distribution of the terminal error, robust beside lqg, against FAST's 10 mm and its own
  * semi-physical simulation's 4.8 mm (Adv. Mech. Eng. 2019, doi 10.1177/1687814019840840).
  *
- * CPU budget (default report): the Monte Carlo 4 controllers x 12 samples of 900 s (about 3.5 CPU-s each; the
- * dynamic law diverges within seconds), the nominal runs 4 x (10 physical 600 s + 2 fast 900 s seeds), three
- * margin analyses (~7 s): about 150 CPU-s. --quick: 2 samples, 30 s runs from t = 0: about 8 CPU-s. */
+ * CPU budget (default report): the Monte Carlo 5 controllers x 12 samples of 900 s (about 3.5-4.5 CPU-s each; the
+ * dynamic law diverges within seconds), the nominal runs 5 x (10 physical 600 s + 2 fast 900 s seeds), four
+ * margin analyses (~10 s): about 210 CPU-s. --quick: 2 samples, 30 s runs from t = 0: about 12 CPU-s. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,22 +21,31 @@
 #include "experiments/series.h"
 #include "figures/figure.h"
 
-enum { NCTL = 4, NCASE = 3, DYN = 1, LQG = 2, ROB = 3, CHUNK = 4, ERRLEN = 200 };
-static const char *const ctl_name[NCTL] = {"none", "dynamic (the paper's law), lambda = 2.6", "lqg", "robust"};
-static const fss_control_kind ctl_kind[NCTL] = {FSS_CONTROL_NONE, FSS_CONTROL_DYNAMIC, FSS_CONTROL_LQG, FSS_CONTROL_ROBUST};
-/* the plants; [1] for a controller with a design model: designed on physical */
-static const char *const case_name[2][NCASE] = {{"nominal physical", "nominal fast", "Monte Carlo around fast"},
+enum { NCTL = 5, NCASE = 3, DYN = 1, LQG = 2, ROB = 3, RM = 4, CHUNK = 4, ERRLEN = 200 };
+static const char *const ctl_name[NCTL] = {"none", "dynamic (the paper's law), lambda = 2.6", "lqg", "robust",
+                                           "robust, right-model weights"};
+static const fss_control_kind ctl_kind[NCTL] = {FSS_CONTROL_NONE, FSS_CONTROL_DYNAMIC, FSS_CONTROL_LQG, FSS_CONTROL_ROBUST,
+                                                FSS_CONTROL_ROBUST};
+/* the plants; [1] for a controller with a design model: designed on physical; [2] designed on each plant's nominal
+ * model (RM: physical on itself, fast on fast with its cable modes) */
+static const char *const case_name[3][NCASE] = {{"nominal physical", "nominal fast", "Monte Carlo around fast"},
                                                 {"nominal physical (its own design)", "nominal fast, designed on physical",
-                                                 "Monte Carlo around fast, designed on physical"}};
+                                                 "Monte Carlo around fast, designed on physical"},
+                                                {"nominal physical (its own design)",
+                                                 "nominal fast (its own design, 12 cable modes)",
+                                                 "Monte Carlo around fast, designed on nominal fast"}};
 static const double req_mm = 10.0, fast_semiphysical_mm = 4.8; /* FAST's requirement; its semi-physical result */
 
 static void set_controller(fss_model_def *d, int c)
 {
     d->control.kind = ctl_kind[c];
     if (c == DYN) d->control.gain = d->control.gain_rot = 2.6;
+    if (c == RM) fss_robust_right_model_weights(&d->control.robust); /* examples/robust-right-model.json */
 }
 /* lqg and robust have a design model; none and the dynamic law none (their law is the model's) */
-static int has_design(int c) { return c == LQG || c == ROB; }
+static int has_design(int c) { return c == LQG || c == ROB || c == RM; }
+/* which case_name row: 0 no design model, 1 designed on physical, 2 on each plant's own nominal model */
+static int design_kind(int c) { return c == RM ? 2 : has_design(c); }
 
 /* ---- the Monte Carlo in chunks: a unit designs the controller once ---- */
 typedef struct {
@@ -217,7 +228,7 @@ static int run(report_ctx *ctx)
         rs_run *rp = runs + c * Np, *rf = runs + NCTL * Np + c * Nf;
         rs_seed_runs(rp, Np, &pdef[c]);
         rs_seed_runs(rf, Nf, &fdef[c]);
-        for (int k = 0; k < Nf; k++) rf[k].design = has_design(c) ? &pdes[c] : NULL;
+        for (int k = 0; k < Nf; k++) rf[k].design = c != RM && has_design(c) ? &pdes[c] : NULL; /* (RM: on fast itself) */
     }
     if (!st && rs_run_all(ctx, runs, nrun)) { /* a run that could not start is its cell's error, not the section's */
         int any = 0, nomem = 0;
@@ -246,7 +257,7 @@ static int run(report_ctx *ctx)
         st = 2;
     }
     fss_model_def mdes[NCTL];
-    for (int c = 0; c < NCTL; c++) mdes[c] = has_design(c) ? pdes[c] : fdef[c];
+    for (int c = 0; c < NCTL; c++) mdes[c] = c != RM && has_design(c) ? pdes[c] : fdef[c]; /* (RM: on nominal fast) */
     if (!st) {
         mc_batch b = {fdef, mdes, u, S, chunk, nchunk, mc, mst};
         report_slots sl[2] = {{mc, (size_t)chunk * sizeof *mc, (size_t)chunk * sizeof *mc, NCTL * nchunk},
@@ -268,7 +279,10 @@ static int run(report_ctx *ctx)
                     "Every controller at v10 = 4 m/s on three plants: the nominal physical preset (its own design), the "
                     "nominal truth plant fast (lqg and robust designed on physical; none and the dynamic law have no "
                     "design model) and %d truth models drawn around fast from the default uncertainty set (fss robustness "
-                    "--model F --design-model P --uncertainty default, F the preset fast, P the preset physical). A run "
+                    "--model F --design-model P --uncertainty default, F the preset fast, P the preset physical). Robust "
+                    "with the right-model weights (examples/robust-right-model.json) is designed on each plant's own "
+                    "nominal model instead: physical on itself, fast on fast with 12 of its cable modes kept, the Monte "
+                    "Carlo on nominal fast (--model F --design-model F, both with the file's weights). A run "
                     "meets the requirements with terminal RMS <= 10 mm, pointing RMS <= 8 arcmin, no limit exceeded and "
                     "not diverged; a diverged run counts as infinite error. SAS travel and leg force (with gravity) are "
                     "the largest of the runs that did not diverge. The margins are those of the nominal physical loop "
@@ -289,14 +303,14 @@ static int run(report_ctx *ctx)
             char mg[160] = "-", b[2][32], tx[2][112];
             if (!k) margin_text(&mres[c], c, mg, sizeof mg); /* (the nominal physical loop's, on its row) */
             if (e->err[0]) {
-                report_table_row(t, "%s\t%s\terror: %s\t-\t-\t-\t-\t-\t-\t%s", ctl_name[c], case_name[has_design(c)][k],
+                report_table_row(t, "%s\t%s\terror: %s\t-\t-\t-\t-\t-\t-\t%s", ctl_name[c], case_name[design_kind(c)][k],
                                  e->err, mg);
                 continue;
             }
             char runs_txt[64];
             if (e->failed) snprintf(runs_txt, sizeof runs_txt, "%d (%d could not start)", e->n, e->failed);
             else snprintf(runs_txt, sizeof runs_txt, "%d", e->n);
-            report_table_row(t, "%s\t%s\t%s\t%d (%.0f %%)\t%d\t%s\t%s\t%s\t%s\t%s", ctl_name[c], case_name[has_design(c)][k],
+            report_table_row(t, "%s\t%s\t%s\t%d (%.0f %%)\t%d\t%s\t%s\t%s\t%s\t%s", ctl_name[c], case_name[design_kind(c)][k],
                              runs_txt, e->met, 100.0 * e->met / e->n, e->diverged, triple(tx[0], sizeof tx[0], e->te, 1e3),
                              triple(tx[1], sizeof tx[1], e->pe, 1), num(b[0], 32, e->sas_m, 1e3),
                              num(b[1], 32, e->leg_N, 1e-3), mg);
@@ -339,6 +353,18 @@ static int run(report_ctx *ctx)
                         "(scripts/controller-study) runs 500 samples.",
                         S, r->met, l->met, num(a[0], 32, r->te[0], 1e3), num(a[1], 32, l->te[0], 1e3),
                         num(a[2], 32, r->te[2], 1e3), num(a[3], 32, l->te[2], 1e3));
+        const cell *m = &cl[RM][2], *mp = &cl[RM][0], *mf = &cl[RM][1];
+        if (!m->err[0] && !mp->err[0] && !mf->err[0]) {
+            char b[5][32];
+            report_text(ctx,
+                        "Robust with the right-model weights, each plant designed on its own nominal model (fast's with 12 "
+                        "of its cable modes): %s mm median terminal RMS on physical, %s mm on nominal fast, and over the "
+                        "same %d truth models %d met, median %s mm, worst %s mm. Its median is above 1 mm for the reason "
+                        "of docs/margins.md: the uncertainty set's correlated pose error, which a pose-referenced loop "
+                        "follows.",
+                        num(b[0], 32, mp->te[0], 1e3), num(b[1], 32, mf->te[0], 1e3), S, m->met,
+                        num(b[2], 32, m->te[0], 1e3), num(b[3], 32, m->te[2], 1e3));
+        }
         if (!lp->err[0] && !rp->err[0])
             report_text(ctx,
                         "On the nominal physical preset, where the design model is the plant, robust holds %s mm median "
@@ -370,25 +396,27 @@ static int run(report_ctx *ctx)
 
     /* ---- the figure: the Monte Carlo's terminal error, robust beside lqg ---- */
     if (!st) {
-        static const int drawn[2] = {LQG, ROB};
-        static const int color[2] = {1, 3};
+        static const int drawn[3] = {LQG, ROB, RM};
+        static const int color[3] = {1, 3, 2};
+        static const char *const label[3] = {"lqg, designed on physical", "robust, designed on physical",
+                                             "robust, right-model weights, designed on fast"};
         rp_figure f;
         rp_figure_init(&f, 1, 1);
         f.width_px = 1200;
         char foot[256];
         f.footer = report_footer_models(ctx, F, P, foot, sizeof foot);
-        rp_panel *p = rp_add_panel(&f, "Truth models around fast, designed on physical",
+        rp_panel *p = rp_add_panel(&f, "Truth models around fast",
                                    "terminal error RMS (mm)", "fraction of the runs at or below (1)");
-        p->subtitle = rf_printf(&mem, "%d samples x %g s; met: lqg %d, robust %d", S, fdef[0].sim.duration_s,
-                                cl[LQG][2].met, cl[ROB][2].met);
+        p->subtitle = rf_printf(&mem, "%d samples x %g s; met: lqg %d, robust %d, right-model %d", S,
+                                fdef[0].sim.duration_s, cl[LQG][2].met, cl[ROB][2].met, cl[RM][2].met);
         double lo = 0.1, hi = 100;
-        for (int j = 0; j < 2; j++) {
+        for (int j = 0; j < 3; j++) {
             int c = drawn[j];
             double *x = rf_alloc(&mem, S), *y = rf_alloc(&mem, S);
             if (!x || !y) continue;
             int m = cdf_points(mc + (size_t)c * S, S, x, y);
             if (m > 0) lo = fmin(lo, pow(10, floor(log10(x[0])))), hi = fmax(hi, pow(10, ceil(log10(x[m - 1]))));
-            rp_series *s = rp_add_series(p, x, y, m, ctl_name[c]);
+            rp_series *s = rp_add_series(p, x, y, m, label[j]);
             if (s) s->draw = RP_LINE_POINTS, s->filled = 1, s->color = color[j];
         }
         static const double xs[2] = {fast_semiphysical_mm, fast_semiphysical_mm}, ys[2] = {0, 1};
@@ -399,7 +427,8 @@ static int run(report_ctx *ctx)
         p->xmin = lo, p->xmax = hi, p->ymin = 0, p->ymax = 1;
         p->legend = RP_LEGEND_OUTSIDE_RIGHT;
         st = report_figure(ctx, "study_cdf",
-                           "lqg and robust designed on the nominal physical preset, run on truth models drawn around the "
+                           "lqg and robust designed on the nominal physical preset, and robust with the right-model weights "
+                           "designed on nominal fast with 12 of its cable modes, run on truth models drawn around the "
                            "preset fast from the default uncertainty set: the distribution of the terminal RMS error, with "
                            "FAST's 10 mm requirement and the 4.8 mm RMS of FAST's own semi-physical simulation of its "
                            "cabin controller (doi 10.1177/1687814019840840); runs that diverged are the missing top.",
