@@ -291,7 +291,8 @@ static int run(report_ctx *ctx)
                     S);
         t = report_table_begin(ctx, "study",
                                "Every controller on FAST as it is: nominal physical, nominal fast, and the Monte Carlo "
-                               "around fast (designed on physical)",
+                               "around fast (lqg and robust designed on physical, the right-model weights on each plant's own "
+                               "nominal model)",
                                "controller\tplant\truns\trequirements met\tdiverged\tterminal RMS median / 95th percentile / "
                                "worst (mm)\tpointing RMS median / 95th percentile / worst (arcmin)\tSAS travel max (mm)\tleg "
                                "force max (kN)\tmargins of the nominal physical loop: input disk gain, phase; delay, input / "

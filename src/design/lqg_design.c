@@ -359,6 +359,11 @@ int fss_lqg_create(const fss_model *m, fss_lqg **out, char *err, size_t errlen)
                  : FSS_ERR_NOMEM;
     /* the design model: lumped chains condensed, c->nm of their modes kept (fss_linearize_condensed_modes) */
     if (!st) st = fss_linearize_condensed_modes(m, c->nm, &lin, NULL, err, errlen);
+    if (st == FSS_ERR_INVALID && c->nm > 0 && err) { /* (too many modes for the chains: name the field) */
+        char why[400];
+        snprintf(why, sizeof why, "%s", err);
+        snprintf(err, errlen, "control.%s.design_cable_modes=%d: %s", fss_control_name(d->control.kind), c->nm, why);
+    }
     if (!st && lin.nx != c->nx) st = FSS_ERR_INVALID;
     if (!st) {
         st = sample_zoh(c->nx, FSS_LIN_NU, lin.A, lin.B, T, Ad, Bd);
